@@ -1,0 +1,73 @@
+cmake_minimum_required(VERSION 3.16)
+project(tumbler VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+option(TUMBLER_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(TUMBLER_KERNELS_ONLY "Build only the device kernels check (CUDA compile-only CI)" OFF)
+
+# Kokkos: scripts/setup builds one into .deps/kokkos-openmp; -DKokkos_ROOT=... picks yours.
+if(NOT Kokkos_ROOT AND NOT DEFINED ENV{Kokkos_ROOT} AND EXISTS ${CMAKE_SOURCE_DIR}/.deps/kokkos-openmp)
+  set(Kokkos_ROOT ${CMAKE_SOURCE_DIR}/.deps/kokkos-openmp)
+endif()
+find_package(Kokkos 3.4 REQUIRED)
+
+set(TUMBLER_WARNINGS -Wall -Wextra)
+
+# Header-only device kernels: depend on Kokkos only.
+add_library(tumbler_kernels INTERFACE)
+target_include_directories(tumbler_kernels INTERFACE ${CMAKE_SOURCE_DIR}/kernels)
+target_link_libraries(tumbler_kernels INTERFACE Kokkos::kokkos)
+
+if(TUMBLER_KERNELS_ONLY)
+  add_library(tumbler_kernels_check OBJECT tests/kernels_compile_check.cpp)
+  target_link_libraries(tumbler_kernels_check PRIVATE tumbler_kernels)
+  message(STATUS "tumbler: kernels-only build (Kokkos ${Kokkos_VERSION}, devices: ${Kokkos_DEVICES})")
+  return()
+endif()
+
+find_package(MPI REQUIRED COMPONENTS CXX)
+set(HDF5_PREFER_PARALLEL TRUE)
+find_package(HDF5 REQUIRED COMPONENTS C)
+if(NOT HDF5_IS_PARALLEL)
+  message(WARNING "tumbler: the HDF5 found is not parallel; MPI runs will write one file per rank")
+endif()
+find_path(TOMLPP_INCLUDE toml++/toml.h REQUIRED)
+find_path(CLI11_INCLUDE CLI/CLI.hpp REQUIRED)
+
+add_library(tumbler_core
+  src/scene/scene.cpp
+  src/scene/contact_params.cpp
+  src/state/insertion.cpp
+  src/sim/simulation.cpp
+  src/diag/diagnostics.cpp
+  src/io/h5.cpp
+  src/io/checkpoint.cpp
+  src/io/run_output.cpp
+  src/app/info.cpp
+  src/app/run_command.cpp)
+target_include_directories(tumbler_core PUBLIC ${CMAKE_SOURCE_DIR}/src ${TOMLPP_INCLUDE} ${CLI11_INCLUDE}
+                                               ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(tumbler_core PUBLIC TUMBLER_VERSION="${PROJECT_VERSION}" ${HDF5_DEFINITIONS})
+target_link_libraries(tumbler_core PUBLIC tumbler_kernels MPI::MPI_CXX ${HDF5_C_LIBRARIES})
+target_compile_options(tumbler_core PRIVATE ${TUMBLER_WARNINGS})
+
+add_executable(tumbler src/app/main.cpp)
+target_link_libraries(tumbler PRIVATE tumbler_core)
+target_compile_options(tumbler PRIVATE ${TUMBLER_WARNINGS})
+set_target_properties(tumbler PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# configure-time summary
+message(STATUS "tumbler ${PROJECT_VERSION}: Kokkos ${Kokkos_VERSION} at ${Kokkos_DIR}")
+message(STATUS "tumbler: Kokkos devices: ${Kokkos_DEVICES}")
+message(STATUS "tumbler: MPI ${MPI_CXX_VERSION}, HDF5 ${HDF5_VERSION} (parallel: ${HDF5_IS_PARALLEL})")
+
+if(TUMBLER_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,87 @@
+// The LIGGGHTS 3.8 `hooke` normal model with `tangential history`, as pure
+// device functions (physics.md section 3; LIGGGHTS normal_model_hooke.h,
+// tangential_model_history.h). Inputs per contact: effective radius and mass,
+// overlap, normal, relative velocity, contact arms, spins; the history vector
+// s is updated in place. Returns the force on "i" (n points from j to i) and
+// the two torques. SI units throughout.
+#pragma once
+#include "math.hpp"
+
+namespace tumbler {
+
+constexpr int kMaxSpecies = 4;
+
+// Material constants of one contact type, computed once on the host.
+template <class Real>
+struct ContactCoeffs {
+  Real y_eff = 0;          // Y* (Pa)
+  Real v_char_sq = 0;      // V^2, characteristic impact velocity squared
+  Real damp_factor = 0;    // 4 / (1 + (pi / ln e)^2): gamma_n = sqrt(damp_factor m* kn)
+  Real mu = 0;             // Coulomb friction coefficient
+  Real kt_over_kn = 1;     // 1 (LIGGGHTS default) or 2/7
+  Real gammat_over_gamman = 1;
+};
+
+// Contact constants for every species pair and species-wall pair, passed to
+// kernels by value.
+template <class Real>
+struct ContactTable {
+  ContactCoeffs<Real> pair[kMaxSpecies][kMaxSpecies];
+  ContactCoeffs<Real> wall[kMaxSpecies];
+};
+
+// kn = 16/15 sqrt(R*) Y* (15 m* V^2 / (16 sqrt(R*) Y*))^(1/5)
+template <class Real>
+KOKKOS_INLINE_FUNCTION Real hooke_kn(const ContactCoeffs<Real>& c, Real r_eff, Real m_eff) {
+  const Real sqrt_r = tsqrt(r_eff);
+  return Real(16) / Real(15) * sqrt_r * c.y_eff *
+         tpow(Real(15) * m_eff * c.v_char_sq / (Real(16) * sqrt_r * c.y_eff), Real(0.2));
+}
+
+template <class Real>
+struct ContactResult {
+  Vec3<Real> force_i;    // on i; -force_i acts on j
+  Vec3<Real> torque_i;   // -c_i (n x F_t)
+  Vec3<Real> torque_j;   // -c_j (n x F_t)
+};
+
+// One contact with overlap delta > 0. dv = v_i - v_j at the centres.
+// c_i, c_j: contact arms (R - delta/2; 0 for a wall's side). w_i, w_j spins.
+// s: tangential history (elastic displacement), updated in place.
+template <class Real, bool HasTangential>
+KOKKOS_INLINE_FUNCTION ContactResult<Real> hooke_history(
+    const ContactCoeffs<Real>& c, Real r_eff, Real m_eff, Real delta, Vec3<Real> n,
+    Vec3<Real> dv, Real c_i, Vec3<Real> w_i, Real c_j, Vec3<Real> w_j, Real dt, Vec3<Real>& s) {
+  const Real kn = hooke_kn(c, r_eff, m_eff);
+  const Real gamma_n = tsqrt(c.damp_factor * m_eff * kn);
+  const Real v_n = dot(dv, n);
+  const Real f_n = kn * delta - gamma_n * v_n;  // may turn slightly attractive
+  ContactResult<Real> r;
+  r.force_i = f_n * n;
+  r.torque_i = {0, 0, 0};
+  r.torque_j = {0, 0, 0};
+  if constexpr (HasTangential) {
+    const Vec3<Real> v_t = dv - v_n * n - cross(c_i * w_i + c_j * w_j, n);
+    const Real kt = c.kt_over_kn * kn;
+    const Real gamma_t = c.gammat_over_gamman * gamma_n;
+    s = s + dt * v_t;
+    s = s - dot(s, n) * n;  // project onto the tangent plane, no rescaling
+    const Real ft_elastic = kt * tsqrt(dot(s, s));
+    const Real ft_max = c.mu * tfabs(f_n);
+    Vec3<Real> f_t;
+    if (ft_elastic > ft_max) {  // slip: capped, no damping, history follows
+      const Real ratio = ft_max / ft_elastic;
+      f_t = (-ratio * kt) * s;
+      s = (Real(-1) / kt) * f_t;
+    } else {
+      f_t = (-kt) * s - gamma_t * v_t;
+    }
+    r.force_i = r.force_i + f_t;
+    const Vec3<Real> nxft = cross(n, f_t);
+    r.torque_i = (-c_i) * nxft;
+    r.torque_j = (-c_j) * nxft;
+  }
+  return r;
+}
+
+}  // namespace tumbler

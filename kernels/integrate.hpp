@@ -1,0 +1,51 @@
+// Velocity Verlet for translation and rotation, as LIGGGHTS' nve/sphere:
+// half kick (v, w) with the forces of the last step, drift x; forces are then
+// computed from x(n+1) and the half-step velocities; second half kick.
+// Moment of inertia of a solid sphere I = 0.4 m R^2.
+#pragma once
+#include "particles.hpp"
+
+namespace tumbler {
+
+// First half kick + drift over owned particles. Returns the largest squared
+// displacement since the last neighbor build (drives the rebuild decision).
+template <class Space, class Real>
+Real integrate_first_half(const Space& space, Real dt, const Particles<Real, Space>& p) {
+  const Real half_dt = Real(0.5) * dt;
+  Real max_disp_sq = 0;
+  Kokkos::parallel_reduce(
+      "tumbler::integrate::first_half", Kokkos::RangePolicy<Space>(space, 0, p.n_local),
+      KOKKOS_LAMBDA(int i, Real& acc) {
+        const Real m = p.mass(i), r = p.radius(i);
+        const Real kick = half_dt / m;
+        const Real kick_rot = half_dt / (Real(0.4) * m * r * r);
+        Real disp_sq = 0;
+        for (int d = 0; d < 3; ++d) {
+          p.v(i, d) += kick * p.f(i, d);
+          p.w(i, d) += kick_rot * p.t(i, d);
+          p.x(i, d) += dt * p.v(i, d);
+          const Real u = p.x(i, d) - p.x_build(i, d);
+          disp_sq += u * u;
+        }
+        if (disp_sq > acc) acc = disp_sq;
+      },
+      Kokkos::Max<Real>(max_disp_sq));
+  return max_disp_sq;
+}
+
+template <class Space, class Real>
+void integrate_second_half(const Space& space, Real dt, const Particles<Real, Space>& p) {
+  const Real half_dt = Real(0.5) * dt;
+  Kokkos::parallel_for(
+      "tumbler::integrate::second_half", Kokkos::RangePolicy<Space>(space, 0, p.n_local), KOKKOS_LAMBDA(int i) {
+        const Real m = p.mass(i), r = p.radius(i);
+        const Real kick = half_dt / m;
+        const Real kick_rot = half_dt / (Real(0.4) * m * r * r);
+        for (int d = 0; d < 3; ++d) {
+          p.v(i, d) += kick * p.f(i, d);
+          p.w(i, d) += kick_rot * p.t(i, d);
+        }
+      });
+}
+
+}  // namespace tumbler

@@ -1,0 +1,128 @@
+// Verlet neighbor list with a skin, full (each owned particle lists every
+// entry, owned or ghost, within r_i + r_j + skin), CSR layout, each row
+// sorted by neighbor global id so forces are summed in a fixed order
+// whatever the particle order, thread count or rank count.
+// Built count -> scan -> fill: capacity is exact, no pair is ever dropped.
+// Tangential history sits beside the list, one 3-vector per slot, and is
+// carried to the new list by matching (owner, neighbor gid) pairs.
+#pragma once
+#include "bin.hpp"
+
+namespace tumbler {
+
+template <class Real, class Space>
+struct NeighborList {
+  using Mem = typename Space::memory_space;
+  Kokkos::View<int*, Mem> offsets;        // n_rows + 1
+  Kokkos::View<int*, Mem> nbr;            // entry index of the neighbor
+  Kokkos::View<GlobalId*, Mem> nbr_gid;   // its global id (row sort key, history key)
+  Kokkos::View<Real* [3], Mem> hist;      // tangential history of the pair
+  int n_rows = 0;
+  int n_slots = 0;
+};
+
+// Loop over the 27 cells around entry i's cell and call fn(j) for every
+// entry j != i inside the pair cutoff r_i + r_j + skin.
+template <class Real, class Space, class Fn>
+KOKKOS_INLINE_FUNCTION void for_each_candidate(const CellGrid<Real>& g, const Bins<Space>& bins,
+                                               const Particles<Real, Space>& p, Real length,
+                                               Real skin, int i, Fn&& fn) {
+  const Real xi = p.x(i, 0) + Real(p.image(i)) * length, yi = p.x(i, 1), zi = p.x(i, 2);
+  const Real ri = p.radius(i);
+  const int cx = g.coord(0, xi), cy = g.coord(1, yi), cz = g.coord(2, zi);
+  for (int ax = cx - 1; ax <= cx + 1; ++ax) {
+    if (ax < 0 || ax >= g.n[0]) continue;
+    for (int ay = cy - 1; ay <= cy + 1; ++ay) {
+      if (ay < 0 || ay >= g.n[1]) continue;
+      for (int az = cz - 1; az <= cz + 1; ++az) {
+        if (az < 0 || az >= g.n[2]) continue;
+        const int c = g.index(ax, ay, az);
+        for (int a = bins.offsets(c); a < bins.offsets(c + 1); ++a) {
+          const int j = bins.entries(a);
+          if (j == i) continue;
+          const Real dx = xi - (p.x(j, 0) + Real(p.image(j)) * length);
+          const Real dy = yi - p.x(j, 1), dz = zi - p.x(j, 2);
+          const Real cut = ri + p.radius(j) + skin;
+          if (dx * dx + dy * dy + dz * dz < cut * cut) fn(j);
+        }
+      }
+    }
+  }
+}
+
+// Build `out` for owned rows [0, n_local). `old` is the previous list and
+// old_row[i] the row that particle i had in it (-1: none, e.g. new arrival);
+// histories of pairs present in both lists are carried over, others start at 0.
+template <class Space, class Real>
+void build_neighbor_list(const Space& space, const CellGrid<Real>& grid, const Bins<Space>& bins,
+                         const Particles<Real, Space>& p, Real length, Real skin,
+                         const NeighborList<Real, Space>& old,
+                         Kokkos::View<const int*, typename Space::memory_space> old_row,
+                         bool has_history, NeighborList<Real, Space>& out) {
+  using Mem = typename Space::memory_space;
+  const int n = p.n_local;
+  if (int(out.offsets.extent(0)) < n + 1)
+    out.offsets = Kokkos::View<int*, Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::offsets"), n + n / 4 + 16);
+  auto offsets = out.offsets;
+  Kokkos::parallel_for(
+      "tumbler::neighbor::count", Kokkos::RangePolicy<Space>(space, 0, n), KOKKOS_LAMBDA(int i) {
+        int c = 0;
+        for_each_candidate(grid, bins, p, length, skin, i, [&](int) { ++c; });
+        offsets(i + 1) = c;
+      });
+  int total = 0;
+  Kokkos::parallel_scan(
+      "tumbler::neighbor::scan", Kokkos::RangePolicy<Space>(space, 0, n + 1),
+      KOKKOS_LAMBDA(int i, int& acc, bool final) {
+        if (i > 0) acc += offsets(i);
+        if (final) offsets(i) = acc;
+      },
+      total);
+  if (int(out.nbr.extent(0)) < total) {
+    const int cap = total + total / 4 + 64;
+    out.nbr = Kokkos::View<int*, Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::nbr"), cap);
+    out.nbr_gid = Kokkos::View<GlobalId*, Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::nbr_gid"), cap);
+    if (has_history)
+      out.hist = Kokkos::View<Real* [3], Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::hist"), cap);
+  }
+  out.n_rows = n;
+  out.n_slots = total;
+  auto nbr = out.nbr;
+  auto nbr_gid = out.nbr_gid;
+  auto hist = out.hist;
+  auto old_offsets = old.offsets;
+  auto old_gid = old.nbr_gid;
+  auto old_hist = old.hist;
+  const bool carry = has_history && old.n_slots > 0;
+  Kokkos::parallel_for(
+      "tumbler::neighbor::fill_sort_carry", Kokkos::RangePolicy<Space>(space, 0, n), KOKKOS_LAMBDA(int i) {
+        const int begin = offsets(i);
+        int k = begin;
+        for_each_candidate(grid, bins, p, length, skin, i, [&](int j) {
+          nbr(k) = j;
+          nbr_gid(k) = p.gid(j);
+          ++k;
+        });
+        const int end = k;
+        // rows are short (about 10 to 40 entries): insertion sort by gid
+        for (int a = begin + 1; a < end; ++a) {
+          const GlobalId key = nbr_gid(a);
+          const int val = nbr(a);
+          int b = a - 1;
+          while (b >= begin && nbr_gid(b) > key) { nbr_gid(b + 1) = nbr_gid(b); nbr(b + 1) = nbr(b); --b; }
+          nbr_gid(b + 1) = key;
+          nbr(b + 1) = val;
+        }
+        if (!has_history) return;
+        // merge with the old row (also gid-sorted) to carry histories over
+        int q = 0, q_end = 0;
+        if (carry && old_row(i) >= 0) { q = old_offsets(old_row(i)); q_end = old_offsets(old_row(i) + 1); }
+        for (int a = begin; a < end; ++a) {
+          while (q < q_end && old_gid(q) < nbr_gid(a)) ++q;
+          const bool found = q < q_end && old_gid(q) == nbr_gid(a);
+          for (int d = 0; d < 3; ++d) hist(a, d) = found ? old_hist(q, d) : Real(0);
+        }
+      });
+}
+
+}  // namespace tumbler

@@ -1,0 +1,53 @@
+// Periodic wrap and spatial reordering of owned particles, both done only at
+// neighbor rebuilds. Reordering by cell (the order Bins produces) keeps
+// neighbors close in memory; results do not depend on it, since every sum is
+// taken in global-id order.
+#pragma once
+#include "bin.hpp"
+
+namespace tumbler {
+
+// Bring axial positions back into [0, L). x - L is exact here (Sterbenz), and
+// since images are re-derived at the same rebuild, pair vectors stay exact.
+template <class Space, class Real>
+void wrap_axial(const Space& space, Real length, const Particles<Real, Space>& p) {
+  Kokkos::parallel_for(
+      "tumbler::reorder::wrap", Kokkos::RangePolicy<Space>(space, 0, p.n_local), KOKKOS_LAMBDA(int i) {
+        if (p.x(i, 0) >= length) p.x(i, 0) -= length;
+        else if (p.x(i, 0) < Real(0)) p.x(i, 0) += length;
+      });
+}
+
+template <class Space, class T>
+void permute_rows(const Space& space, Kokkos::View<T, typename Space::memory_space>& view,
+                  Kokkos::View<const int*, typename Space::memory_space> perm, int n) {
+  if (view.extent(0) == 0) return;
+  auto copy = Kokkos::View<T, typename Space::memory_space>(
+      Kokkos::view_alloc(Kokkos::WithoutInitializing, view.label()), view.extent(0));
+  using Policy = Kokkos::RangePolicy<Space>;
+  if constexpr (Kokkos::View<T>::rank == 1) {
+    Kokkos::parallel_for("tumbler::reorder::permute", Policy(space, 0, n),
+                         KOKKOS_LAMBDA(int i) { copy(i) = view(perm(i)); });
+  } else {
+    Kokkos::parallel_for("tumbler::reorder::permute", Policy(space, 0, n), KOKKOS_LAMBDA(int i) {
+      for (int d = 0; d < 3; ++d) copy(i, d) = view(perm(i), d);
+    });
+  }
+  view = copy;
+}
+
+// Apply new -> old permutation `perm` to every owned field.
+template <class Space, class Real>
+void permute_particles(const Space& space, Particles<Real, Space>& p,
+                       Kokkos::View<const int*, typename Space::memory_space> perm) {
+  const int n = p.n_local;
+  permute_rows(space, p.x, perm, n); permute_rows(space, p.v, perm, n); permute_rows(space, p.w, perm, n);
+  permute_rows(space, p.f, perm, n); permute_rows(space, p.t, perm, n);
+  permute_rows(space, p.radius, perm, n); permute_rows(space, p.mass, perm, n);
+  permute_rows(space, p.species, perm, n); permute_rows(space, p.gid, perm, n);
+  permute_rows(space, p.image, perm, n);
+  permute_rows(space, p.hist_cyl, perm, n);
+  permute_rows(space, p.hist_end_lo, perm, n); permute_rows(space, p.hist_end_hi, perm, n);
+}
+
+}  // namespace tumbler

@@ -1,0 +1,67 @@
+// Particle-wall contacts: the inner surface of a cylinder of radius R about
+// the x axis, rotating at omega (wall velocity omega x p at the contact point
+// p on the wall surface), and optional static flat end plates at x = 0 and
+// x = L. Same hooke + history law as pairs with R* = R_i, m* = m_i and the
+// wall's side of the contact arm zero (physics.md section 3). Each returns
+// the force and torque on the particle and updates its wall history.
+#pragma once
+#include "contact_law.hpp"
+
+namespace tumbler {
+
+template <class Real>
+struct WallContact {
+  Vec3<Real> force{0, 0, 0};
+  Vec3<Real> torque{0, 0, 0};
+  Real overlap_ratio = 0;  // delta / R_i
+  Real axial_torque_on_wall = 0;
+};
+
+template <class Real, bool HasTangential>
+KOKKOS_INLINE_FUNCTION WallContact<Real> cylinder_contact(const ContactCoeffs<Real>& c, Real cyl_radius,
+                                                          Real omega, Real dt, Vec3<Real> x, Vec3<Real> v,
+                                                          Vec3<Real> w, Real r, Real m, Vec3<Real>& s) {
+  WallContact<Real> out;
+  const Real rho = tsqrt(x.y * x.y + x.z * x.z);
+  const Real delta = rho + r - cyl_radius;
+  if (delta <= 0 || rho == Real(0)) {
+    s = {0, 0, 0};
+    return out;
+  }
+  const Vec3<Real> e_r{0, x.y / rho, x.z / rho};
+  const Vec3<Real> n = -e_r;                                  // from the wall towards the centre
+  const Vec3<Real> p{x.x, cyl_radius * e_r.y, cyl_radius * e_r.z};  // contact point on the wall
+  const Vec3<Real> v_wall{0, -omega * p.z, omega * p.y};      // (omega, 0, 0) x p
+  const Real arm = r - Real(0.5) * delta;
+  const ContactResult<Real> res = hooke_history<Real, HasTangential>(
+      c, r, m, delta, n, v - v_wall, arm, w, Real(0), Vec3<Real>{0, 0, 0}, dt, s);
+  out.force = res.force_i;
+  out.torque = res.torque_i;
+  out.overlap_ratio = delta / r;
+  // torque about the axis of the reaction -F acting at p
+  out.axial_torque_on_wall = -(p.y * res.force_i.z - p.z * res.force_i.y);
+  return out;
+}
+
+// Flat static plate with unit normal `n` (pointing into the tumbler) at
+// distance `gap` from the particle centre.
+template <class Real, bool HasTangential>
+KOKKOS_INLINE_FUNCTION WallContact<Real> plate_contact(const ContactCoeffs<Real>& c, Vec3<Real> n, Real gap,
+                                                       Real dt, Vec3<Real> v, Vec3<Real> w, Real r, Real m,
+                                                       Vec3<Real>& s) {
+  WallContact<Real> out;
+  const Real delta = r - gap;
+  if (delta <= 0) {
+    s = {0, 0, 0};
+    return out;
+  }
+  const Real arm = r - Real(0.5) * delta;
+  const ContactResult<Real> res = hooke_history<Real, HasTangential>(
+      c, r, m, delta, n, v, arm, w, Real(0), Vec3<Real>{0, 0, 0}, dt, s);
+  out.force = res.force_i;
+  out.torque = res.torque_i;
+  out.overlap_ratio = delta / r;
+  return out;
+}
+
+}  // namespace tumbler

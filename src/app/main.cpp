@@ -1,0 +1,65 @@
+// tumbler command line: run, check, info. Kokkos flags (--kokkos-threads=N,
+// --kokkos-device-id=N, ...) are consumed by Kokkos::initialize first.
+#include <CLI/CLI.hpp>
+#include <Kokkos_Core.hpp>
+#include <mpi.h>
+
+#include <cstdio>
+
+#include "../io/checkpoint.hpp"
+#include "../io/h5.hpp"
+#include "../scene/scene.hpp"
+#include "info.hpp"
+#include "run_command.hpp"
+
+int main(int argc, char** argv) {
+  MPI_Init(&argc, &argv);
+  Kokkos::initialize(argc, argv);
+  int rc = 0;
+  {
+    CLI::App app{"tumbler: DEM simulation of rotating tumblers on Kokkos"};
+    app.set_version_flag("--version", [] { return tumbler::build_info(); });
+    app.require_subcommand(1);
+    tumbler::RunOptions run;
+    auto* run_cmd = app.add_subcommand("run", "run a scene (or continue one with --restart)");
+    run_cmd->add_option("scene", run.scene_path, "scene file (TOML), see inputs/README.md");
+    run_cmd->add_option("--set", run.overrides, "override a scene key: --set species.large.diameter=0.004");
+    run_cmd->add_option("--out", run.out_dir, "output directory (default: output.dir or runs/<scene name>)");
+    run_cmd->add_option("--restart", run.restart, "checkpoint file or run directory to continue from");
+    run_cmd->add_flag("--force", run.force, "overwrite an existing output directory");
+    run_cmd->add_flag("--profile", run.profile, "time every pipeline stage (adds fences)");
+    run_cmd->add_option("--max-steps", run.max_steps, "stop after this many steps (testing)");
+    std::string check_scene;
+    std::vector<std::string> check_overrides;
+    auto* check_cmd = app.add_subcommand("check", "validate a scene and print its derived constants");
+    check_cmd->add_option("scene", check_scene, "scene file (TOML)")->required();
+    check_cmd->add_option("--set", check_overrides, "override a scene key");
+    auto* info_cmd = app.add_subcommand("info", "print versions, backends and the default execution space");
+    try {
+      app.parse(argc, argv);
+      if (run_cmd->parsed()) {
+        if (run.scene_path.empty() && run.restart.empty())
+          throw CLI::ValidationError("run", "give a scene file, or --restart DIR to continue a run");
+        rc = tumbler::run_command(run);
+      } else if (check_cmd->parsed()) {
+        rc = tumbler::check_command(check_scene, check_overrides);
+      } else if (info_cmd->parsed()) {
+        std::printf("%s", tumbler::build_info().c_str());
+      }
+    } catch (const CLI::ParseError& e) {
+      rc = app.exit(e);
+    } catch (const tumbler::SceneError& e) {
+      std::fprintf(stderr, "tumbler: scene error: %s\n", e.what());
+      rc = 2;
+    } catch (const tumbler::CheckpointError& e) {
+      std::fprintf(stderr, "tumbler: checkpoint error: %s\n", e.what());
+      rc = 2;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "tumbler: error: %s\n", e.what());
+      rc = 1;
+    }
+  }
+  Kokkos::finalize();
+  MPI_Finalize();
+  return rc;
+}

@@ -1,0 +1,31 @@
+// Progress reporting: a carriage-return line on a terminal, a plain log line
+// every `log_every` seconds otherwise.
+#pragma once
+#include <unistd.h>
+
+#include <cstdio>
+#include <string>
+
+namespace tumbler {
+
+class Progress {
+ public:
+  explicit Progress(double log_every = 10.0) : tty_(isatty(fileno(stdout))), log_every_(log_every) {}
+  // Print if due; `now` in wall seconds since start.
+  void update(double now, const std::string& line, bool force = false) {
+    const double every = tty_ ? 0.5 : log_every_;
+    if (!force && now - last_ < every) return;
+    last_ = now;
+    if (tty_) std::printf("\r%-110s", line.c_str());
+    else std::printf("%s\n", line.c_str());
+    std::fflush(stdout);
+  }
+  void finish() { if (tty_) std::printf("\n"); std::fflush(stdout); }
+
+ private:
+  bool tty_;
+  double log_every_;
+  double last_ = -1e300;
+};
+
+}  // namespace tumbler

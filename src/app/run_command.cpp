@@ -1,0 +1,234 @@
+// The run driver. Owns the output cadence: series rows every
+// output.series_every, snapshots every output.snapshot_every, checkpoints
+// every output.checkpoint_every simulated seconds or checkpoint_wall_seconds
+// of wall time, on SIGINT/SIGTERM and at the end; state checks at every
+// series row and every 200 steps.
+#include "run_command.hpp"
+
+#include <Kokkos_Core.hpp>
+#include <Kokkos_Timer.hpp>
+
+#include <atomic>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include "../diag/diagnostics.hpp"
+#include "../io/checkpoint.hpp"
+#include "../io/run_output.hpp"
+#include "../scene/contact_params.hpp"
+#include "progress.hpp"
+
+namespace tumbler {
+namespace fs = std::filesystem;
+namespace {
+
+std::atomic<int> g_signal{0};
+extern "C" void on_signal(int sig) { g_signal = sig; }
+
+long steps_for(double interval, double dt) { return interval > 0 ? std::max(1L, std::lround(interval / dt)) : 0; }
+
+std::string human_bytes(double b) {
+  char buf[32];
+  if (b > 1e9) std::snprintf(buf, sizeof buf, "%.2f GB", b / 1e9);
+  else std::snprintf(buf, sizeof buf, "%.1f MB", b / 1e6);
+  return buf;
+}
+
+// Device memory per particle: fields (~30 Reals) + neighbor slots with history.
+double memory_estimate(const Scene& s, double n) {
+  const double real = s.precision == "float" ? 4 : 8;
+  const double per_particle = 30 * real + 24;
+  const double slots = 40;  // typical full-list row length with the default skin
+  const double per_slot = 4 + 8 + (s.tangential ? 3 * real : 0);
+  return n * (per_particle + slots * per_slot) * 1.3;  // growth margin and ghosts
+}
+
+void print_header(const Scene& s, const DerivedConstants& c, double n) {
+  std::printf("scene %s: D = %.4g m, L = %.4g m (%s), %.4g rpm, %zu species, dt = %.3g s, %.4g s simulated\n",
+              s.source.c_str(), s.diameter, s.length, s.periodic ? "periodic" : "end walls", s.rpm, s.species.size(),
+              s.dt, s.duration);
+  std::printf("particles: about %.0f (solid volume %.4g m^3); device memory about %s\n", n,
+              target_solid_volume(s), human_bytes(memory_estimate(s, n)).c_str());
+  std::printf("%s", describe_constants(s, c).c_str());
+}
+
+template <class Real>
+int run_loop(const Scene& scene, const RunOptions& opt, const std::string& out_dir, Simulation<Real>& sim,
+             bool appending) {
+  RunOutput out(out_dir, !appending, scene.resolved_toml, scene.source, sim.n_particles());
+  sim.set_profiling(opt.profile);
+  const double dt = scene.dt;
+  const long total_steps = std::lround(scene.duration / dt);
+  const long series_every = steps_for(scene.series_every, dt);
+  const long snapshot_every = steps_for(scene.snapshot_every, dt);
+  const long checkpoint_every = steps_for(scene.checkpoint_every, dt);
+  Diagnostics diag(scene);
+
+  auto checkpoint = [&](const char* why) {
+    Checkpoint c{scene.resolved_toml, scene.source, scene.seed, sim.snapshot()};
+    const std::string path = write_checkpoint(out_dir, c);
+    std::printf("checkpoint (%s): %s\n", why, path.c_str());
+  };
+
+  Kokkos::Timer wall;
+  Progress progress;
+  double last_checkpoint_wall = 0;
+  long steps_done = 0;
+  long last_series_step = sim.step_count();
+  double last_series_wall = 0;
+  std::string headline = "";
+  auto write_series = [&]() {
+    sim.check_state();
+    const auto m = sim.measure();
+    const double now = wall.seconds();
+    const double rate = (sim.step_count() - last_series_step) * double(sim.n_particles()) /
+                        std::max(1e-9, now - last_series_wall);
+    last_series_step = sim.step_count();
+    last_series_wall = now;
+    std::map<std::string, std::vector<double>> row = {
+        {"time", {sim.time()}},
+        {"step", {double(sim.step_count())}},
+        {"kinetic_energy", {m.kinetic_energy}},
+        {"max_overlap", {m.max_overlap_ratio}},
+        {"contacts", {double(m.n_contacts)}},
+        {"wall_torque", {m.wall_torque}},
+        {"wall_angle", {sim.wall_angle()}},
+        {"particle_steps_per_second", {rate}},
+    };
+    std::map<std::string, std::string> units = {
+        {"time", "s"}, {"step", "1"}, {"kinetic_energy", "J"}, {"max_overlap", "overlap / smaller radius"},
+        {"contacts", "1"}, {"wall_torque", "N m"}, {"wall_angle", "rad"}, {"particle_steps_per_second", "1/s"}};
+    diag.append(sim, row, units);
+    out.append_series(row, units);
+    out.flush();
+    headline = diag.headline(row);
+  };
+
+  if (!appending) {
+    write_series();
+    if (snapshot_every) out.write_snapshot(sim.particles_by_gid(), sim.time(), sim.step_count(), sim.wall_angle());
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  try {
+    while (sim.step_count() < total_steps) {
+      sim.step();
+      ++steps_done;
+      const long s = sim.step_count();
+      if (series_every && s % series_every == 0) write_series();
+      else if (s % 200 == 0) sim.check_state();
+      if (snapshot_every && s % snapshot_every == 0)
+        out.write_snapshot(sim.particles_by_gid(), sim.time(), s, sim.wall_angle());
+      const double now = wall.seconds();
+      if ((checkpoint_every && s % checkpoint_every == 0) ||
+          (scene.checkpoint_wall_seconds > 0 && now - last_checkpoint_wall > scene.checkpoint_wall_seconds)) {
+        checkpoint("interval");
+        last_checkpoint_wall = now;
+      }
+      if (g_signal) {
+        progress.finish();
+        checkpoint(g_signal == SIGINT ? "SIGINT" : "SIGTERM");
+        std::printf("stopped by signal at step %ld; continue with: tumbler run %s --restart %s\n", s,
+                    scene.source.c_str(), out_dir.c_str());
+        return 128 + g_signal;
+      }
+      const double rate = steps_done * double(sim.n_particles()) / std::max(1e-9, now);
+      const double sps = steps_done / std::max(1e-9, now);
+      const double eta = (total_steps - s) / std::max(1e-9, sps);
+      char line[256];
+      const double turns = sim.wall_angle() / (2 * M_PI);
+      std::snprintf(line, sizeof line, "t = %.4f / %.4g s  turns %.2f  %.0f steps/s  %.3g particle-steps/s  ETA %.0f s  %s",
+                    sim.time(), scene.duration, turns, sps, rate, eta, headline.c_str());
+      progress.update(now, line);
+      if (opt.max_steps >= 0 && steps_done >= opt.max_steps) break;
+    }
+    if (series_every && sim.step_count() % series_every != 0) write_series();
+  } catch (const RunFault& e) {
+    progress.finish();
+    Checkpoint c{scene.resolved_toml, scene.source, scene.seed, sim.snapshot()};
+    const std::string path = write_checkpoint((fs::path(out_dir) / "fault").string(), c);
+    std::fprintf(stderr, "tumbler: run stopped: %s\nstate at the fault written to %s\n", e.what(), path.c_str());
+    return 3;
+  }
+  progress.finish();
+  checkpoint("end");
+  if (snapshot_every && sim.step_count() % snapshot_every != 0)
+    out.write_snapshot(sim.particles_by_gid(), sim.time(), sim.step_count(), sim.wall_angle());
+  const double secs = wall.seconds();
+  std::printf("done: %ld steps of %d particles in %.1f s: %.4g particle-steps/s (%ld neighbor rebuilds)\n", steps_done,
+              sim.n_particles(), secs, steps_done * double(sim.n_particles()) / std::max(secs, 1e-9), sim.n_rebuilds());
+  if (opt.profile) {
+    std::printf("stage times (s, fenced):\n");
+    for (const auto& [stage, t] : sim.stage_times()) std::printf("  %-24s %9.3f  %5.1f %%\n", stage.c_str(), t, 100 * t / secs);
+  }
+  std::printf("output: %s\n", out.h5_path().c_str());
+  return 0;
+}
+
+template <class Real>
+int run_with(const Scene& scene, const RunOptions& opt, const std::string& out_dir, const Checkpoint* restart) {
+  if (restart) {
+    Simulation<Real> sim(scene, restart->state);
+    std::printf("restarted at step %ld (t = %.6g s)\n", sim.step_count(), sim.time());
+    return run_loop(scene, opt, out_dir, sim, true);
+  }
+  Kokkos::Timer t;
+  const HostParticles initial = insert_particles(scene);
+  std::printf("inserted %zu particles in %.2f s\n", initial.size(), t.seconds());
+  Simulation<Real> sim(scene, initial);
+  return run_loop(scene, opt, out_dir, sim, false);
+}
+
+}  // namespace
+
+int check_command(const std::string& scene_path, const std::vector<std::string>& overrides) {
+  const Scene scene = load_scene(scene_path, overrides);
+  const DerivedConstants c = derive_constants(scene);
+  print_header(scene, c, expected_particle_count(scene));
+  check_time_step(scene, c);
+  std::printf("scene OK\n");
+  return 0;
+}
+
+int run_command(const RunOptions& opt) {
+  Scene scene;
+  Checkpoint restart;
+  bool restarting = !opt.restart.empty();
+  std::string out_dir = opt.out_dir;
+  if (restarting) {
+    std::string used;
+    std::vector<std::string> warnings;
+    restart = load_latest_checkpoint(opt.restart, used, warnings);
+    for (const auto& w : warnings) std::fprintf(stderr, "tumbler: warning: %s\n", w.c_str());
+    std::printf("restart from %s\n", used.c_str());
+    scene = load_scene_from_string(restart.scene_toml, restart.scene_source, opt.overrides);
+    if (out_dir.empty()) out_dir = fs::is_directory(opt.restart) ? opt.restart : fs::path(used).parent_path().string();
+  } else {
+    scene = load_scene(opt.scene_path, opt.overrides);
+    if (out_dir.empty()) out_dir = scene.out_dir;
+    if (out_dir.empty()) out_dir = (fs::path("runs") / fs::path(opt.scene_path).stem()).string();
+    if (fs::exists(out_dir) && !fs::is_empty(out_dir)) {
+      if (!opt.force) {
+        std::fprintf(stderr,
+                     "tumbler: output directory '%s' exists and is not empty; use --force to overwrite it, "
+                     "--out DIR for another, or --restart %s to continue it\n",
+                     out_dir.c_str(), out_dir.c_str());
+        return 2;
+      }
+      fs::remove_all(out_dir);
+    }
+  }
+  const DerivedConstants c = derive_constants(scene);
+  print_header(scene, c, restarting ? double(restart.state.particles.size()) : expected_particle_count(scene));
+  check_time_step(scene, c);
+  std::printf("output directory: %s\n", out_dir.c_str());
+  const Checkpoint* rp = restarting ? &restart : nullptr;
+  if (scene.precision == "float") return run_with<float>(scene, opt, out_dir, rp);
+  return run_with<double>(scene, opt, out_dir, rp);
+}
+
+}  // namespace tumbler

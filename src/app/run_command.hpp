@@ -1,0 +1,22 @@
+// `tumbler run` and `tumbler check`: scene -> state -> step loop ->
+// diagnostics -> output, with checkpoints, signals and progress.
+#pragma once
+#include <string>
+#include <vector>
+
+namespace tumbler {
+
+struct RunOptions {
+  std::string scene_path;
+  std::vector<std::string> overrides;
+  std::string out_dir;
+  std::string restart;
+  bool force = false;
+  bool profile = false;
+  long max_steps = -1;   // stop after this many steps of this invocation (tests, benchmarks)
+};
+
+int run_command(const RunOptions& opt);
+int check_command(const std::string& scene_path, const std::vector<std::string>& overrides);
+
+}  // namespace tumbler

@@ -1,0 +1,35 @@
+// Checkpoints: the full state of a run (scene text, particles, forces,
+// contact and wall histories, step, time, wall angle) in one HDF5 file,
+// written atomically (temporary file, fsync, rename) as
+// DIR/checkpoint-<step>.h5, keeping the newest two. A checksum over all the
+// state is stored and verified, so a truncated or corrupt file is refused.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "../sim/simulation.hpp"
+
+namespace tumbler {
+
+struct CheckpointError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct Checkpoint {
+  std::string scene_toml;
+  std::string scene_source;
+  std::uint64_t rng_seed = 0;
+  StateSnapshot state;
+};
+
+// Write atomically; returns the path written. Removes all but the newest `keep`.
+std::string write_checkpoint(const std::string& dir, const Checkpoint& c, int keep = 2);
+
+// Read and verify one file; throws CheckpointError naming the file and the problem.
+Checkpoint read_checkpoint(const std::string& path);
+
+// `path` is a checkpoint file or a run directory. For a directory, the newest
+// valid checkpoint is used; corrupt ones are reported in `warnings` and skipped.
+Checkpoint load_latest_checkpoint(const std::string& path, std::string& used, std::vector<std::string>& warnings);
+
+}  // namespace tumbler

@@ -1,0 +1,61 @@
+// Thin RAII layer over the HDF5 C API: files, groups, whole datasets of
+// double/int/int64, extendible 1D and 2D series, string and number attributes.
+// Every failure raises H5Error with the file and object named.
+#pragma once
+#include <hdf5.h>
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace tumbler::h5 {
+
+struct H5Error : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+class Handle {
+ public:
+  Handle() = default;
+  Handle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+  Handle(Handle&& o) noexcept : id_(o.id_), close_(o.close_) { o.id_ = -1; }
+  Handle& operator=(Handle&& o) noexcept { reset(); id_ = o.id_; close_ = o.close_; o.id_ = -1; return *this; }
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  ~Handle() { reset(); }
+  void reset() { if (id_ >= 0 && close_) close_(id_); id_ = -1; }
+  hid_t id() const { return id_; }
+  bool valid() const { return id_ >= 0; }
+
+ private:
+  hid_t id_ = -1;
+  herr_t (*close_)(hid_t) = nullptr;
+};
+
+Handle create_file(const std::string& path);              // truncates
+Handle open_file(const std::string& path, bool writable);
+Handle create_group(hid_t parent, const std::string& name);
+Handle open_group(hid_t parent, const std::string& name);
+bool exists(hid_t parent, const std::string& path);
+
+// Whole datasets; dims = {n} or {n, 3}.
+void write(hid_t parent, const std::string& name, const std::vector<double>& data, std::vector<hsize_t> dims);
+void write(hid_t parent, const std::string& name, const std::vector<int>& data, std::vector<hsize_t> dims);
+void write(hid_t parent, const std::string& name, const std::vector<std::int64_t>& data, std::vector<hsize_t> dims);
+std::vector<double> read_doubles(hid_t parent, const std::string& name);
+std::vector<int> read_ints(hid_t parent, const std::string& name);
+std::vector<std::int64_t> read_int64s(hid_t parent, const std::string& name);
+
+// Extendible row series: each append adds one row of `width` values.
+void append_row(hid_t parent, const std::string& name, const std::vector<double>& row);
+
+void set_attr(hid_t obj, const std::string& name, const std::string& value);
+void set_attr(hid_t obj, const std::string& name, double value);
+void set_attr(hid_t obj, const std::string& name, std::int64_t value);
+void set_attr_on(hid_t parent, const std::string& object, const std::string& name, const std::string& value);
+std::string get_attr_string(hid_t obj, const std::string& name);
+double get_attr_double(hid_t obj, const std::string& name);
+std::int64_t get_attr_int(hid_t obj, const std::string& name);
+
+}  // namespace tumbler::h5

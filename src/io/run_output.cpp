@@ -1,0 +1,117 @@
+// Run output file and XDMF index (see run_output.hpp).
+#include "run_output.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+namespace tumbler {
+namespace fs = std::filesystem;
+
+RunOutput::RunOutput(const std::string& dir, bool create, const std::string& scene_toml,
+                     const std::string& scene_source, long n_particles)
+    : dir_(dir) {
+  fs::create_directories(dir);
+  h5_path_ = (fs::path(dir) / "tumbler.h5").string();
+  xdmf_path_ = (fs::path(dir) / "tumbler.xdmf").string();
+  if (create || !fs::exists(h5_path_)) {
+    file_ = h5::create_file(h5_path_);
+    h5::set_attr(file_.id(), "scene_toml", scene_toml);
+    h5::set_attr(file_.id(), "scene_source", scene_source);
+    h5::set_attr(file_.id(), "tumbler_version", std::string(TUMBLER_VERSION));
+    h5::set_attr(file_.id(), "n_particles", std::int64_t(n_particles));
+    h5::create_group(file_.id(), "series");
+    h5::create_group(file_.id(), "snapshots");
+  } else {
+    file_ = h5::open_file(h5_path_, true);
+    h5::Handle g = h5::open_group(file_.id(), "snapshots");
+    H5G_info_t info;
+    H5Gget_info(g.id(), &info);
+    for (hsize_t k = 0; k < info.nlinks; ++k) {
+      char name[64];
+      H5Lget_name_by_idx(g.id(), ".", H5_INDEX_NAME, H5_ITER_INC, k, name, sizeof name, H5P_DEFAULT);
+      h5::Handle s = h5::open_group(g.id(), name);
+      snaps_.push_back({std::string("snapshots/") + name, h5::get_attr_double(s.id(), "time"),
+                        long(h5::get_attr_int(s.id(), "n_particles"))});
+    }
+  }
+}
+
+void RunOutput::append_series(const std::map<std::string, std::vector<double>>& values,
+                              const std::map<std::string, std::string>& units) {
+  h5::Handle g = h5::open_group(file_.id(), "series");
+  for (const auto& [name, row] : values) {
+    const bool is_new = !h5::exists(g.id(), name);
+    h5::append_row(g.id(), name, row);
+    if (is_new) {
+      const auto u = units.find(name);
+      h5::set_attr_on(g.id(), name, "units", u == units.end() ? std::string("1") : u->second);
+    }
+  }
+}
+
+void RunOutput::write_snapshot(const HostParticles& p, double time, long step, double wall_angle) {
+  char name[64];
+  std::snprintf(name, sizeof name, "%012ld", step);
+  h5::Handle snaps = h5::open_group(file_.id(), "snapshots");
+  if (h5::exists(snaps.id(), name)) H5Ldelete(snaps.id(), name, H5P_DEFAULT);  // re-run after a restart
+  h5::Handle g = h5::create_group(snaps.id(), name);
+  const hsize_t n = p.size();
+  h5::write(g.id(), "position", p.x, {n, 3});
+  h5::write(g.id(), "velocity", p.v, {n, 3});
+  h5::write(g.id(), "angular_velocity", p.w, {n, 3});
+  h5::write(g.id(), "radius", p.radius, {n});
+  h5::write(g.id(), "species", p.species, {n});
+  h5::write(g.id(), "id", p.gid, {n});
+  h5::set_attr_on(g.id(), "position", "units", "m");
+  h5::set_attr_on(g.id(), "velocity", "units", "m/s");
+  h5::set_attr_on(g.id(), "angular_velocity", "units", "rad/s");
+  h5::set_attr_on(g.id(), "radius", "units", "m");
+  h5::set_attr(g.id(), "time", time);
+  h5::set_attr(g.id(), "step", std::int64_t(step));
+  h5::set_attr(g.id(), "wall_angle", wall_angle);
+  h5::set_attr(g.id(), "n_particles", std::int64_t(n));
+  const std::string group = std::string("snapshots/") + name;
+  std::vector<SnapInfo> kept;
+  for (const auto& s : snaps_) if (s.group != group) kept.push_back(s);
+  kept.push_back({group, time, long(n)});
+  snaps_ = kept;
+  flush();
+  write_xdmf();
+}
+
+void RunOutput::flush() { H5Fflush(file_.id(), H5F_SCOPE_GLOBAL); }
+
+void RunOutput::write_xdmf() {
+  const std::string tmp = xdmf_path_ + ".tmp";
+  {
+    std::ofstream o(tmp);
+    o << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
+         "  <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+    const std::string h5 = "tumbler.h5";
+    for (const auto& s : snaps_) {
+      o << "   <Grid Name=\"" << s.group << "\" GridType=\"Uniform\">\n";
+      o << "    <Time Value=\"" << s.time << "\"/>\n";
+      o << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << s.n << "\"/>\n";
+      o << "    <Geometry GeometryType=\"XYZ\">\n     <DataItem Dimensions=\"" << s.n
+        << " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << h5 << ":/" << s.group
+        << "/position</DataItem>\n    </Geometry>\n";
+      auto attr = [&](const char* name, const char* type, int width, const char* num, int prec) {
+        o << "    <Attribute Name=\"" << name << "\" AttributeType=\"" << type << "\" Center=\"Node\">\n"
+          << "     <DataItem Dimensions=\"" << s.n << (width == 3 ? " 3" : "") << "\" NumberType=\"" << num
+          << "\" Precision=\"" << prec << "\" Format=\"HDF\">" << h5 << ":/" << s.group << "/" << name
+          << "</DataItem>\n    </Attribute>\n";
+      };
+      attr("velocity", "Vector", 3, "Float", 8);
+      attr("angular_velocity", "Vector", 3, "Float", 8);
+      attr("radius", "Scalar", 1, "Float", 8);
+      attr("species", "Scalar", 1, "Int", 4);
+      attr("id", "Scalar", 1, "Int", 8);
+      o << "   </Grid>\n";
+    }
+    o << "  </Grid>\n </Domain>\n</Xdmf>\n";
+  }
+  fs::rename(tmp, xdmf_path_);
+}
+
+}  // namespace tumbler

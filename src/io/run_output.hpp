@@ -1,0 +1,40 @@
+// The run's HDF5 file (DIR/tumbler.h5) and its XDMF companion
+// (DIR/tumbler.xdmf, so ParaView opens the snapshots as a time series).
+// Layout:
+//   /                 attrs: scene_toml, scene_source, tumbler_version, n_particles
+//   /series/<name>    one value (or row) per series time, attr "units"
+//   /snapshots/NNNNNN position, velocity, angular_velocity (N x 3), radius,
+//                     species, id (N); attrs time, step, wall_angle
+// A restarted run appends to the same file.
+#pragma once
+#include <map>
+#include <string>
+#include <vector>
+
+#include "../state/insertion.hpp"
+#include "h5.hpp"
+
+namespace tumbler {
+
+class RunOutput {
+ public:
+  // create == true: new file (with scene); false: append to an existing one.
+  RunOutput(const std::string& dir, bool create, const std::string& scene_toml, const std::string& scene_source,
+            long n_particles);
+
+  // One time-series row: name -> value (or row for profiles); units by name.
+  void append_series(const std::map<std::string, std::vector<double>>& values,
+                     const std::map<std::string, std::string>& units);
+  void write_snapshot(const HostParticles& p, double time, long step, double wall_angle);
+  void flush();
+  const std::string& h5_path() const { return h5_path_; }
+
+ private:
+  void write_xdmf();
+  std::string dir_, h5_path_, xdmf_path_;
+  h5::Handle file_;
+  struct SnapInfo { std::string group; double time; long n; };
+  std::vector<SnapInfo> snaps_;
+};
+
+}  // namespace tumbler

@@ -1,0 +1,132 @@
+// Derived constants: Y*, damping factor, kn at the characteristic velocity,
+// contact times and the explicit-scheme stability bound (physics.md 3, 5).
+#include "contact_params.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace tumbler {
+namespace {
+
+double y_eff(double e1, double nu1, double e2, double nu2) {
+  return 1.0 / ((1 - nu1 * nu1) / e1 + (1 - nu2 * nu2) / e2);
+}
+// 4 / (1 + (pi / ln e)^2); e = 1 gives no damping.
+double damp_factor(double e) {
+  if (e >= 1.0) return 0.0;
+  const double q = M_PI / std::log(e);
+  return 4.0 / (1.0 + q * q);
+}
+double sphere_mass(double radius, double density) { return density * 4.0 / 3.0 * M_PI * radius * radius * radius; }
+
+ContactCoeffs<double> pair_coeffs(const Scene& s) {
+  ContactCoeffs<double> c;
+  c.y_eff = y_eff(s.youngs_modulus, s.poisson_ratio, s.youngs_modulus, s.poisson_ratio);
+  c.v_char_sq = s.characteristic_velocity * s.characteristic_velocity;
+  c.damp_factor = damp_factor(s.restitution);
+  c.mu = s.friction;
+  c.kt_over_kn = s.kt_ratio;
+  c.gammat_over_gamman = s.tangential_damping ? 1.0 : 0.0;
+  return c;
+}
+ContactCoeffs<double> wall_coeffs(const Scene& s) {
+  ContactCoeffs<double> c = pair_coeffs(s);
+  c.y_eff = y_eff(s.youngs_modulus, s.poisson_ratio, s.wall_youngs_modulus, s.wall_poisson_ratio);
+  c.damp_factor = damp_factor(s.wall_restitution);
+  c.mu = s.wall_friction;
+  return c;
+}
+
+ContactTiming timing(const std::string& label, const ContactCoeffs<double>& c, double r_eff, double m_eff,
+                     double r_eff_min, double m_eff_min) {
+  ContactTiming t;
+  t.label = label;
+  t.r_eff = r_eff;
+  t.m_eff = m_eff;
+  t.kn = hooke_kn(c, r_eff, m_eff);
+  t.kt = c.kt_over_kn * t.kn;
+  t.gamma_n = std::sqrt(c.damp_factor * m_eff * t.kn);
+  const double omega0 = std::sqrt(t.kn / m_eff);
+  t.zeta = t.gamma_n / (2 * std::sqrt(m_eff * t.kn));
+  t.t_contact = M_PI / (omega0 * std::sqrt(1 - t.zeta * t.zeta));
+  const double kn_min = hooke_kn(c, r_eff_min, m_eff_min);
+  const double omega0_min = std::sqrt(kn_min / m_eff_min);
+  t.dt_bound = 2 * (std::sqrt(1 + t.zeta * t.zeta) - t.zeta) / omega0_min;
+  return t;
+}
+
+}  // namespace
+
+template <class Real>
+ContactTable<Real> make_contact_table(const Scene& s) {
+  auto cast = [](const ContactCoeffs<double>& c) {
+    ContactCoeffs<Real> r;
+    r.y_eff = Real(c.y_eff); r.v_char_sq = Real(c.v_char_sq); r.damp_factor = Real(c.damp_factor);
+    r.mu = Real(c.mu); r.kt_over_kn = Real(c.kt_over_kn); r.gammat_over_gamman = Real(c.gammat_over_gamman);
+    return r;
+  };
+  ContactTable<Real> t;
+  for (int a = 0; a < kMaxSpecies; ++a) {
+    for (int b = 0; b < kMaxSpecies; ++b) t.pair[a][b] = cast(pair_coeffs(s));
+    t.wall[a] = cast(wall_coeffs(s));
+  }
+  return t;
+}
+template ContactTable<double> make_contact_table<double>(const Scene&);
+template ContactTable<float> make_contact_table<float>(const Scene&);
+
+DerivedConstants derive_constants(const Scene& s) {
+  DerivedConstants d;
+  const auto pc = pair_coeffs(s), wc = wall_coeffs(s);
+  const std::size_t n = s.species.size();
+  for (std::size_t a = 0; a < n; ++a) {
+    const auto& A = s.species[a];
+    const double ra = 0.5 * A.diameter, ra_min = ra * (1 - A.spread);
+    const double ma = sphere_mass(ra, A.density), ma_min = sphere_mass(ra_min, A.density);
+    for (std::size_t b = a; b < n; ++b) {
+      const auto& B = s.species[b];
+      const double rb = 0.5 * B.diameter, rb_min = rb * (1 - B.spread);
+      const double mb = sphere_mass(rb, B.density), mb_min = sphere_mass(rb_min, B.density);
+      d.timings.push_back(timing(A.name + "-" + B.name, pc, ra * rb / (ra + rb), ma * mb / (ma + mb),
+                                 ra_min * rb_min / (ra_min + rb_min), ma_min * mb_min / (ma_min + mb_min)));
+    }
+    d.timings.push_back(timing(A.name + "-wall", wc, ra, ma, ra_min, ma_min));
+  }
+  d.dt_stable = 1e300;
+  d.t_contact_min = 1e300;
+  for (const auto& t : d.timings) {
+    d.dt_stable = std::min(d.dt_stable, t.dt_bound);
+    d.t_contact_min = std::min(d.t_contact_min, t.t_contact);
+  }
+  return d;
+}
+
+void check_time_step(const Scene& s, const DerivedConstants& c) {
+  if (s.dt < c.dt_stable) return;
+  std::ostringstream o;
+  o.precision(4);
+  o << s.source << ": key 'time.dt': " << s.dt << " s is above the stability bound " << c.dt_stable
+    << " s (2 (sqrt(1 + zeta^2) - zeta) / omega_0 of the stiffest, lightest contact; shortest contact time "
+    << c.t_contact_min << " s). Use dt <= " << c.t_contact_min / 20 << " s (t_c / 20) for accuracy.";
+  throw SceneError(o.str());
+}
+
+std::string describe_constants(const Scene& s, const DerivedConstants& c) {
+  std::ostringstream o;
+  char line[256];
+  std::snprintf(line, sizeof line, "%-16s %10s %10s %10s %7s %11s %9s %11s\n", "contact", "kn N/m", "kt N/m",
+                "gamma_n", "zeta", "t_c s", "steps/t_c", "dt_bound s");
+  o << line;
+  for (const auto& t : c.timings) {
+    std::snprintf(line, sizeof line, "%-16s %10.4g %10.4g %10.4g %7.4f %11.4g %9.1f %11.4g\n", t.label.c_str(), t.kn,
+                  t.kt, t.gamma_n, t.zeta, t.t_contact, t.t_contact / s.dt, t.dt_bound);
+    o << line;
+  }
+  std::snprintf(line, sizeof line, "time step %.4g s = t_c,min / %.1f; stability bound %.4g s (%.1fx margin)\n", s.dt,
+                c.t_contact_min / s.dt, c.dt_stable, c.dt_stable / s.dt);
+  o << line;
+  return o.str();
+}
+
+}  // namespace tumbler

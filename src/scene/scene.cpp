@@ -1,0 +1,421 @@
+// Scene file parsing (toml++) and validation. The schema is a table of key
+// specifications; anything not in it is an error with a "did you mean".
+#include "scene.hpp"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <set>
+#include <sstream>
+
+namespace tumbler {
+namespace {
+
+enum class Kind { real, integer, text, boolean };
+
+struct KeySpec {
+  const char* key;     // path inside its section ("" section = top level)
+  Kind kind;
+  bool required;
+  double lo, hi;       // allowed range for numbers (inclusive)
+  const char* allowed; // allowed words for text, "|"-separated
+  const char* help;
+};
+
+constexpr double kInf = 1e300;
+
+// Section name -> keys. Species keys live under species.<name>.
+const std::map<std::string, std::vector<KeySpec>>& schema() {
+  static const std::map<std::string, std::vector<KeySpec>> s = {
+      {"", {{"seed", Kind::integer, false, 0, 9e18, nullptr, "random seed of the insertion"},
+            {"precision", Kind::text, false, 0, 0, "double|float", "floating-point type of the state"}}},
+      {"tumbler",
+       {{"diameter", Kind::real, true, 1e-3, 100, nullptr, "inner diameter D (m)"},
+        {"length", Kind::real, true, 1e-3, 1000, nullptr, "axial length L (m)"},
+        {"ends", Kind::text, false, 0, 0, "periodic|walls", "axial boundary"},
+        {"rpm", Kind::real, true, -1e4, 1e4, nullptr, "rotation speed about +x (rev/min)"},
+        {"rotation_start", Kind::real, false, 0, kInf, nullptr, "time the rotation starts (s)"},
+        {"fill", Kind::real, false, 1e-6, 1, nullptr, "bed volume / tumbler volume"},
+        {"fill_packing", Kind::real, false, 0.05, 0.74, nullptr, "solid fraction of the bed"}}},
+      {"species",
+       {{"diameter", Kind::real, true, 1e-6, 1, nullptr, "nominal diameter (m)"},
+        {"spread", Kind::real, false, 0, 0.5, nullptr, "relative half-width of the uniform size distribution"},
+        {"density", Kind::real, true, 1, 1e5, nullptr, "particle density (kg/m^3)"},
+        {"volume_fraction", Kind::real, true, 1e-9, 1, nullptr, "share of the solid volume"}}},
+      {"material",
+       {{"youngs_modulus", Kind::real, true, 1e2, 1e13, nullptr, "Young's modulus E (Pa)"},
+        {"poisson_ratio", Kind::real, true, -0.99, 0.4999, nullptr, "Poisson ratio"},
+        {"restitution", Kind::real, true, 1e-6, 1, nullptr, "normal restitution e, in (0, 1]"},
+        {"friction", Kind::real, true, 0, 1e3, nullptr, "particle-particle Coulomb friction mu"},
+        {"wall_youngs_modulus", Kind::real, false, 1e2, 1e13, nullptr, "wall E (Pa), default: particles' E"},
+        {"wall_poisson_ratio", Kind::real, false, -0.99, 0.4999, nullptr, "wall Poisson ratio, default: particles'"},
+        {"wall_restitution", Kind::real, false, 1e-6, 1, nullptr, "particle-wall restitution, default: restitution"},
+        {"wall_friction", Kind::real, false, 0, 1e3, nullptr, "particle-wall friction, default: friction"},
+        {"characteristic_velocity", Kind::real, true, 1e-6, 1e4, nullptr, "V in kn (m/s)"},
+        {"tangential", Kind::text, false, 0, 0, "history|none", "tangential model"},
+        {"kt_ratio", Kind::real, false, 1e-3, 10, nullptr, "kt / kn (1 as LIGGGHTS; 2/7 option)"},
+        {"tangential_damping", Kind::boolean, false, 0, 0, nullptr, "gamma_t = gamma_n (true) or 0"}}},
+      {"gravity",
+       {{"g", Kind::real, false, 0, 1e4, nullptr, "gravity along -z (m/s^2)"},
+        {"start", Kind::real, false, 0, kInf, nullptr, "time gravity switches on (s)"}}},
+      {"time",
+       {{"dt", Kind::real, true, 1e-12, 1, nullptr, "time step (s)"},
+        {"duration", Kind::real, false, 0, kInf, nullptr, "simulated time (s); or give turns"},
+        {"turns", Kind::real, false, 0, kInf, nullptr, "run until this many turns after rotation_start"}}},
+      {"neighbor",
+       {{"skin", Kind::real, false, 0, 1, nullptr, "Verlet skin (m), default 0.25 x smallest diameter"},
+        {"reorder", Kind::boolean, false, 0, 0, nullptr, "sort particles by cell at rebuilds"}}},
+      {"output",
+       {{"dir", Kind::text, false, 0, 0, nullptr, "output directory"},
+        {"series_every", Kind::real, false, 0, kInf, nullptr, "time-series interval (s)"},
+        {"snapshot_every", Kind::real, false, 0, kInf, nullptr, "particle snapshot interval (s), 0: none"},
+        {"checkpoint_every", Kind::real, false, 0, kInf, nullptr, "checkpoint interval in simulated s, 0: end only"},
+        {"checkpoint_wall_seconds", Kind::real, false, 0, kInf, nullptr, "also checkpoint after this wall time (s)"},
+        {"axial_slices", Kind::integer, false, 0, 1e7, nullptr, "slices of the axial profiles (0: auto)"}}},
+      {"guards",
+       {{"max_overlap_fraction", Kind::real, false, 1e-6, 1, nullptr, "stop above this overlap / smaller radius"}}},
+  };
+  return s;
+}
+
+// Levenshtein distance for "did you mean".
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t prev = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t cur = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, prev + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      prev = cur;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string suggest(const std::string& word, const std::vector<std::string>& options) {
+  std::string best;
+  std::size_t best_d = 1000;
+  for (const auto& o : options) {
+    const std::size_t d = edit_distance(word, o);
+    if (d < best_d) { best_d = d; best = o; }
+  }
+  if (best.empty() || best_d > std::max<std::size_t>(2, word.size() / 3)) return "";
+  return " (did you mean '" + best + "'?)";
+}
+
+std::string fmt(double v) {
+  std::ostringstream o;
+  o.precision(6);
+  o << v;
+  return o.str();
+}
+
+class Reader {
+ public:
+  Reader(toml::table& root, std::string file) : root_(root), file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
+    throw SceneError(file_ + ": key '" + key + "': " + what);
+  }
+
+  // Reject unknown sections and keys, and type errors, before reading values.
+  void check_structure() {
+    const auto& sch = schema();
+    std::vector<std::string> sections;
+    for (const auto& [name, keys] : sch) if (!name.empty()) sections.push_back(name);
+    for (auto&& [k, node] : root_) {
+      const std::string key(k.str());
+      if (sch.count(key) && !key.empty()) {
+        if (!node.is_table()) fail(key, "must be a table ([" + key + "])");
+        if (key == "species") {
+          for (auto&& [sname, snode] : *node.as_table()) {
+            const std::string sp = "species." + std::string(sname.str());
+            if (!snode.is_table()) fail(sp, "must be a table ([" + sp + "]) with diameter, density, volume_fraction");
+            check_keys(*snode.as_table(), sp, sch.at("species"));
+          }
+        } else {
+          check_keys(*node.as_table(), key, sch.at(key));
+        }
+        continue;
+      }
+      if (find_spec(sch.at(""), key)) { check_type(node, key, *find_spec(sch.at(""), key)); continue; }
+      std::vector<std::string> all = sections;
+      for (const auto& s : sch.at("")) all.push_back(s.key);
+      fail(key, "unknown key or section" + suggest(key, all));
+    }
+  }
+
+  const toml::node* get(const std::string& dotted) const {
+    const toml::node* n = &root_;
+    std::size_t pos = 0;
+    while (n && pos <= dotted.size()) {
+      const std::size_t dot = dotted.find('.', pos);
+      const std::string part = dotted.substr(pos, dot == std::string::npos ? std::string::npos : dot - pos);
+      if (!n->is_table()) return nullptr;
+      n = n->as_table()->get(part);
+      if (dot == std::string::npos) break;
+      pos = dot + 1;
+    }
+    return n;
+  }
+
+  double real(const std::string& section, const std::string& key, double fallback) const {
+    const std::string path = section.empty() ? key : section + "." + key;
+    const KeySpec& spec = spec_of(section, key);
+    const toml::node* n = get(path);
+    if (!n) {
+      if (spec.required) fail(path, "missing (required: " + std::string(spec.help) + ")");
+      return fallback;
+    }
+    const double v = n->is_integer() ? double(n->as_integer()->get()) : n->as_floating_point()->get();
+    if (!(v >= spec.lo && v <= spec.hi) || !std::isfinite(v))
+      fail(path, "value " + fmt(v) + " outside the allowed range [" + fmt(spec.lo) + ", " +
+                     (spec.hi >= kInf ? std::string("inf") : fmt(spec.hi)) + "] (" + spec.help + ")");
+    return v;
+  }
+  bool has(const std::string& path) const { return get(path) != nullptr; }
+  std::string text(const std::string& section, const std::string& key, const std::string& fallback) const {
+    const std::string path = section.empty() ? key : section + "." + key;
+    const toml::node* n = get(path);
+    return n ? std::string(n->as_string()->get()) : fallback;
+  }
+  bool boolean(const std::string& section, const std::string& key, bool fallback) const {
+    const toml::node* n = get(section + "." + key);
+    return n ? n->as_boolean()->get() : fallback;
+  }
+
+  const std::string& file() const { return file_; }
+
+ private:
+  static const KeySpec* find_spec(const std::vector<KeySpec>& keys, const std::string& key) {
+    for (const auto& s : keys) if (key == s.key) return &s;
+    return nullptr;
+  }
+  const KeySpec& spec_of(const std::string& section, const std::string& key) const {
+    const std::string sec = section.rfind("species.", 0) == 0 ? "species" : section;
+    return *find_spec(schema().at(sec), key);
+  }
+  void check_keys(const toml::table& t, const std::string& section, const std::vector<KeySpec>& keys) {
+    for (auto&& [k, node] : t) {
+      const std::string key(k.str());
+      const KeySpec* spec = find_spec(keys, key);
+      if (!spec) {
+        std::vector<std::string> names;
+        for (const auto& s : keys) names.push_back(s.key);
+        std::string known;
+        for (const auto& s : names) known += (known.empty() ? "" : ", ") + s;
+        fail(section + "." + key, "unknown key" + suggest(key, names) + "; known keys in [" + section + "]: " + known);
+      }
+      check_type(node, section + "." + key, *spec);
+    }
+  }
+  void check_type(const toml::node& node, const std::string& path, const KeySpec& spec) const {
+    switch (spec.kind) {
+      case Kind::real:
+        if (!node.is_number()) fail(path, "must be a number (" + std::string(spec.help) + ")");
+        break;
+      case Kind::integer:
+        if (!node.is_integer()) fail(path, "must be an integer (" + std::string(spec.help) + ")");
+        if (double(node.as_integer()->get()) < spec.lo || double(node.as_integer()->get()) > spec.hi)
+          fail(path, "value " + std::to_string(node.as_integer()->get()) + " outside the allowed range [" +
+                         fmt(spec.lo) + ", " + fmt(spec.hi) + "]");
+        break;
+      case Kind::boolean:
+        if (!node.is_boolean()) fail(path, "must be true or false (" + std::string(spec.help) + ")");
+        break;
+      case Kind::text: {
+        if (!node.is_string()) fail(path, "must be a string (" + std::string(spec.help) + ")");
+        if (spec.allowed) {
+          const std::string v(node.as_string()->get());
+          std::string allowed(spec.allowed);
+          std::vector<std::string> words;
+          std::stringstream ss(allowed);
+          for (std::string w; std::getline(ss, w, '|');) words.push_back(w);
+          if (std::find(words.begin(), words.end(), v) == words.end()) {
+            std::string list;
+            for (const auto& w : words) list += (list.empty() ? "'" : ", '") + w + "'";
+            fail(path, "'" + v + "' is not one of " + list + suggest(v, words));
+          }
+        }
+        break;
+      }
+    }
+  }
+
+  toml::table& root_;
+  std::string file_;
+};
+
+// "a.b.c=value": value parsed as TOML; a bare word that is not TOML is a string.
+void apply_override(toml::table& root, const std::string& item, const std::string& file) {
+  const std::size_t eq = item.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw SceneError(file + ": override '" + item + "': expected key.path=value, e.g. --set time.dt=2e-6");
+  const std::string path = item.substr(0, eq);
+  const std::string value = item.substr(eq + 1);
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + value);
+  } catch (const toml::parse_error&) {
+    parsed = toml::table{};
+    parsed.insert("v", value);
+  }
+  toml::table* t = &root;
+  std::size_t pos = 0;
+  for (;;) {
+    const std::size_t dot = path.find('.', pos);
+    const std::string part = path.substr(pos, dot == std::string::npos ? std::string::npos : dot - pos);
+    if (dot == std::string::npos) {
+      t->insert_or_assign(part, *parsed.get("v"));
+      return;
+    }
+    toml::node* next = t->get(part);
+    if (!next) {
+      t->insert(part, toml::table{});
+      next = t->get(part);
+    }
+    if (!next->is_table())
+      throw SceneError(file + ": override '" + item + "': '" + part + "' is not a table");
+    t = next->as_table();
+    pos = dot + 1;
+  }
+}
+
+Scene build(toml::table& root, const std::string& file) {
+  Reader r(root, file);
+  r.check_structure();
+  Scene s;
+  s.source = file;
+  s.seed = std::uint64_t(r.real("", "seed", 1));
+  s.precision = r.text("", "precision", "double");
+
+  s.diameter = r.real("tumbler", "diameter", 0);
+  s.length = r.real("tumbler", "length", 0);
+  s.periodic = r.text("tumbler", "ends", "periodic") == "periodic";
+  s.rpm = r.real("tumbler", "rpm", 0);
+  s.rotation_start = r.real("tumbler", "rotation_start", 0);
+  s.fill = r.real("tumbler", "fill", 0.5);
+  s.fill_packing = r.real("tumbler", "fill_packing", 0.6);
+
+  const toml::node* sp = r.get("species");
+  if (!sp || sp->as_table()->empty()) r.fail("species", "missing: give at least one [species.NAME] table");
+  double vf_sum = 0;
+  for (auto&& [name, node] : *sp->as_table()) {
+    (void)node;
+    SpeciesSpec spec;
+    spec.name = std::string(name.str());
+    const std::string sec = "species." + spec.name;
+    spec.diameter = r.real(sec, "diameter", 0);
+    spec.spread = r.real(sec, "spread", 0.05);
+    spec.density = r.real(sec, "density", 0);
+    spec.volume_fraction = r.real(sec, "volume_fraction", 0);
+    vf_sum += spec.volume_fraction;
+    s.species.push_back(spec);
+  }
+  if (s.species.size() > 4) r.fail("species", "at most 4 species are supported, got " + std::to_string(s.species.size()));
+  if (std::fabs(vf_sum - 1.0) > 1e-6)
+    r.fail("species." + s.species.back().name + ".volume_fraction",
+           "the species' volume_fraction values sum to " + fmt(vf_sum) + "; they must sum to 1");
+
+  s.youngs_modulus = r.real("material", "youngs_modulus", 0);
+  s.poisson_ratio = r.real("material", "poisson_ratio", 0);
+  s.restitution = r.real("material", "restitution", 0);
+  s.friction = r.real("material", "friction", 0);
+  s.wall_youngs_modulus = r.real("material", "wall_youngs_modulus", s.youngs_modulus);
+  s.wall_poisson_ratio = r.real("material", "wall_poisson_ratio", s.poisson_ratio);
+  s.wall_restitution = r.real("material", "wall_restitution", s.restitution);
+  s.wall_friction = r.real("material", "wall_friction", s.friction);
+  s.characteristic_velocity = r.real("material", "characteristic_velocity", 0);
+  s.tangential = r.text("material", "tangential", "history") == "history";
+  s.kt_ratio = r.real("material", "kt_ratio", 1.0);
+  s.tangential_damping = r.boolean("material", "tangential_damping", true);
+
+  s.gravity = r.real("gravity", "g", 9.81);
+  s.gravity_start = r.real("gravity", "start", 0);
+
+  s.dt = r.real("time", "dt", 0);
+  const bool has_duration = r.has("time.duration"), has_turns = r.has("time.turns");
+  if (has_duration == has_turns) r.fail("time.duration", "give exactly one of time.duration (s) or time.turns");
+  if (has_duration) s.duration = r.real("time", "duration", 0);
+  else {
+    if (s.rpm == 0) r.fail("time.turns", "needs tumbler.rpm != 0; give time.duration instead");
+    s.duration = s.rotation_start + r.real("time", "turns", 0) * 60.0 / std::fabs(s.rpm);
+  }
+
+  double d_min = 1e300;
+  for (const auto& spc : s.species) d_min = std::min(d_min, spc.diameter * (1 - spc.spread));
+  s.skin = r.real("neighbor", "skin", 0.25 * d_min);
+  s.reorder = r.boolean("neighbor", "reorder", true);
+
+  s.out_dir = r.text("output", "dir", "");
+  s.series_every = r.real("output", "series_every", 0.01);
+  s.snapshot_every = r.real("output", "snapshot_every", 0);
+  s.checkpoint_every = r.real("output", "checkpoint_every", 0);
+  s.checkpoint_wall_seconds = r.real("output", "checkpoint_wall_seconds", 600);
+  s.axial_slices = int(r.real("output", "axial_slices", 0));
+  s.max_overlap_fraction = r.real("guards", "max_overlap_fraction", 0.2);
+
+  // cross-key physics checks
+  const double r_max = s.max_radius();
+  if (2 * r_max >= s.cyl_radius())
+    r.fail("tumbler.diameter", "the tumbler (D = " + fmt(s.diameter) + " m) must be wider than 4 particle radii (largest diameter " +
+                                   fmt(2 * r_max) + " m)");
+  const double range = 2 * r_max + s.skin;
+  if (s.periodic && s.length < 4 * range)
+    r.fail("tumbler.length", "a periodic tumbler must be at least 4 interaction ranges long (4 x " + fmt(range) +
+                                 " m = " + fmt(4 * range) + " m); got " + fmt(s.length) + " m");
+  // random insertion reaches about 0.3 solid fraction in the whole volume
+  if (s.fill * s.fill_packing > 0.35)
+    r.fail("tumbler.fill", "fill x fill_packing = " + fmt(s.fill * s.fill_packing) +
+                               " is more solid than random insertion into the whole tumbler can place (at most 0.35)");
+  if (s.skin <= 0) r.fail("neighbor.skin", "must be > 0");
+
+  std::ostringstream o;
+  o << root;
+  s.resolved_toml = o.str();
+  return s;
+}
+
+}  // namespace
+
+double Scene::omega() const { return rpm * 2.0 * M_PI / 60.0; }
+double Scene::max_radius() const {
+  double r = 0;
+  for (const auto& s : species) r = std::max(r, 0.5 * s.diameter * (1 + s.spread));
+  return r;
+}
+double Scene::min_radius() const {
+  double r = 1e300;
+  for (const auto& s : species) r = std::min(r, 0.5 * s.diameter * (1 - s.spread));
+  return r;
+}
+
+Scene load_scene_from_string(const std::string& text, const std::string& name,
+                             const std::vector<std::string>& overrides) {
+  toml::table root;
+  try {
+    root = toml::parse(text, name);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream o;
+    o << name << ":" << e.source().begin.line << ":" << e.source().begin.column << ": TOML syntax error: " << e.description();
+    throw SceneError(o.str());
+  }
+  for (const auto& ov : overrides) apply_override(root, ov, name);
+  return build(root, name);
+}
+
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path);
+  if (!in) throw SceneError(path + ": cannot open the scene file (check the path)");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return load_scene_from_string(ss.str(), path, overrides);
+}
+
+}  // namespace tumbler

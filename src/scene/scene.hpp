@@ -1,0 +1,75 @@
+// Scene: the validated, typed description of one run (SI units), read from a
+// TOML file plus command-line overrides. Every key is documented in
+// inputs/README.md; load_scene() rejects unknown keys, wrong types, missing
+// keys and non-physical values with a SceneError naming file, key and range.
+#pragma once
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace tumbler {
+
+struct SceneError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct SpeciesSpec {
+  std::string name;
+  double diameter = 0;         // nominal diameter (m)
+  double spread = 0.05;        // sizes uniform in [1 - spread, 1 + spread] x diameter
+  double density = 0;          // kg/m^3
+  double volume_fraction = 0;  // share of the total solid volume
+};
+
+struct Scene {
+  std::string source;          // file the scene came from
+  std::string resolved_toml;   // the full scene after overrides and defaults
+  std::uint64_t seed = 1;
+  std::string precision = "double";
+
+  // tumbler: cylinder along x, centred on y = z = 0, x in [0, length)
+  double diameter = 0, length = 0;
+  bool periodic = true;        // ends = "periodic" | "walls"
+  double rpm = 0, rotation_start = 0;
+  double fill = 0.5;           // bed volume / tumbler volume
+  double fill_packing = 0.6;   // solid fraction of that bed
+
+  std::vector<SpeciesSpec> species;
+
+  // material (particle-particle and particle-wall)
+  double youngs_modulus = 0, poisson_ratio = 0, restitution = 0, friction = 0;
+  double wall_youngs_modulus = 0, wall_poisson_ratio = 0, wall_restitution = 0, wall_friction = 0;
+  double characteristic_velocity = 0;
+  bool tangential = true;      // tangential = "history" | "none"
+  double kt_ratio = 1.0;       // kt / kn
+  bool tangential_damping = true;
+
+  double gravity = 9.81, gravity_start = 0;   // along -z from gravity_start on
+
+  double dt = 0;
+  double duration = 0;         // simulated seconds (from time.duration or time.turns)
+
+  double skin = 0;
+  bool reorder = true;
+
+  std::string out_dir;
+  double series_every = 0, snapshot_every = 0, checkpoint_every = 0;
+  double checkpoint_wall_seconds = 600;
+  int axial_slices = 0;        // 0: one slice per large diameter
+
+  double max_overlap_fraction = 0.2;  // stop above this overlap / smaller radius
+
+  double omega() const;        // rad/s
+  double cyl_radius() const { return 0.5 * diameter; }
+  double max_radius() const;   // largest radius any particle can have
+  double min_radius() const;
+};
+
+// Parse and validate. `overrides` are "key.path=value" strings (value in TOML
+// syntax, bare words taken as strings), applied before validation.
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
+Scene load_scene_from_string(const std::string& text, const std::string& name,
+                             const std::vector<std::string>& overrides = {});
+
+}  // namespace tumbler

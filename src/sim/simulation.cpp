@@ -1,0 +1,311 @@
+// The step pipeline and neighbor rebuilds of Simulation<Real>.
+#include "simulation.hpp"
+
+#include <Kokkos_Timer.hpp>
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <sstream>
+
+namespace tumbler {
+namespace {
+
+template <class T, class Mem>
+void to_device(Kokkos::View<T*, Mem> dst, const std::vector<double>& src, std::size_t n) {
+  auto h = Kokkos::create_mirror_view(dst);
+  for (std::size_t i = 0; i < n; ++i) h(i) = T(src[i]);
+  Kokkos::deep_copy(dst, h);
+}
+template <class T, class Mem>
+void to_device3(Kokkos::View<T* [3], Mem> dst, const std::vector<double>& src, std::size_t n) {
+  auto h = Kokkos::create_mirror_view(dst);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int d = 0; d < 3; ++d) h(i, d) = T(src[3 * i + d]);
+  Kokkos::deep_copy(dst, h);
+}
+template <class V>
+std::vector<double> to_host3(const V& v, int n) {
+  std::vector<double> out(3 * std::size_t(n));
+  if (v.extent(0) == 0) return out;
+  auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
+  for (int i = 0; i < n; ++i)
+    for (int d = 0; d < 3; ++d) out[3 * std::size_t(i) + d] = double(h(i, d));
+  return out;
+}
+
+}  // namespace
+
+template <class Real>
+template <class F>
+void Simulation<Real>::timed(const char* stage, F&& f) {
+  if (!profile_) { f(); return; }
+  Kokkos::fence();
+  Kokkos::Timer timer;
+  f();
+  Kokkos::fence();
+  times_[stage] += timer.seconds();
+}
+
+template <class Real>
+Simulation<Real>::Simulation(const Scene& scene, const HostParticles& initial) : scene_(scene) {
+  upload(initial);
+  rebuild(true, true, Real(scene_.skin));
+  compute_forces_now();
+}
+
+template <class Real>
+Simulation<Real>::Simulation(const Scene& scene, const StateSnapshot& s) : scene_(scene) {
+  upload(s.particles);
+  const int n = p_.n_local;
+  to_device3(p_.f, s.f, n);
+  to_device3(p_.t, s.t, n);
+  to_device3(p_.x_build, s.x_build, n);
+  if (scene_.tangential) to_device3(p_.hist_cyl, s.hist_cyl, n);
+  if (!scene_.periodic && scene_.tangential) {
+    to_device3(p_.hist_end_lo, s.hist_end_lo, n);
+    to_device3(p_.hist_end_hi, s.hist_end_hi, n);
+  }
+  step_ = s.step;
+  wall_angle_ = s.wall_angle;
+  n_rebuilds_ = s.n_rebuilds;
+  // The saved contact history becomes the "old" list, rows in saved order.
+  using Mem = typename Space::memory_space;
+  spare_.n_rows = n;
+  spare_.n_slots = int(s.list_gid.size());
+  spare_.offsets = Kokkos::View<int*, Mem>("tumbler::restart::offsets", n + 1);
+  spare_.nbr_gid = Kokkos::View<GlobalId*, Mem>("tumbler::restart::gid", std::max<std::size_t>(1, s.list_gid.size()));
+  spare_.hist = Kokkos::View<Real* [3], Mem>("tumbler::restart::hist", std::max<std::size_t>(1, s.list_gid.size()));
+  {
+    auto ho = Kokkos::create_mirror_view(spare_.offsets);
+    for (int i = 0; i <= n; ++i) ho(i) = s.list_offsets.empty() ? 0 : s.list_offsets[i];
+    Kokkos::deep_copy(spare_.offsets, ho);
+    auto hg = Kokkos::create_mirror_view(spare_.nbr_gid);
+    for (std::size_t k = 0; k < s.list_gid.size(); ++k) hg(k) = s.list_gid[k];
+    Kokkos::deep_copy(spare_.nbr_gid, hg);
+    if (!s.list_gid.empty()) to_device3(spare_.hist, s.list_hist, s.list_gid.size());
+  }
+  list_ = spare_;
+  spare_ = NeighborList<Real, Space>{};
+  // No wrap (raw positions stay bitwise as saved), keep x_build so the next
+  // regular rebuild happens at the same step as in an uninterrupted run, and
+  // list with twice the skin: every particle may be skin/2 from x_build now
+  // and skin/2 from it at the next rebuild.
+  rebuild(false, false, Real(2 * scene_.skin));
+}
+
+template <class Real>
+void Simulation<Real>::upload(const HostParticles& hp) {
+  const int n = int(hp.size());
+  p_.n_local = n;
+  p_.n_ghost = 0;
+  p_.reserve(n + n / 4 + 64, !scene_.periodic);
+  to_device3(p_.x, hp.x, n);
+  to_device3(p_.v, hp.v, n);
+  to_device3(p_.w, hp.w, n);
+  to_device(p_.radius, hp.radius, n);
+  to_device(p_.mass, hp.mass, n);
+  auto hs = Kokkos::create_mirror_view(p_.species);
+  auto hg = Kokkos::create_mirror_view(p_.gid);
+  auto hi = Kokkos::create_mirror_view(p_.image);
+  for (int i = 0; i < n; ++i) { hs(i) = hp.species[i]; hg(i) = hp.gid[i]; hi(i) = 0; }
+  Kokkos::deep_copy(p_.species, hs);
+  Kokkos::deep_copy(p_.gid, hg);
+  Kokkos::deep_copy(p_.image, hi);
+
+  params_.table = make_contact_table<Real>(scene_);
+  params_.dt = Real(scene_.dt);
+  params_.length = Real(scene_.length);
+  params_.cyl_radius = Real(scene_.cyl_radius());
+}
+
+template <class Real>
+void Simulation<Real>::rebuild(bool wrap, bool reset_build_positions, Real build_skin) {
+  const Space space;
+  const Real length = Real(scene_.length);
+  const Real range = Real(2 * scene_.max_radius()) + build_skin;
+  timed("rebuild::wrap_reorder", [&] {
+    if (wrap && scene_.periodic) wrap_axial(space, length, p_);
+  });
+  // grid over the tumbler plus ghost layers and a margin for unwrapped strays
+  const Real margin = Real(scene_.skin) + range;
+  const Real big_r = Real(scene_.cyl_radius());
+  const Real lo[3] = {scene_.periodic ? -margin : -Real(scene_.skin), -big_r - margin, -big_r - margin};
+  const Real hi[3] = {scene_.periodic ? length + margin : length + Real(scene_.skin), big_r + margin, big_r + margin};
+  const CellGrid<Real> grid = make_grid(lo, hi, range);
+
+  using Mem = typename Space::memory_space;
+  const int n = p_.n_local;
+  if (int(old_row_.extent(0)) < n)
+    old_row_ = Kokkos::View<int*, Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::old_row"), n + n / 4 + 16);
+  auto old_row = old_row_;
+  timed("rebuild::wrap_reorder", [&] {
+    if (scene_.reorder) {
+      p_.n_ghost = 0;
+      bin_particles(space, grid, length, p_, n, order_bins_);
+      auto perm = order_bins_.entries;  // new index -> old index (cell order)
+      Kokkos::parallel_for("tumbler::reorder::old_row", Kokkos::RangePolicy<Space>(space, 0, n),
+                           KOKKOS_LAMBDA(int i) { old_row(i) = perm(i); });
+      permute_particles(space, p_, Kokkos::View<const int*, Mem>(perm));
+    } else {
+      Kokkos::parallel_for("tumbler::reorder::identity", Kokkos::RangePolicy<Space>(space, 0, n),
+                           KOKKOS_LAMBDA(int i) { old_row(i) = i; });
+    }
+  });
+  timed("rebuild::halo", [&] {
+    if (scene_.periodic) {
+      plan_periodic_halo(space, length, range, p_, halo_);
+      p_.n_ghost = halo_.n;
+      p_.reserve(p_.n_total(), !scene_.periodic);
+      refresh_self_halo(space, halo_, p_, true);
+    } else {
+      p_.n_ghost = 0;
+    }
+  });
+  timed("rebuild::bin", [&] { bin_particles(space, grid, length, p_, p_.n_total(), bins_); });
+  timed("rebuild::neighbor", [&] {
+    build_neighbor_list(space, grid, bins_, p_, length, build_skin, list_,
+                        Kokkos::View<const int*, Mem>(old_row_), scene_.tangential, spare_);
+    std::swap(list_, spare_);
+  });
+  if (reset_build_positions) {
+    auto xb = p_.x_build;
+    auto x = p_.x;
+    Kokkos::parallel_for("tumbler::rebuild::x_build", Kokkos::RangePolicy<Space>(space, 0, n), KOKKOS_LAMBDA(int i) {
+      for (int d = 0; d < 3; ++d) xb(i, d) = x(i, d);
+    });
+  }
+  ++n_rebuilds_;
+}
+
+template <class Real>
+void Simulation<Real>::compute_forces_now() {
+  const double t = time();
+  params_.omega = Real(omega_at(t));
+  params_.gravity = {0, 0, t >= scene_.gravity_start ? Real(-scene_.gravity) : Real(0)};
+  const Space space;
+  timed("forces", [&] {
+    if (scene_.tangential) {
+      if (scene_.periodic) compute_forces<ContactModel<true, false>>(space, params_, p_, list_);
+      else compute_forces<ContactModel<true, true>>(space, params_, p_, list_);
+    } else {
+      if (scene_.periodic) compute_forces<ContactModel<false, false>>(space, params_, p_, list_);
+      else compute_forces<ContactModel<false, true>>(space, params_, p_, list_);
+    }
+  });
+}
+
+template <class Real>
+void Simulation<Real>::step() {
+  const Space space;
+  const Real dt = Real(scene_.dt);
+  Real max_disp_sq = 0;
+  timed("integrate", [&] { max_disp_sq = integrate_first_half(space, dt, p_); });
+  const Real half_skin = Real(0.5 * scene_.skin);
+  if (max_disp_sq > half_skin * half_skin) {
+    rebuild(true, true, Real(scene_.skin));
+  } else if (scene_.periodic) {
+    timed("halo", [&] { refresh_self_halo(space, halo_, p_, false); });
+  }
+  wall_angle_ += omega_at(time()) * scene_.dt;  // rotation over this step
+  ++step_;
+  compute_forces_now();
+  timed("integrate", [&] { integrate_second_half(space, dt, p_); });
+}
+
+template <class Real>
+void Simulation<Real>::check_state() {
+  const Space space;
+  const FaultReport fault = find_fault(space, p_, Real(scene_.cyl_radius()), Real(scene_.length), !scene_.periodic);
+  auto describe = [&](int i) {
+    auto hx = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), Kokkos::subview(p_.x, i, Kokkos::ALL));
+    auto hv = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), Kokkos::subview(p_.v, i, Kokkos::ALL));
+    auto hg = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), Kokkos::subview(p_.gid, i));
+    std::ostringstream o;
+    o << "particle " << hg() << " at step " << step_ << " (t = " << time() << " s), position (" << hx(0) << ", "
+      << hx(1) << ", " << hx(2) << ") m, velocity (" << hv(0) << ", " << hv(1) << ", " << hv(2) << ") m/s";
+    return o.str();
+  };
+  if (fault.kind == Fault::non_finite)
+    throw RunFault("non-finite state: " + describe(fault.index) +
+                   ". Likely cause: time.dt too large for the contact stiffness, or an overlapping insertion.");
+  if (fault.kind == Fault::outside)
+    throw RunFault("particle left the tumbler: " + describe(fault.index) +
+                   ". Likely cause: time.dt too large (contacts pass through the wall), or a wall speed too high.");
+  const auto m = measure();
+  if (m.max_overlap_ratio > scene_.max_overlap_fraction) {
+    std::ostringstream o;
+    o << "overlap " << m.max_overlap_ratio << " of the smaller radius exceeds guards.max_overlap_fraction = "
+      << scene_.max_overlap_fraction << ": " << describe(m.max_overlap_index)
+      << ". Likely cause: particles too soft for their speed (raise material.characteristic_velocity or "
+         "material.youngs_modulus) or time.dt too large.";
+    throw RunFault(o.str());
+  }
+}
+
+template <class Real>
+StateSnapshot Simulation<Real>::snapshot() const {
+  StateSnapshot s;
+  s.step = step_;
+  s.wall_angle = wall_angle_;
+  s.n_rebuilds = n_rebuilds_;
+  const int n = p_.n_local;
+  auto& hp = s.particles;
+  hp.x = to_host3(p_.x, n);
+  hp.v = to_host3(p_.v, n);
+  hp.w = to_host3(p_.w, n);
+  auto r = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p_.radius);
+  auto m = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p_.mass);
+  auto sp = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p_.species);
+  auto g = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p_.gid);
+  for (int i = 0; i < n; ++i) {
+    hp.radius.push_back(r(i)); hp.mass.push_back(m(i)); hp.species.push_back(sp(i)); hp.gid.push_back(g(i));
+  }
+  s.f = to_host3(p_.f, n);
+  s.t = to_host3(p_.t, n);
+  s.x_build = to_host3(p_.x_build, n);
+  s.hist_cyl = to_host3(p_.hist_cyl, n);
+  if (!scene_.periodic) { s.hist_end_lo = to_host3(p_.hist_end_lo, n); s.hist_end_hi = to_host3(p_.hist_end_hi, n); }
+  auto off = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list_.offsets);
+  s.list_offsets.assign(off.data(), off.data() + n + 1);
+  if (scene_.tangential && list_.n_slots > 0) {
+    auto lg = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list_.nbr_gid);
+    auto lh = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list_.hist);
+    // keep only touching pairs (non-zero history): the rest carries nothing
+    std::vector<int> offsets(1, 0);
+    for (int i = 0; i < n; ++i) {
+      for (int k = off(i); k < off(i + 1); ++k) {
+        if (lh(k, 0) == 0 && lh(k, 1) == 0 && lh(k, 2) == 0) continue;
+        s.list_gid.push_back(lg(k));
+        for (int d = 0; d < 3; ++d) s.list_hist.push_back(lh(k, d));
+      }
+      offsets.push_back(int(s.list_gid.size()));
+    }
+    s.list_offsets = offsets;
+  } else {
+    s.list_offsets.assign(std::size_t(n) + 1, 0);
+  }
+  return s;
+}
+
+template <class Real>
+HostParticles Simulation<Real>::particles_by_gid() const {
+  const StateSnapshot s = snapshot();
+  const auto& in = s.particles;
+  std::vector<int> order(in.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return in.gid[a] < in.gid[b]; });
+  HostParticles out;
+  for (int i : order) {
+    for (int d = 0; d < 3; ++d) {
+      out.x.push_back(in.x[3 * i + d]); out.v.push_back(in.v[3 * i + d]); out.w.push_back(in.w[3 * i + d]);
+    }
+    out.radius.push_back(in.radius[i]); out.mass.push_back(in.mass[i]);
+    out.species.push_back(in.species[i]); out.gid.push_back(in.gid[i]);
+  }
+  return out;
+}
+
+template class Simulation<double>;
+template class Simulation<float>;
+
+}  // namespace tumbler

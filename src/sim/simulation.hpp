@@ -1,0 +1,106 @@
+// Simulation<Real>: the one owner of the run state (particles, halo plan,
+// bins, neighbor list with contact history) and the step pipeline:
+//   1. half kick + drift (kernels/integrate.hpp)
+//   2. if any particle moved more than skin/2: wrap, reorder, halo plan,
+//      bin, rebuild the neighbor list and carry histories over
+//      otherwise refresh the ghost copies
+//   3. contact forces, walls, gravity (kernels/forces.hpp)
+//   4. second half kick
+// Real is float or double; everything is on Kokkos' default execution space.
+#pragma once
+#include <map>
+#include <string>
+#include <vector>
+
+#include "../../kernels/checks.hpp"
+#include "../../kernels/forces.hpp"
+#include "../../kernels/halo.hpp"
+#include "../../kernels/integrate.hpp"
+#include "../../kernels/reorder.hpp"
+#include "../scene/contact_params.hpp"
+#include "../state/insertion.hpp"
+
+namespace tumbler {
+
+// A run that went wrong: what, where and what to change.
+struct RunFault : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Everything a checkpoint holds beyond the scene, in the simulation's
+// current particle order (host copies, double precision for any Real).
+struct StateSnapshot {
+  long step = 0;
+  double wall_angle = 0;
+  long n_rebuilds = 0;
+  HostParticles particles;          // owned, in index order
+  std::vector<double> f, t, x_build, hist_cyl, hist_end_lo, hist_end_hi;  // 3 per particle
+  std::vector<int> list_offsets;    // CSR rows of the contact history
+  std::vector<std::int64_t> list_gid;
+  std::vector<double> list_hist;    // 3 per slot
+};
+
+// Wall-clock seconds per pipeline stage (filled when profiling is on).
+using StageTimes = std::map<std::string, double>;
+
+template <class Real>
+class Simulation {
+ public:
+  using Space = Kokkos::DefaultExecutionSpace;
+
+  Simulation(const Scene& scene, const HostParticles& initial);
+  Simulation(const Scene& scene, const StateSnapshot& restart);
+
+  void step();
+  void run_steps(long n) { for (long k = 0; k < n; ++k) step(); }
+
+  long step_count() const { return step_; }
+  double time() const { return double(step_) * scene_.dt; }
+  double wall_angle() const { return wall_angle_; }
+  double omega_now() const { return omega_at(time()); }
+  long n_rebuilds() const { return n_rebuilds_; }
+  int n_particles() const { return p_.n_local; }
+  int n_ghosts() const { return p_.n_ghost; }
+  int n_neighbor_slots() const { return list_.n_slots; }
+
+  // Raise RunFault if a particle is non-finite, outside the tumbler, or an
+  // overlap exceeds the scene's limit.
+  void check_state();
+  StateMeasures<Real> measure() const { return measure_state(Space(), p_, list_, Real(scene_.length)); }
+
+  HostParticles particles_by_gid() const;  // owned, sorted by global id
+  StateSnapshot snapshot() const;          // full state for a checkpoint
+
+  void set_profiling(bool on) { profile_ = on; }
+  const StageTimes& stage_times() const { return times_; }
+  const Particles<Real, Space>& particles() const { return p_; }
+  const NeighborList<Real, Space>& neighbor_list() const { return list_; }
+  const Scene& scene() const { return scene_; }
+  // Rebuild now (tests: forced rebuild must not change the trajectory).
+  void force_rebuild() { rebuild(true, true, Real(scene_.skin)); }
+
+ private:
+  void upload(const HostParticles& hp);
+  void rebuild(bool wrap, bool reset_build_positions, Real build_skin);
+  void compute_forces_now();
+  double omega_at(double t) const { return t >= scene_.rotation_start ? scene_.omega() : 0.0; }
+  template <class F> void timed(const char* stage, F&& f);
+
+  Scene scene_;
+  ForceParams<Real> params_;
+  Particles<Real, Space> p_;
+  HaloPlan<Space> halo_;
+  Bins<Space> bins_, order_bins_;
+  NeighborList<Real, Space> list_, spare_;
+  Kokkos::View<int*, typename Space::memory_space> old_row_;
+  long step_ = 0;
+  long n_rebuilds_ = 0;
+  double wall_angle_ = 0;
+  bool profile_ = false;
+  StageTimes times_;
+};
+
+extern template class Simulation<double>;
+extern template class Simulation<float>;
+
+}  // namespace tumbler
