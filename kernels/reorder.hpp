@@ -46,6 +46,7 @@ void permute_particles(const Space& space, Particles<Real, Space>& p,
   permute_rows(space, p.radius, perm, n); permute_rows(space, p.mass, perm, n);
   permute_rows(space, p.species, perm, n); permute_rows(space, p.gid, perm, n);
   permute_rows(space, p.image, perm, n);
+  permute_rows(space, p.x_build, perm, n);
   permute_rows(space, p.hist_cyl, perm, n);
   permute_rows(space, p.hist_end_lo, perm, n); permute_rows(space, p.hist_end_hi, perm, n);
 }

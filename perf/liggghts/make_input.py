@@ -25,7 +25,7 @@ import tomllib
 import numpy as np
 
 DEFAULT_SKIN = 0.0005      # m, when the scene has no [neighbor] skin
-DEFAULT_FACETS = 256       # facets around the circumference
+FACET_TOL = 0.005          # default facet count: radial error <= this x r_min
 TWO_SEVENTHS = 2.0 / 7.0
 
 
@@ -39,7 +39,10 @@ class SceneError(Exception):
 
 def load_scene(path):
     with open(path, "rb") as f:
-        sc = tomllib.load(f)
+        try:
+            sc = tomllib.load(f)
+        except tomllib.TOMLDecodeError as e:
+            raise SceneError(f"scene {path}: {e}")
     try:
         tb = sc["tumbler"]
         mat = sc["material"]
@@ -91,12 +94,17 @@ def load_initial(path, snapshot="000000"):
         if snapshot not in f["snapshots"]:
             raise SceneError(f"{path}: no /snapshots/{snapshot} (have {snaps[:5]}...)")
         g = f["snapshots"][snapshot]
+        missing = [k for k in ("position", "velocity", "radius", "species", "id") if k not in g]
+        if missing:
+            raise SceneError(f"{path}: /snapshots/{snapshot} lacks {', '.join(missing)}")
         st = {k: np.asarray(g[k][...]) for k in ("position", "velocity", "radius", "species", "id")}
         for k in ("angular_velocity", "omega"):
             if k in g:
                 st["omega"] = np.asarray(g[k][...])
                 break
     n = len(st["radius"])
+    if n == 0:
+        raise SceneError(f"{path}: snapshot {snapshot} holds no particles")
     for k, shape in (("position", (n, 3)), ("velocity", (n, 3)), ("id", (n,)), ("species", (n,))):
         if st[k].shape != shape:
             raise SceneError(f"{path}: {k} has shape {st[k].shape}, expected {shape}")
@@ -110,15 +118,26 @@ def load_initial(path, snapshot="000000"):
 # contact model
 # --------------------------------------------------------------------------
 
-def contact_model(sc):
-    """The model part shared by pair_style gran and every fix wall/gran."""
+def contact_model(sc, tangential_off=False):
+    """The model part shared by pair_style gran and every fix wall/gran.
+
+    Returns (models, keywords, zero_friction). tangential = "none" (no
+    tangential force at all) is `tangential no_history` with every friction
+    coefficient 0 -- an exactly zero tangential force in a contact model that
+    this LIGGGHTS build has optimised (whitelisted) -- or, with
+    tangential_off, the literal `tangential off`, which LIGGGHTS 3.8 runs in
+    its unoptimised generic kernel ("not located in any whitelist").
+    """
     tang = sc["tangential"]
     words = ["model", "hooke"]
-    notes = []
+    zero_friction = False
     if tang == "history":
         words += ["tangential", "history"]
+    elif tang == "none" and tangential_off:
+        words += ["tangential", "off"]
     elif tang == "none":
-        words += ["tangential", "off"]      # no tangential force at all
+        words += ["tangential", "no_history"]
+        zero_friction = True
     elif tang == "no_history":
         words += ["tangential", "no_history"]
     else:
@@ -137,12 +156,26 @@ def contact_model(sc):
         td = sc["tangential_damping"]
         if td is not None and not td:
             keywords += ["tangential_damping", "off"]
-    return " ".join(words), " ".join(keywords), notes
+    return " ".join(words), " ".join(keywords), zero_friction
 
 
 # --------------------------------------------------------------------------
 # mesh
 # --------------------------------------------------------------------------
+
+def radial_error(R, n):
+    """Half the sagitta of an n-gon whose facets straddle radius R."""
+    c = math.cos(math.pi / n)
+    return 0.5 * (2.0 * R / (1.0 + c)) * (1.0 - c)
+
+
+def auto_facets(R, rmin, tol=FACET_TOL):
+    """Smallest multiple of 4 (>= 32) facets with radial error <= tol * rmin."""
+    n = 32
+    while radial_error(R, n) > tol * rmin:
+        n += 4
+    return n
+
 
 def cylinder_mesh(R, L, n_theta, n_x, phase=0.0):
     """Triangles of a faceted cylinder about x, x in [0, L].
@@ -218,7 +251,7 @@ def write_data(path, sc, st, box):
         f.write(f"LIGGGHTS data file written by perf/liggghts/make_input.py from {sc['path']}\n\n")
         f.write(f"{n} atoms\n{ntypes} atom types\n\n")
         for d, (a, b) in zip("xyz", zip(lo, hi)):
-            f.write(f"{a:.17g} {b:.17g} {d}lo {d}hi\n")
+            f.write(f"{float(a)!r} {float(b)!r} {d}lo {d}hi\n")
         f.write("\nAtoms\n\n")
         cols = np.column_stack([ids, sp + 1, 2.0 * st["radius"], dens, pos])
         np.savetxt(f, cols, fmt=["%d", "%d", "%.17g", "%.17g", "%.17g", "%.17g", "%.17g"])
@@ -244,10 +277,10 @@ def matrix(vals_pp, val_pw, nsp):
     return " &\n    ".join(rows)
 
 
-def make(scene_path, h5_path, outdir, steps=2000, facets=DEFAULT_FACETS,
+def make(scene_path, h5_path, outdir, steps=2000, facets=None,
          axial_segments=None, wall_motion="surface_ang_vel", processors="* 1 1",
          final_dump=False, thermo=None, snapshot="000000", check_timestep=False,
-         mesh_phase=0.0):
+         mesh_phase=0.0, tangential_off=False):
     sc = load_scene(scene_path)
     st = load_initial(h5_path, snapshot)
     os.makedirs(outdir, exist_ok=True)
@@ -258,15 +291,20 @@ def make(scene_path, h5_path, outdir, steps=2000, facets=DEFAULT_FACETS,
     rmin = float(st["radius"].min()) if len(st["radius"]) else 0.0
 
     # mesh: n_x axial segments of about R/2 keep the smallest triangle angle
-    # near 2x the facet angle, so `curvature` (1.5x facet angle) fits between
+    # near 2x the facet angle, so that `curvature` fits between the two
+    facets = facets or auto_facets(R, rmin)
     if facets % 4:
         raise SceneError("--facets must be a multiple of 4")
     n_x = axial_segments or max(1, math.ceil(L / (0.5 * R)))
     tris, mi = cylinder_mesh(R, L, facets, n_x, mesh_phase)
-    curvature = 1.5 * mi["facet_angle_deg"]
-    if curvature >= mi["min_triangle_angle_deg"]:
-        raise SceneError(f"mesh: smallest triangle angle {mi['min_triangle_angle_deg']:.3f} deg "
-                         f"must exceed curvature {curvature:.3f} deg; use more axial segments")
+    # `curvature` must exceed the angle between neighbouring facets (so their
+    # shared edges are inactive: one contact per sphere, no edge double counts)
+    # and stay below every triangle angle (LIGGGHTS refuses the mesh otherwise)
+    fa, ma = mi["facet_angle_deg"], mi["min_triangle_angle_deg"]
+    if ma < 1.2 * fa:
+        raise SceneError(f"mesh: smallest triangle angle {ma:.3f} deg is too close to the facet "
+                         f"angle {fa:.3f} deg; use more axial segments")
+    curvature = min(1.5 * fa, 0.5 * (fa + ma))
     write_stl(os.path.join(outdir, "cylinder.stl"), tris)
 
     # box: y, z a little beyond the nodes; x periodic [0, L) or padded
@@ -279,7 +317,8 @@ def make(scene_path, h5_path, outdir, steps=2000, facets=DEFAULT_FACETS,
     box = ((xlo, ylo, ylo), (xhi, -ylo, -ylo))
     n = write_data(os.path.join(outdir, "data.tumbler"), sc, st, box)
 
-    model, model_kw, _ = contact_model(sc)
+    model, model_kw, zero_friction = contact_model(sc, tangential_off)
+    mu, mu_w = (0.0, 0.0) if zero_friction else (sc["friction"], sc["wall_friction"])
     omega = sc["rpm"] * 2 * math.pi / 60.0
     Y = sc["youngs"] + [sc["wall_youngs"]]
     nu = sc["poisson"] + [sc["wall_poisson"]]
@@ -311,7 +350,7 @@ def make(scene_path, h5_path, outdir, steps=2000, facets=DEFAULT_FACETS,
         f"fix m3 all property/global coefficientRestitution peratomtypepair {wtype} &\n    "
         + matrix(sc["restitution"], sc["wall_restitution"], nsp),
         f"fix m4 all property/global coefficientFriction peratomtypepair {wtype} &\n    "
-        + matrix(sc["friction"], sc["wall_friction"], nsp),
+        + matrix(mu, mu_w, nsp),
         f"fix m5 all property/global characteristicVelocity scalar {sc['char_vel']:.10g}",
         "",
         f"pair_style      gran {model} {model_kw}".rstrip(),
@@ -333,7 +372,7 @@ def make(scene_path, h5_path, outdir, steps=2000, facets=DEFAULT_FACETS,
                   f"axis {ax} 0.0 0.0 period {2 * math.pi / abs(omega):.12g}"]
     if sc["ends"] == "walls":
         lines += [f"fix end0 all wall/gran {model} primitive type {wtype} xplane 0.0 {model_kw}".rstrip(),
-                  f"fix end1 all wall/gran {model} primitive type {wtype} xplane {L:.17g} {model_kw}".rstrip()]
+                  f"fix end1 all wall/gran {model} primitive type {wtype} xplane {float(L)!r} {model_kw}".rstrip()]
     lines += ["", "fix integr all nve/sphere", ""]
     if check_timestep:
         lines += [f"fix ts all check/timestep/gran {thermo} 0.2 0.2"]
@@ -359,8 +398,9 @@ def make(scene_path, h5_path, outdir, steps=2000, facets=DEFAULT_FACETS,
 
 def add_common_args(ap):
     ap.add_argument("--steps", type=int, default=2000, help="steps to run (default 2000)")
-    ap.add_argument("--facets", type=int, default=DEFAULT_FACETS,
-                    help=f"facets around the drum (multiple of 4, default {DEFAULT_FACETS})")
+    ap.add_argument("--facets", type=int, default=None,
+                    help=f"facets around the drum (multiple of 4; default: the fewest whose "
+                         f"radial error is <= {FACET_TOL} x the smallest particle radius)")
     ap.add_argument("--axial-segments", type=int, default=None,
                     help="mesh segments along x (default ceil(L / (R/2)))")
     ap.add_argument("--wall-motion", choices=["surface_ang_vel", "move_mesh"],
@@ -370,6 +410,9 @@ def add_common_args(ap):
     ap.add_argument("--processors", default="* 1 1",
                     help="LIGGGHTS processors grid (default '* 1 1': slabs along x)")
     ap.add_argument("--snapshot", default="000000", help="snapshot name or 'last' (default 000000)")
+    ap.add_argument("--tangential-off", action="store_true",
+                    help="for tangential = 'none' use LIGGGHTS' 'tangential off' (unoptimised "
+                         "kernel) instead of 'no_history' with zero friction (same forces)")
     ap.add_argument("--mesh-phase", type=float, default=0.0,
                     help="turn the mesh by this fraction of a facet (0: a node at the bottom, "
                          "0.5: a facet centre at the bottom)")
@@ -391,7 +434,8 @@ def main():
         info = make(a.scene, a.initial, a.outdir, steps=a.steps, facets=a.facets,
                     axial_segments=a.axial_segments, wall_motion=a.wall_motion,
                     processors=a.processors, final_dump=a.final_dump, snapshot=a.snapshot,
-                    check_timestep=a.check_timestep, mesh_phase=a.mesh_phase)
+                    check_timestep=a.check_timestep, mesh_phase=a.mesh_phase,
+                    tangential_off=a.tangential_off)
     except (SceneError, OSError) as e:
         sys.exit(f"make_input: {e}")
     mi = info["mesh"]

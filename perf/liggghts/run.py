@@ -83,12 +83,15 @@ def check_state(d, info):
     dens = np.asarray(sc["density"])[(d["type"] - 1).astype(int)]
     m = dens * 4.0 / 3.0 * np.pi * d["radius"] ** 3
     Lx = np.sum(m * (d["y"] * d["vz"] - d["z"] * d["vy"]))
+    Ix = np.sum(m * rho ** 2)
     msg = [f"check: {len(rho)} particles; max(rho + r) - R = {out.max():+.3e} m "
            f"(max wall overlap; faceting error +-{info['mesh']['radial_error']:.2e} m)",
            f"check: mean v = ({d['vx'].mean():+.3e}, {d['vy'].mean():+.3e}, {d['vz'].mean():+.3e}) m/s, "
            f"mean omega_x = {d['omegax'].mean():+.3e} rad/s",
            f"check: L_x = {Lx:+.3e} kg m^2/s (sign of drum rotation: {'+' if info['omega'] >= 0 else '-'}), "
-           f"centre of mass y = {np.sum(m * d['y']) / m.sum():+.3e} m, z = {np.sum(m * d['z']) / m.sum():+.3e} m"]
+           f"centre of mass y = {np.sum(m * d['y']) / m.sum():+.3e} m, z = {np.sum(m * d['z']) / m.sum():+.3e} m",
+           f"check: bed rotation L_x / (I_x Omega) = "
+           f"{Lx / (Ix * info['omega']) if info['omega'] else float('nan'):.3f} (1 = solid-body rotation with the drum)"]
     ok = out.max() < 0.1 * info["rmin"]
     if sc["ends"] == "walls":
         xo = max((d["radius"] - d["x"]).max(), (d["x"] + d["radius"] - L).max())
@@ -120,6 +123,8 @@ def main():
                     help="add fix check/timestep/gran (costs time)")
     ap.add_argument("--header", action="store_true", help="print the CSV header line first")
     ap.add_argument("--timeout", type=float, default=None, help="seconds before LIGGGHTS is killed")
+    ap.add_argument("--repeat", type=int, default=1,
+                    help="run LIGGGHTS this many times and report the fastest loop (default 1)")
     a = ap.parse_args()
 
     exe = a.liggghts or shutil.which("liggghts") or shutil.which("lmp_auto")
@@ -131,6 +136,7 @@ def main():
         fail(f"{a.mpirun} not found: install openmpi-bin")
 
     workdir = a.keep or tempfile.mkdtemp(prefix="liggghts-tumbler-")
+    done = False
     try:
         want_dump = a.check or a.final_h5 is not None
         try:
@@ -138,32 +144,48 @@ def main():
                                    axial_segments=a.axial_segments, wall_motion=a.wall_motion,
                                    processors=a.processors, final_dump=want_dump,
                                    snapshot=a.snapshot, check_timestep=a.check_timestep,
-                                   mesh_phase=a.mesh_phase)
+                                   mesh_phase=a.mesh_phase, tangential_off=a.tangential_off)
         except (make_input.SceneError, OSError) as e:
             fail(f"make_input: {e}")
         cmd = [mpirun, "-np", str(a.np), "--oversubscribe", "--allow-run-as-root",
                exe, "-in", "in.tumbler"]
         env = dict(os.environ, OMP_NUM_THREADS="1")
-        try:
-            p = subprocess.run(cmd, cwd=workdir, env=env, stdout=subprocess.PIPE,
-                               stderr=subprocess.STDOUT, text=True, timeout=a.timeout)
-        except subprocess.TimeoutExpired as e:
-            out = e.stdout.decode() if isinstance(e.stdout, bytes) else (e.stdout or "")
-            fail(f"LIGGGHTS did not finish within {a.timeout} s", out)
-        out = p.stdout
-        with open(os.path.join(workdir, "screen.txt"), "w") as f:
-            f.write(out)
-        if p.returncode != 0 or "ERROR" in out:
-            fail(f"LIGGGHTS failed (exit {p.returncode}); command: {' '.join(cmd)} in {workdir}", out)
-        loops = [m for m in LOOP_RE.finditer(out) if int(m.group(3)) == a.steps]
-        if not loops:
-            fail("no 'Loop time of ... for %d steps' line in LIGGGHTS output" % a.steps, out)
-        m = loops[0]
-        secs, procs, steps, natoms = float(m.group(1)), int(m.group(2)), int(m.group(3)), int(m.group(4))
-        if natoms != info["n"]:
-            fail(f"LIGGGHTS ended with {natoms} atoms, the input had {info['n']} (lost atoms)", out)
-        if procs != a.np:
-            fail(f"LIGGGHTS ran on {procs} procs, asked for {a.np}", out)
+        load = os.getloadavg()[0]
+        if load > 0.5:
+            sys.stderr.write(f"run.py: note: load average {load:.2f} before the run; other "
+                             f"processes on this machine may slow LIGGGHTS down\n")
+        best = None
+        for rep in range(max(1, a.repeat)):
+            try:
+                p = subprocess.run(cmd, cwd=workdir, env=env, stdout=subprocess.PIPE,
+                                   stderr=subprocess.STDOUT, text=True, timeout=a.timeout)
+            except subprocess.TimeoutExpired as e:
+                out = e.stdout.decode() if isinstance(e.stdout, bytes) else (e.stdout or "")
+                fail(f"LIGGGHTS did not finish within {a.timeout} s", out)
+            out = p.stdout
+            with open(os.path.join(workdir, "screen.txt"), "w") as f:
+                f.write(out)
+            if p.returncode != 0 or "ERROR" in out:
+                fail(f"LIGGGHTS failed (exit {p.returncode}); command: {' '.join(cmd)} "
+                     f"in {workdir}", out)
+            loops = [m for m in LOOP_RE.finditer(out) if int(m.group(3)) == a.steps]
+            if not loops:
+                fail("no 'Loop time of ... for %d steps' line in LIGGGHTS output" % a.steps, out)
+            m = loops[0]
+            secs, procs, steps, natoms = (float(m.group(1)), int(m.group(2)), int(m.group(3)),
+                                          int(m.group(4)))
+            if natoms != info["n"]:
+                fail(f"LIGGGHTS ended with {natoms} atoms, the input had {info['n']} "
+                     f"(lost atoms)", out)
+            if procs != a.np:
+                fail(f"LIGGGHTS ran on {procs} procs, asked for {a.np}", out)
+            if a.repeat > 1:
+                sys.stderr.write(f"run.py: run {rep + 1}/{a.repeat}: loop time {secs:.4g} s\n")
+            best = secs if best is None else min(best, secs)
+        secs = best
+        if "not located in any whitelist" in out:
+            sys.stderr.write("run.py: note: LIGGGHTS runs this contact model unoptimised "
+                             "(not in its whitelist)\n")
         ok = True
         if want_dump:
             step, d = read_dump(os.path.join(workdir, "final.dump"))
@@ -175,11 +197,14 @@ def main():
         if a.header:
             print(HEADER)
         print(f"liggghts,{natoms},{steps},{secs:.6g},{natoms * steps / secs:.6g},{procs}")
+        done = True
         if not ok:
             sys.exit(2)
     finally:
-        if a.keep is None:
+        if a.keep is None and done:
             shutil.rmtree(workdir, ignore_errors=True)
+        elif a.keep is None:
+            sys.stderr.write(f"run.py: kept {workdir} for inspection\n")
 
 
 if __name__ == "__main__":

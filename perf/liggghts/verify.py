@@ -73,6 +73,7 @@ duration = 1.0
 """
 
 R, L, r, rho, Y, nu, V, g = 0.03, 0.18, 0.001, 1308.0, 1e7, 0.3, 1.0, 9.81
+FACETS = None
 XS = [1e-7, 0.003, 0.0075, 0.012, 0.015, 0.09, 0.1275]
 WHERE = ["periodic boundary", "triangle interior", "triangle diagonal", "triangle interior",
          "segment boundary", "slab/segment boundary", "triangle diagonal"]
@@ -94,8 +95,9 @@ def case(workdir, name, rpm, tangential, steps, np_, wall_motion="surface_ang_ve
         f.write(SCENE.format(rpm=rpm, tangential=tangential))
     m, kn = wall_kn()
     delta = m * g / kn
-    _, mi = make_input.cylinder_mesh(R, L, make_input.DEFAULT_FACETS, 12, 0.5)
-    Rf = mi["facet_radius"]
+    nf = FACETS or make_input.auto_facets(R, r)
+    c = math.cos(math.pi / nf)
+    Rf = 2 * R / (1 + c) * c   # radius of the facet planes (make_input.cylinder_mesh)
     n = len(XS)
     pos = np.column_stack([XS, np.zeros(n), np.full(n, -(Rf - r + delta))])
     with h5py.File(os.path.join(d, "initial.h5"), "w") as f:
@@ -106,7 +108,9 @@ def case(workdir, name, rpm, tangential, steps, np_, wall_motion="surface_ang_ve
         gr["species"] = np.zeros(n, np.int32)
         gr["id"] = np.arange(n, dtype=np.int64)
     info = make_input.make(scene, os.path.join(d, "initial.h5"), d, steps=steps,
-                           final_dump=True, mesh_phase=0.5, wall_motion=wall_motion)
+                           final_dump=True, mesh_phase=0.5, wall_motion=wall_motion,
+                           facets=nf)
+    assert abs(info["mesh"]["facet_radius"] - Rf) < 1e-15
     p = subprocess.run(["mpirun", "-np", str(np_), "--oversubscribe", "--allow-run-as-root",
                         "liggghts", "-in", "in.tumbler"], cwd=d, stdout=subprocess.PIPE,
                        stderr=subprocess.STDOUT, text=True)
@@ -122,7 +126,10 @@ def main():
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--np", type=int, default=2)
     ap.add_argument("--keep", default=None)
+    ap.add_argument("--facets", type=int, default=None, help="as make_input.py --facets")
     a = ap.parse_args()
+    global FACETS
+    FACETS = a.facets
     workdir = a.keep or tempfile.mkdtemp(prefix="liggghts-verify-")
     ok = True
 

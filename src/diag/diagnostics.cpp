@@ -23,10 +23,10 @@ Diagnostics::Diagnostics(const Scene& scene) : scene_(scene) {
   n_slices_ = scene.axial_slices > 0 ? scene.axial_slices : std::max(1, int(scene.length / d_max));
 }
 
-template <class Real>
-void Diagnostics::append(const Simulation<Real>& sim, std::map<std::string, std::vector<double>>& row,
+template <class Sim>
+void Diagnostics::append(const Sim& sim, std::map<std::string, std::vector<double>>& row,
                          std::map<std::string, std::string>& units) const {
-  using Space = typename Simulation<Real>::Space;
+  using Space = typename Sim::Space;
   const auto& p = sim.particles();
   const int n = p.n_local;
   const double length = scene_.length;
@@ -104,9 +104,9 @@ std::string Diagnostics::headline(const std::map<std::string, std::vector<double
   return buf;
 }
 
-template void Diagnostics::append<double>(const Simulation<double>&, std::map<std::string, std::vector<double>>&,
-                                          std::map<std::string, std::string>&) const;
-template void Diagnostics::append<float>(const Simulation<float>&, std::map<std::string, std::vector<double>>&,
-                                         std::map<std::string, std::string>&) const;
+template void Diagnostics::append(const Simulation<double>&, std::map<std::string, std::vector<double>>&,
+                                  std::map<std::string, std::string>&) const;
+template void Diagnostics::append(const Simulation<float>&, std::map<std::string, std::vector<double>>&,
+                                  std::map<std::string, std::string>&) const;
 
 }  // namespace tumbler

@@ -19,8 +19,8 @@ namespace tumbler {
 class Diagnostics {
  public:
   explicit Diagnostics(const Scene& scene);
-  template <class Real>
-  void append(const Simulation<Real>& sim, std::map<std::string, std::vector<double>>& row,
+  template <class Sim>
+  void append(const Sim& sim, std::map<std::string, std::vector<double>>& row,
               std::map<std::string, std::string>& units) const;
   std::string headline(const std::map<std::string, std::vector<double>>& row) const;
   int n_slices() const { return n_slices_; }

@@ -106,13 +106,15 @@ void append_row(hid_t parent, const std::string& name, const std::vector<double>
 }
 
 void set_attr(hid_t obj, const std::string& name, const std::string& value) {
+  // variable-length UTF-8: h5py reads it as str
   Handle type(check(H5Tcopy(H5T_C_S1), "string type"), H5Tclose);
-  H5Tset_size(type.id(), value.empty() ? 1 : value.size());
+  H5Tset_size(type.id(), H5T_VARIABLE);
+  H5Tset_cset(type.id(), H5T_CSET_UTF8);
   Handle space(check(H5Screate(H5S_SCALAR), "scalar"), H5Sclose);
   if (H5Aexists(obj, name.c_str()) > 0) H5Adelete(obj, name.c_str());
   Handle a(check(H5Acreate2(obj, name.c_str(), type.id(), space.id(), H5P_DEFAULT, H5P_DEFAULT), "attribute " + name), H5Aclose);
-  const std::string v = value.empty() ? std::string(1, '\0') : value;
-  H5Awrite(a.id(), type.id(), v.data());
+  const char* ptr = value.c_str();
+  if (H5Awrite(a.id(), type.id(), &ptr) < 0) throw H5Error("HDF5: write attribute " + name + " failed");
 }
 template <class T>
 void set_num_attr(hid_t obj, const std::string& name, T value, hid_t type) {
@@ -131,6 +133,16 @@ void set_attr_on(hid_t parent, const std::string& object, const std::string& nam
 std::string get_attr_string(hid_t obj, const std::string& name) {
   Handle a(check(H5Aopen(obj, name.c_str(), H5P_DEFAULT), "attribute " + name), H5Aclose);
   Handle type(check(H5Aget_type(a.id()), "type of " + name), H5Tclose);
+  if (H5Tis_variable_str(type.id()) > 0) {
+    Handle mtype(check(H5Tcopy(H5T_C_S1), "string"), H5Tclose);
+    H5Tset_size(mtype.id(), H5T_VARIABLE);
+    H5Tset_cset(mtype.id(), H5T_CSET_UTF8);
+    char* ptr = nullptr;
+    if (H5Aread(a.id(), mtype.id(), &ptr) < 0) throw H5Error("HDF5: read attribute " + name + " failed");
+    std::string s = ptr ? ptr : "";
+    H5free_memory(ptr);
+    return s;
+  }
   const std::size_t n = H5Tget_size(type.id());
   std::string s(n, '\0');
   Handle mtype(check(H5Tcopy(H5T_C_S1), "string"), H5Tclose);

@@ -35,9 +35,9 @@ std::vector<double> to_host3(const V& v, int n) {
 
 }  // namespace
 
-template <class Real>
+template <class Real, class ExecSpace>
 template <class F>
-void Simulation<Real>::timed(const char* stage, F&& f) {
+void Simulation<Real, ExecSpace>::timed(const char* stage, F&& f) {
   if (!profile_) { f(); return; }
   Kokkos::fence();
   Kokkos::Timer timer;
@@ -46,15 +46,15 @@ void Simulation<Real>::timed(const char* stage, F&& f) {
   times_[stage] += timer.seconds();
 }
 
-template <class Real>
-Simulation<Real>::Simulation(const Scene& scene, const HostParticles& initial) : scene_(scene) {
+template <class Real, class ExecSpace>
+Simulation<Real, ExecSpace>::Simulation(const Scene& scene, const HostParticles& initial) : scene_(scene) {
   upload(initial);
   rebuild(true, true, Real(scene_.skin));
   compute_forces_now();
 }
 
-template <class Real>
-Simulation<Real>::Simulation(const Scene& scene, const StateSnapshot& s) : scene_(scene) {
+template <class Real, class ExecSpace>
+Simulation<Real, ExecSpace>::Simulation(const Scene& scene, const StateSnapshot& s) : scene_(scene) {
   upload(s.particles);
   const int n = p_.n_local;
   to_device3(p_.f, s.f, n);
@@ -85,7 +85,7 @@ Simulation<Real>::Simulation(const Scene& scene, const StateSnapshot& s) : scene
     if (!s.list_gid.empty()) to_device3(spare_.hist, s.list_hist, s.list_gid.size());
   }
   list_ = spare_;
-  spare_ = NeighborList<Real, Space>{};
+  spare_ = NeighborList<Real, ExecSpace>{};
   // No wrap (raw positions stay bitwise as saved), keep x_build so the next
   // regular rebuild happens at the same step as in an uninterrupted run, and
   // list with twice the skin: every particle may be skin/2 from x_build now
@@ -93,8 +93,8 @@ Simulation<Real>::Simulation(const Scene& scene, const StateSnapshot& s) : scene
   rebuild(false, false, Real(2 * scene_.skin));
 }
 
-template <class Real>
-void Simulation<Real>::upload(const HostParticles& hp) {
+template <class Real, class ExecSpace>
+void Simulation<Real, ExecSpace>::upload(const HostParticles& hp) {
   const int n = int(hp.size());
   p_.n_local = n;
   p_.n_ghost = 0;
@@ -118,8 +118,8 @@ void Simulation<Real>::upload(const HostParticles& hp) {
   params_.cyl_radius = Real(scene_.cyl_radius());
 }
 
-template <class Real>
-void Simulation<Real>::rebuild(bool wrap, bool reset_build_positions, Real build_skin) {
+template <class Real, class ExecSpace>
+void Simulation<Real, ExecSpace>::rebuild(bool wrap, bool reset_build_positions, Real build_skin) {
   const Space space;
   const Real length = Real(scene_.length);
   const Real range = Real(2 * scene_.max_radius()) + build_skin;
@@ -177,8 +177,8 @@ void Simulation<Real>::rebuild(bool wrap, bool reset_build_positions, Real build
   ++n_rebuilds_;
 }
 
-template <class Real>
-void Simulation<Real>::compute_forces_now() {
+template <class Real, class ExecSpace>
+void Simulation<Real, ExecSpace>::compute_forces_now() {
   const double t = time();
   params_.omega = Real(omega_at(t));
   params_.gravity = {0, 0, t >= scene_.gravity_start ? Real(-scene_.gravity) : Real(0)};
@@ -194,8 +194,8 @@ void Simulation<Real>::compute_forces_now() {
   });
 }
 
-template <class Real>
-void Simulation<Real>::step() {
+template <class Real, class ExecSpace>
+void Simulation<Real, ExecSpace>::step() {
   const Space space;
   const Real dt = Real(scene_.dt);
   Real max_disp_sq = 0;
@@ -212,8 +212,8 @@ void Simulation<Real>::step() {
   timed("integrate", [&] { integrate_second_half(space, dt, p_); });
 }
 
-template <class Real>
-void Simulation<Real>::check_state() {
+template <class Real, class ExecSpace>
+void Simulation<Real, ExecSpace>::check_state() {
   const Space space;
   const FaultReport fault = find_fault(space, p_, Real(scene_.cyl_radius()), Real(scene_.length), !scene_.periodic);
   auto describe = [&](int i) {
@@ -242,8 +242,8 @@ void Simulation<Real>::check_state() {
   }
 }
 
-template <class Real>
-StateSnapshot Simulation<Real>::snapshot() const {
+template <class Real, class ExecSpace>
+StateSnapshot Simulation<Real, ExecSpace>::snapshot() const {
   StateSnapshot s;
   s.step = step_;
   s.wall_angle = wall_angle_;
@@ -287,8 +287,8 @@ StateSnapshot Simulation<Real>::snapshot() const {
   return s;
 }
 
-template <class Real>
-HostParticles Simulation<Real>::particles_by_gid() const {
+template <class Real, class ExecSpace>
+HostParticles Simulation<Real, ExecSpace>::particles_by_gid() const {
   const StateSnapshot s = snapshot();
   const auto& in = s.particles;
   std::vector<int> order(in.size());
@@ -307,5 +307,8 @@ HostParticles Simulation<Real>::particles_by_gid() const {
 
 template class Simulation<double>;
 template class Simulation<float>;
+#if TUMBLER_HAS_EXTRA_SERIAL
+template class Simulation<double, Kokkos::Serial>;
+#endif
 
 }  // namespace tumbler

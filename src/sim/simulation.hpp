@@ -19,6 +19,7 @@
 #include "../../kernels/reorder.hpp"
 #include "../scene/contact_params.hpp"
 #include "../state/insertion.hpp"
+#include "backends.hpp"
 
 namespace tumbler {
 
@@ -43,10 +44,10 @@ struct StateSnapshot {
 // Wall-clock seconds per pipeline stage (filled when profiling is on).
 using StageTimes = std::map<std::string, double>;
 
-template <class Real>
+template <class Real, class ExecSpace = Kokkos::DefaultExecutionSpace>
 class Simulation {
  public:
-  using Space = Kokkos::DefaultExecutionSpace;
+  using Space = ExecSpace;
 
   Simulation(const Scene& scene, const HostParticles& initial);
   Simulation(const Scene& scene, const StateSnapshot& restart);
@@ -102,5 +103,9 @@ class Simulation {
 
 extern template class Simulation<double>;
 extern template class Simulation<float>;
+#if TUMBLER_HAS_EXTRA_SERIAL
+// the Serial build of the pipeline, for backend comparisons
+extern template class Simulation<double, Kokkos::Serial>;
+#endif
 
 }  // namespace tumbler

@@ -1,0 +1,36 @@
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+add_executable(tumbler_tests
+  test_main.cpp
+  test_backends.cpp
+  test_contact_constants.cpp
+  test_contact_physics.cpp
+  test_binning_neighbors.cpp
+  test_pipeline.cpp
+  test_scene.cpp
+  test_io.cpp
+  test_diagnostics.cpp)
+target_link_libraries(tumbler_tests PRIVATE tumbler_core Catch2::Catch2)
+target_compile_options(tumbler_tests PRIVATE ${TUMBLER_WARNINGS})
+target_compile_definitions(tumbler_tests PRIVATE TUMBLER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+set(TUMBLER_TEST_ENV "OMP_PROC_BIND=false;OMP_NUM_THREADS=2")
+catch_discover_tests(tumbler_tests PROPERTIES ENVIRONMENT "${TUMBLER_TEST_ENV}")
+
+# MPI: the same binary's [mpi] tests at 2 ranks
+find_program(TUMBLER_MPIEXEC NAMES mpirun mpiexec REQUIRED)
+set(TUMBLER_MPI_FLAGS --oversubscribe)
+execute_process(COMMAND id -u OUTPUT_VARIABLE TUMBLER_UID OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(TUMBLER_UID STREQUAL "0")
+  list(APPEND TUMBLER_MPI_FLAGS --allow-run-as-root)
+endif()
+add_test(NAME mpi_np2 COMMAND ${TUMBLER_MPIEXEC} ${TUMBLER_MPI_FLAGS} -np 2 $<TARGET_FILE:tumbler_tests> "[mpi]")
+set_tests_properties(mpi_np2 PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false;OMP_NUM_THREADS=1")
+
+# Whole-program tests driven by shell/python (tests/cli/*.sh)
+set(TUMBLER_PY /usr/bin/python3)
+foreach(t threads_bitwise restart_bitwise sigterm_restart corrupt_checkpoint cli_errors float_build hdf5_xdmf)
+  add_test(NAME cli_${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/${t}.sh $<TARGET_FILE:tumbler>
+                                 ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_${t})
+  set_tests_properties(cli_${t} PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false;TUMBLER_PY=${TUMBLER_PY}")
+endforeach()

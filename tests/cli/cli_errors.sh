@@ -1,0 +1,19 @@
+# Command-line behaviour: clear errors, exit codes, info.
+source "$(dirname "$0")/common.sh"
+rc=0; "$TUMBLER" run "$SCENE" --set tumbler.rmp=3 > out.log 2> err.log || rc=$?
+[ "$rc" = 2 ] || fail "bad key: exit code $rc"
+grep -q "tumbler.rmp" err.log && grep -q "did you mean 'rpm'" err.log || fail "bad key message: $(cat err.log)"
+rc=0; "$TUMBLER" run "$SCENE" --set time.dt=1e-3 > out.log 2> err.log || rc=$?
+[ "$rc" = 2 ] && grep -q "stability bound" err.log || fail "dt guard: $(cat err.log)"
+rc=0; "$TUMBLER" run /no/such.toml > out.log 2> err.log || rc=$?
+[ "$rc" = 2 ] && grep -q "/no/such.toml" err.log || fail "missing file"
+"$TUMBLER" run "$SCENE" --out once --max-steps 10 > out.log
+rc=0; "$TUMBLER" run "$SCENE" --out once --max-steps 10 > out.log 2> err.log || rc=$?
+[ "$rc" = 2 ] && grep -q -- "--force" err.log || fail "existing output directory not protected"
+"$TUMBLER" run "$SCENE" --out once --max-steps 10 --force > out.log || fail "--force"
+"$TUMBLER" check "$SCENE" | grep -q "small-small" || fail "check prints constants"
+"$TUMBLER" info > info.log
+grep -q "default execution space: OpenMP" info.log || fail "OpenMP is not the default: $(cat info.log)"
+grep -q "backends:.*Serial" info.log || fail "Serial not enabled"
+grep -q "^MPI" info.log && grep -q "^HDF5" info.log || fail "versions missing"
+"$TUMBLER" --version | grep -q "Kokkos 3" || fail "--version"

@@ -1,0 +1,97 @@
+// Backend portability: one kernel on every enabled backend; the whole
+// pipeline gives bitwise the same trajectory on Serial and OpenMP; an MPI
+// smoke test that runs at 2 ranks under CTest.
+#include <catch2/catch.hpp>
+#include <mpi.h>
+
+#include "../kernels/integrate.hpp"
+#include <random>
+
+#include "helpers.hpp"
+
+using namespace tumbler;
+using namespace tumbler::test;
+
+TEMPLATE_LIST_TEST_CASE("a Kokkos kernel runs on every backend", "[backend]", EnabledBackends) {
+  Particles<double, TestType> p;
+  p.reserve(100, false);
+  p.n_local = 100;
+  Kokkos::parallel_for("test::init", Kokkos::RangePolicy<TestType>(0, 100), KOKKOS_LAMBDA(int i) {
+    p.mass(i) = 2.0; p.radius(i) = 0.5;
+    for (int d = 0; d < 3; ++d) { p.f(i, d) = 4.0; p.t(i, d) = 0; p.v(i, d) = 0; p.w(i, d) = 0; p.x(i, d) = i; p.x_build(i, d) = i; }
+  });
+  const double disp_sq = integrate_first_half(TestType(), 0.5, p);
+  auto v = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.v);
+  CHECK(v(42, 1) == 0.5);                            // 0.5 dt f/m = 0.25 * 4 / 2
+  CHECK(disp_sq == Approx(3 * 0.25 * 0.25));         // x += dt v = 0.25 per axis
+}
+
+namespace {
+Scene small_tumbler() {
+  return load_scene_from_string(
+      R"(
+seed = 3
+[tumbler]
+diameter = 0.04
+length = 0.03
+rpm = 30.0
+fill = 0.3
+fill_packing = 0.6
+[species.small]
+diameter = 0.002
+density = 1308.0
+volume_fraction = 0.5
+[species.large]
+diameter = 0.004
+density = 1308.0
+volume_fraction = 0.5
+[material]
+youngs_modulus = 1.0e7
+poisson_ratio = 0.3
+restitution = 0.87
+friction = 0.7
+characteristic_velocity = 1.0
+[time]
+dt = 5.0e-6
+duration = 1.0
+)",
+      "small-tumbler.toml");
+}
+}  // namespace
+
+#if TUMBLER_HAS_EXTRA_SERIAL
+TEST_CASE("Serial and the default backend give bitwise the same trajectory", "[backend][bitwise]") {
+  const Scene s = small_tumbler();
+  HostParticles initial = insert_particles(s);
+  REQUIRE(initial.size() > 400);
+  std::mt19937 rng(1);  // random velocities: contacts from the first steps on
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  for (auto& v : initial.v) v = u(rng);
+  Simulation<double, Kokkos::Serial> serial(s, initial);
+  Simulation<double> parallel(s, initial);
+  serial.run_steps(2000);
+  parallel.run_steps(2000);
+  const HostParticles a = serial.particles_by_gid(), b = parallel.particles_by_gid();
+  INFO(initial.size() << " particles, " << Kokkos::DefaultExecutionSpace::name() << " vs Serial");
+  REQUIRE(a.size() == b.size());
+  CHECK(a.x == b.x);
+  CHECK(a.v == b.v);
+  CHECK(a.w == b.w);
+  CHECK(serial.measure().n_contacts > 10);  // it was a real test with contacts
+}
+#endif
+
+TEST_CASE("MPI runs at the size CTest asks for", "[mpi]") {
+  int size = 0, rank = 0;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  int sum = 0;
+  MPI_Allreduce(&rank, &sum, 1, MPI_INT, MPI_SUM, MPI_COMM_WORLD);
+  CHECK(sum == size * (size - 1) / 2);
+  // each rank runs the pipeline on the same scene: identical results
+  Simulation<double> sim(small_tumbler(), insert_particles(small_tumbler()));
+  sim.run_steps(50);
+  double x0 = sim.particles_by_gid().x[0], x0_root = x0;
+  MPI_Bcast(&x0_root, 1, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  CHECK(x0 == x0_root);
+}

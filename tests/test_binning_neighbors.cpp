@@ -1,0 +1,123 @@
+// Binning against Kokkos::BinSort, neighbor lists against an O(N^2) search
+// with periodic images, on every backend.
+#include <catch2/catch.hpp>
+
+#include <Kokkos_Sort.hpp>
+#include <random>
+#include <set>
+
+#include "../kernels/halo.hpp"
+#include "../kernels/neighbor.hpp"
+#include "helpers.hpp"
+
+using namespace tumbler;
+
+namespace {
+template <class Space>
+Particles<double, Space> random_particles(int n, double length, double big_r, unsigned seed) {
+  Particles<double, Space> p;
+  p.reserve(3 * n, false);
+  p.n_local = n;
+  auto hx = Kokkos::create_mirror_view(p.x);
+  auto hr = Kokkos::create_mirror_view(p.radius);
+  auto hg = Kokkos::create_mirror_view(p.gid);
+  auto hi = Kokkos::create_mirror_view(p.image);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int i = 0; i < n; ++i) {
+    hx(i, 0) = u(rng) * length;
+    hx(i, 1) = (2 * u(rng) - 1) * big_r * 0.7;
+    hx(i, 2) = (2 * u(rng) - 1) * big_r * 0.7;
+    hr(i) = 0.001 + 0.0015 * u(rng);
+    hg(i) = 1000 + 7 * i;  // not equal to the index
+    hi(i) = 0;
+  }
+  Kokkos::deep_copy(p.x, hx);
+  Kokkos::deep_copy(p.radius, hr);
+  Kokkos::deep_copy(p.gid, hg);
+  Kokkos::deep_copy(p.image, hi);
+  return p;
+}
+}  // namespace
+
+TEMPLATE_LIST_TEST_CASE("binning agrees with Kokkos::BinSort", "[binning]", EnabledBackends) {
+  const int n = 3000;
+  auto p = random_particles<TestType>(n, 0.05, 0.02, 11);
+  const double lo[3] = {0, -0.02, -0.02}, hi[3] = {0.05, 0.02, 0.02};
+  const CellGrid<double> grid = make_grid(lo, hi, 0.004);
+  Bins<TestType> bins;
+  bin_particles(TestType(), grid, 0.05, p, n, bins);
+
+  using KeyView = Kokkos::View<double* [3], typename TestType::memory_space>;
+  KeyView keys("keys", n);
+  Kokkos::deep_copy(keys, Kokkos::subview(p.x, std::make_pair(0, n), Kokkos::ALL));
+  using Op = Kokkos::BinOp3D<KeyView>;
+  int nb[3] = {grid.n[0], grid.n[1], grid.n[2]};
+  double mn[3] = {lo[0], lo[1], lo[2]}, mx[3] = {hi[0], hi[1], hi[2]};
+  Kokkos::BinSort<KeyView, Op, TestType> sorter(keys, Op(nb, mn, mx), false);
+  sorter.create_permute_vector();
+  auto ref_count = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sorter.get_bin_count());
+  auto ref_offset = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sorter.get_bin_offsets());
+  auto ref_perm = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sorter.get_permute_vector());
+  auto off = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), bins.offsets);
+  auto ent = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), bins.entries);
+  REQUIRE(int(ref_count.extent(0)) == grid.n_cells());
+  int mismatches = 0;
+  for (int c = 0; c < grid.n_cells(); ++c) {
+    std::set<int> mine(&ent(off(c)), &ent(off(c)) + (off(c + 1) - off(c)));
+    std::set<int> ref(&ref_perm(ref_offset(c)), &ref_perm(ref_offset(c)) + ref_count(c));
+    if (mine != ref) ++mismatches;
+    // and ours is sorted within each cell (reproducible order)
+    for (int a = off(c) + 1; a < off(c + 1); ++a) CHECK(ent(a - 1) < ent(a));
+  }
+  CHECK(mismatches == 0);
+}
+
+TEMPLATE_LIST_TEST_CASE("neighbor list equals a brute-force search with periodic images", "[neighbor]",
+                        EnabledBackends) {
+  const int n = 1500;
+  const double length = 0.04, big_r = 0.02, skin = 0.0005;
+  auto p = random_particles<TestType>(n, length, big_r, 5);
+  const double r_max = 0.0025;
+  const double range = 2 * r_max + skin;
+  HaloPlan<TestType> halo;
+  plan_periodic_halo(TestType(), length, range, p, halo);
+  p.n_ghost = halo.n;
+  refresh_self_halo(TestType(), halo, p, true);
+  const double lo[3] = {-2 * range, -big_r, -big_r}, hi[3] = {length + 2 * range, big_r, big_r};
+  const CellGrid<double> grid = make_grid(lo, hi, range);
+  Bins<TestType> bins;
+  bin_particles(TestType(), grid, length, p, p.n_total(), bins);
+  NeighborList<double, TestType> none, list;
+  Kokkos::View<int*, typename TestType::memory_space> old_row("old_row", n);
+  build_neighbor_list(TestType(), grid, bins, p, length, skin, none,
+                      Kokkos::View<const int*, typename TestType::memory_space>(old_row), true, list);
+
+  auto hx = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.x);
+  auto hr = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.radius);
+  auto hg = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.gid);
+  auto off = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.offsets);
+  auto ngid = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.nbr_gid);
+  std::set<std::pair<GlobalId, GlobalId>> mine, ref;
+  for (int i = 0; i < n; ++i) {
+    for (int k = off(i); k < off(i + 1); ++k) {
+      mine.insert({hg(i), ngid(k)});
+      if (k > off(i)) CHECK(ngid(k - 1) < ngid(k));  // rows sorted by global id
+    }
+    for (int j = 0; j < n; ++j) {
+      if (j == i) continue;
+      double dx = hx(i, 0) - hx(j, 0);
+      dx -= length * std::round(dx / length);  // minimum image
+      const double dy = hx(i, 1) - hx(j, 1), dz = hx(i, 2) - hx(j, 2);
+      const double cut = hr(i) + hr(j) + skin;
+      if (dx * dx + dy * dy + dz * dz < cut * cut) ref.insert({hg(i), hg(j)});
+    }
+  }
+  CHECK(ref.size() > 1000);
+  CHECK(mine == ref);
+  auto nb = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.nbr);
+  int seam_pairs = 0;  // pairs found through a ghost image
+  for (int k = 0; k < off(n); ++k) seam_pairs += nb(k) >= n ? 1 : 0;
+  CHECK(seam_pairs > 10);
+  CHECK(halo.n > 0);
+}

@@ -1,0 +1,117 @@
+// HDF5 snapshot round trip, checkpoint round trip and integrity checks.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+
+#include "helpers.hpp"
+#include "io/checkpoint.hpp"
+#include "io/h5.hpp"
+#include "io/run_output.hpp"
+
+using namespace tumbler;
+using namespace tumbler::test;
+namespace fs = std::filesystem;
+
+namespace {
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("tumbler-test-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+}  // namespace
+
+TEST_CASE("a snapshot round-trips through the HDF5 file", "[io]") {
+  const Scene s = make_scene({"tumbler.diameter=0.05", "tumbler.length=0.03", "tumbler.fill=0.3"});
+  const HostParticles p = insert_particles(s);
+  const fs::path dir = fresh_dir("snap");
+  {
+    RunOutput out(dir.string(), true, s.resolved_toml, s.source, long(p.size()));
+    out.append_series({{"time", {0.0}}, {"f_large", {0.1, 0.2, 0.3}}}, {{"time", "s"}});
+    out.append_series({{"time", {0.5}}, {"f_large", {0.4, 0.5, 0.6}}}, {{"time", "s"}});
+    out.write_snapshot(p, 1.25, 250000, 0.5);
+  }
+  h5::Handle f = h5::open_file((dir / "tumbler.h5").string(), false);
+  h5::Handle g = h5::open_group(f.id(), "snapshots/000000250000");
+  CHECK(h5::read_doubles(g.id(), "position") == p.x);
+  CHECK(h5::read_doubles(g.id(), "radius") == p.radius);
+  CHECK(h5::read_ints(g.id(), "species") == p.species);
+  CHECK(h5::read_int64s(g.id(), "id") == p.gid);
+  CHECK(h5::get_attr_double(g.id(), "time") == 1.25);
+  h5::Handle series = h5::open_group(f.id(), "series");
+  CHECK(h5::read_doubles(series.id(), "time") == std::vector<double>{0.0, 0.5});
+  CHECK(h5::read_doubles(series.id(), "f_large") == std::vector<double>{0.1, 0.2, 0.3, 0.4, 0.5, 0.6});
+  CHECK_THAT(h5::get_attr_string(f.id(), "scene_toml"), Catch::Contains("diameter"));
+  std::ifstream x(dir / "tumbler.xdmf");
+  std::string xdmf((std::istreambuf_iterator<char>(x)), std::istreambuf_iterator<char>());
+  CHECK_THAT(xdmf, Catch::Contains("tumbler.h5:/snapshots/000000250000/position"));
+  CHECK_THAT(xdmf, Catch::Contains("<Time Value=\"1.25\"/>"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a checkpoint round-trips and a corrupt one is refused, the previous used", "[io][checkpoint]") {
+  const Scene s = make_scene({"tumbler.ends=walls", "tumbler.diameter=0.03", "tumbler.length=0.02", "gravity.g=9.81",
+                              "species.large.diameter=0.003", "tumbler.fill=0.4"});
+  Simulation<double> sim(s, insert_particles(s));
+  const fs::path dir = fresh_dir("ckpt");
+  sim.run_steps(500);
+  const std::string first = write_checkpoint(dir.string(), {s.resolved_toml, s.source, s.seed, sim.snapshot()});
+  sim.run_steps(500);
+  const std::string second = write_checkpoint(dir.string(), {s.resolved_toml, s.source, s.seed, sim.snapshot()});
+  const Checkpoint back = read_checkpoint(second);
+  const StateSnapshot now = sim.snapshot();
+  CHECK(back.state.particles.x == now.particles.x);
+  CHECK(back.state.list_hist == now.list_hist);
+  CHECK(back.state.step == 1000);
+  CHECK(back.scene_toml == s.resolved_toml);
+
+  // flip bytes in the middle of the newest file: checksum or HDF5 catches it
+  {
+    std::fstream f(second, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(0, std::ios::end);
+    const auto size = f.tellp();
+    f.seekp(size / 2);
+    const std::string junk(64, '\x5a');
+    f.write(junk.data(), junk.size());
+  }
+  CHECK_THROWS_AS(read_checkpoint(second), CheckpointError);
+  std::string used;
+  std::vector<std::string> warnings;
+  const Checkpoint prev = load_latest_checkpoint(dir.string(), used, warnings);
+  CHECK(used == first);
+  REQUIRE(warnings.size() == 1);
+  CHECK_THAT(warnings[0], Catch::Contains(second));
+  // a truncated file
+  fs::resize_file(first, fs::file_size(first) / 3);
+  CHECK_THROWS_WITH(read_checkpoint(first), Catch::Contains(first));
+  // keeping the newest two
+  for (int k = 0; k < 3; ++k) {
+    sim.run_steps(10);
+    write_checkpoint(dir.string(), {s.resolved_toml, s.source, s.seed, sim.snapshot()});
+  }
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) n += e.path().extension() == ".h5" ? 1 : 0;
+  CHECK(n == 2);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("restart from a snapshot continues bitwise (in process)", "[io][restart]") {
+  const Scene s = make_scene({"tumbler.diameter=0.03", "tumbler.length=0.024", "gravity.g=9.81", "tumbler.rpm=30",
+                              "species.large.diameter=0.003", "tumbler.fill=0.4"});
+  const HostParticles initial = insert_particles(s);
+  Simulation<double> straight(s, initial);
+  straight.run_steps(6000);
+  Simulation<double> first(s, initial);
+  first.run_steps(3000);
+  const Checkpoint c = read_checkpoint(write_checkpoint(fresh_dir("restart").string(),
+                                                        {s.resolved_toml, s.source, s.seed, first.snapshot()}));
+  Simulation<double> second(s, c.state);
+  second.run_steps(3000);
+  const auto a = straight.particles_by_gid(), b = second.particles_by_gid();
+  CHECK(a.x == b.x);
+  CHECK(a.v == b.v);
+  CHECK(a.w == b.w);
+  CHECK(straight.wall_angle() == second.wall_angle());
+}

@@ -1,0 +1,89 @@
+// Scene validation: every class of bad input gives a SceneError that names
+// the file and the key; overrides go through the same checks.
+#include <catch2/catch.hpp>
+
+#include <fstream>
+
+#include "helpers.hpp"
+
+using namespace tumbler;
+using namespace tumbler::test;
+
+namespace {
+std::string error_of(const std::vector<std::string>& overrides, const std::string& text = base_scene_toml()) {
+  try {
+    load_scene_from_string(text, "bad.toml", overrides);
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST_CASE("the base scene and every shipped scene load", "[scene]") {
+  CHECK_NOTHROW(make_scene());
+  CHECK(species_index(make_scene(), "small") == kSmall);  // alphabetical order
+  CHECK(species_index(make_scene(), "large") == kLarge);
+  for (const char* f : {"demo.toml", "ci.toml", "bench_20k.toml", "bench_50k.toml", "paper_1m.toml",
+                        "paper_short.toml", "short_scaled.toml"}) {
+    INFO(f);
+    CHECK_NOTHROW(load_scene(std::string(TUMBLER_SOURCE_DIR) + "/inputs/" + f));
+  }
+}
+
+TEST_CASE("unknown keys are rejected with a suggestion", "[scene][errors]") {
+  const std::string m = error_of({"tumbler.diamter=0.1"});
+  CHECK_THAT(m, Catch::Contains("bad.toml"));
+  CHECK_THAT(m, Catch::Contains("tumbler.diamter"));
+  CHECK_THAT(m, Catch::Contains("did you mean 'diameter'"));
+  CHECK_THAT(error_of({"tumblr.rpm=3"}), Catch::Contains("did you mean 'tumbler'"));
+  CHECK_THAT(error_of({"species.small.densty=1000"}), Catch::Contains("did you mean 'density'"));
+}
+
+TEST_CASE("wrong types are rejected", "[scene][errors]") {
+  CHECK_THAT(error_of({"tumbler.diameter=\"wide\""}), Catch::Contains("tumbler.diameter") && Catch::Contains("number"));
+  CHECK_THAT(error_of({"tumbler.ends=open"}), Catch::Contains("tumbler.ends") && Catch::Contains("'periodic'"));
+  CHECK_THAT(error_of({"neighbor.reorder=3"}), Catch::Contains("neighbor.reorder") && Catch::Contains("true or false"));
+  CHECK_THAT(error_of({"seed=1.5"}), Catch::Contains("seed") && Catch::Contains("integer"));
+}
+
+TEST_CASE("missing required keys are named", "[scene][errors]") {
+  std::string text = base_scene_toml();
+  const auto pos = text.find("youngs_modulus = 1.0e7\n");
+  text.erase(pos, std::string("youngs_modulus = 1.0e7\n").size());
+  CHECK_THAT(error_of({}, text), Catch::Contains("material.youngs_modulus") && Catch::Contains("missing"));
+  std::string no_time = base_scene_toml();
+  no_time.replace(no_time.find("duration = 1.0"), 14, "");
+  CHECK_THAT(error_of({}, no_time), Catch::Contains("time.duration") && Catch::Contains("turns"));
+}
+
+TEST_CASE("non-physical values are rejected with the allowed range", "[scene][errors]") {
+  CHECK_THAT(error_of({"species.small.diameter=-0.002"}),
+             Catch::Contains("species.small.diameter") && Catch::Contains("allowed range"));
+  CHECK_THAT(error_of({"material.restitution=0.0"}), Catch::Contains("material.restitution") && Catch::Contains("(0, 1]"));
+  CHECK_THAT(error_of({"material.restitution=1.2"}), Catch::Contains("material.restitution"));
+  CHECK_THAT(error_of({"tumbler.fill=0.9"}), Catch::Contains("tumbler.fill") && Catch::Contains("0.35"));
+  CHECK_THAT(error_of({"species.small.volume_fraction=0.7"}), Catch::Contains("sum to"));
+  CHECK_THAT(error_of({"tumbler.length=0.01"}), Catch::Contains("tumbler.length") && Catch::Contains("interaction ranges"));
+}
+
+TEST_CASE("syntax errors give file, line and column", "[scene][errors]") {
+  const std::string m = error_of({}, "[tumbler\ndiameter = 1");
+  CHECK_THAT(m, Catch::Contains("bad.toml:1:"));
+  CHECK_THAT(m, Catch::Contains("syntax"));
+}
+
+TEST_CASE("overrides change values and go through validation", "[scene]") {
+  const Scene s = make_scene({"species.large.diameter=0.004", "tumbler.rpm=15"});
+  CHECK(s.species[kLarge].diameter == 0.004);
+  CHECK_THAT(error_of({"species.large.diameter=0.004", "time.turns=2", "tumbler.rpm=15"}), Catch::Contains("time.duration"));
+  const Scene t = load_scene_from_string(std::string(base_scene_toml()).replace(base_scene_toml().find("duration = 1.0"), 14, "turns = 2.0"),
+                                         "t.toml", {"tumbler.rpm=15"});
+  CHECK(t.duration == Approx(8.0));
+  CHECK_THAT(error_of({"no_equals_sign"}), Catch::Contains("key.path=value"));
+  CHECK_THAT(error_of({"time.dt=abc"}), Catch::Contains("time.dt") && Catch::Contains("number"));
+}
+
+TEST_CASE("a missing scene file is reported by name", "[scene][errors]") {
+  CHECK_THROWS_WITH(load_scene("/nonexistent/scene.toml"), Catch::Contains("/nonexistent/scene.toml"));
+}
