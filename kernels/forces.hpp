@@ -31,19 +31,18 @@ struct ForceParams {
 template <class Model, class Space, class Real>
 void compute_forces(const Space& space, const ForceParams<Real>& prm, const Particles<Real, Space>& p,
                     const NeighborList<Real, Space>& list) {
-  constexpr bool kTan = Model::has_tangential;
   const auto offsets = list.offsets;
   const auto nbr = list.nbr;
   const auto nbr_gid = list.nbr_gid;
   const auto hist = list.hist;
   Kokkos::parallel_for(
       "tumbler::forces", Kokkos::RangePolicy<Space>(space, 0, p.n_local), KOKKOS_LAMBDA(int i) {
+        (void)hist;  // nvcc: a lambda may not first-capture inside if constexpr
         const GlobalId gi = p.gid(i);
         const Real ri = p.radius(i), mi = p.mass(i);
         const int si = p.species(i);
         const Vec3<Real> xi = load3(p.x, i), vi = load3(p.v, i), wi = load3(p.w, i);
         const Real xi_axial = xi.x;
-        const int img_i = p.image(i);
         Vec3<Real> f = mi * prm.gravity;
         Vec3<Real> t{0, 0, 0};
         Real max_ratio = 0;
@@ -57,7 +56,7 @@ void compute_forces(const Space& space, const ForceParams<Real>& prm, const Part
           const Real dist_sq = dx * dx + dy * dy + dz * dz;
           const Real sum_r = ra + rb;
           if (dist_sq >= sum_r * sum_r) {
-            if constexpr (kTan) { hist(k, 0) = 0; hist(k, 1) = 0; hist(k, 2) = 0; }
+            if constexpr (Model::has_tangential) { hist(k, 0) = 0; hist(k, 1) = 0; hist(k, 2) = 0; }
             continue;
           }
           const Real dist = tsqrt(dist_sq);
@@ -67,12 +66,12 @@ void compute_forces(const Space& space, const ForceParams<Real>& prm, const Part
           const Real r_eff = ra * rb / sum_r;
           const Real m_eff = ma * mb / (ma + mb);
           Vec3<Real> s{0, 0, 0};
-          if constexpr (kTan) s = load3(hist, k);
-          const ContactResult<Real> res = hooke_history<Real, kTan>(
+          if constexpr (Model::has_tangential) s = load3(hist, k);
+          const ContactResult<Real> res = hooke_history<Real, Model::has_tangential>(
               prm.table.pair[p.species(a)][p.species(b)], r_eff, m_eff, delta, n,
               load3(p.v, a) - load3(p.v, b), ra - Real(0.5) * delta, load3(p.w, a),
               rb - Real(0.5) * delta, load3(p.w, b), prm.dt, s);
-          if constexpr (kTan) store3(hist, k, s);
+          if constexpr (Model::has_tangential) store3(hist, k, s);
           if (i_is_a) { f = f + res.force_i; t = t + res.torque_i; }
           else        { f = f - res.force_i; t = t + res.torque_j; }
           const Real ratio = delta / (ra < rb ? ra : rb);
@@ -80,28 +79,27 @@ void compute_forces(const Space& space, const ForceParams<Real>& prm, const Part
         }
         // rotating cylinder
         Vec3<Real> s_cyl{0, 0, 0};
-        if constexpr (kTan) s_cyl = load3(p.hist_cyl, i);
-        const WallContact<Real> cyl = cylinder_contact<Real, kTan>(prm.table.wall[si], prm.cyl_radius,
+        if constexpr (Model::has_tangential) s_cyl = load3(p.hist_cyl, i);
+        const WallContact<Real> cyl = cylinder_contact<Real, Model::has_tangential>(prm.table.wall[si], prm.cyl_radius,
                                                                    prm.omega, prm.dt, xi, vi, wi, ri, mi, s_cyl);
-        if constexpr (kTan) store3(p.hist_cyl, i, s_cyl);
+        if constexpr (Model::has_tangential) store3(p.hist_cyl, i, s_cyl);
         f = f + cyl.force;
         t = t + cyl.torque;
         if (cyl.overlap_ratio > max_ratio) max_ratio = cyl.overlap_ratio;
         p.wall_torque_x(i) = cyl.axial_torque_on_wall;
         if constexpr (Model::has_end_walls) {
           Vec3<Real> s_lo{0, 0, 0}, s_hi{0, 0, 0};
-          if constexpr (kTan) { s_lo = load3(p.hist_end_lo, i); s_hi = load3(p.hist_end_hi, i); }
-          const WallContact<Real> lo = plate_contact<Real, kTan>(prm.table.wall[si], Vec3<Real>{1, 0, 0},
+          if constexpr (Model::has_tangential) { s_lo = load3(p.hist_end_lo, i); s_hi = load3(p.hist_end_hi, i); }
+          const WallContact<Real> lo = plate_contact<Real, Model::has_tangential>(prm.table.wall[si], Vec3<Real>{1, 0, 0},
                                                                  xi_axial, prm.dt, vi, wi, ri, mi, s_lo);
-          const WallContact<Real> hi = plate_contact<Real, kTan>(prm.table.wall[si], Vec3<Real>{-1, 0, 0},
+          const WallContact<Real> hi = plate_contact<Real, Model::has_tangential>(prm.table.wall[si], Vec3<Real>{-1, 0, 0},
                                                                  prm.length - xi_axial, prm.dt, vi, wi, ri, mi, s_hi);
-          if constexpr (kTan) { store3(p.hist_end_lo, i, s_lo); store3(p.hist_end_hi, i, s_hi); }
+          if constexpr (Model::has_tangential) { store3(p.hist_end_lo, i, s_lo); store3(p.hist_end_hi, i, s_hi); }
           f = f + lo.force + hi.force;
           t = t + lo.torque + hi.torque;
           if (lo.overlap_ratio > max_ratio) max_ratio = lo.overlap_ratio;
           if (hi.overlap_ratio > max_ratio) max_ratio = hi.overlap_ratio;
         }
-        (void)img_i;
         store3(p.f, i, f);
         store3(p.t, i, t);
         p.overlap_ratio(i) = max_ratio;
