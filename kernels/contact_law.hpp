@@ -45,15 +45,19 @@ struct ContactResult {
   Vec3<Real> torque_j;   // -c_j (n x F_t)
 };
 
-// One contact with overlap delta > 0. dv = v_i - v_j at the centres.
-// c_i, c_j: contact arms (R - delta/2; 0 for a wall's side). w_i, w_j spins.
-// s: tangential history (elastic displacement), updated in place.
+// gamma_n = sqrt(4 m* kn / (1 + (pi / ln e)^2))
+template <class Real>
+KOKKOS_INLINE_FUNCTION Real hooke_gamma_n(const ContactCoeffs<Real>& c, Real m_eff, Real kn) {
+  return tsqrt(c.damp_factor * m_eff * kn);
+}
+
+// One contact with overlap delta > 0, given its kn and gamma_n. dv = v_i - v_j
+// at the centres. c_i, c_j: contact arms (R - delta/2; 0 for a wall's side).
+// w_i, w_j spins. s: tangential history (elastic displacement), updated in place.
 template <class Real, bool HasTangential>
-KOKKOS_INLINE_FUNCTION ContactResult<Real> hooke_history(
-    const ContactCoeffs<Real>& c, Real r_eff, Real m_eff, Real delta, Vec3<Real> n,
+KOKKOS_FORCEINLINE_FUNCTION ContactResult<Real> hooke_history_k(
+    const ContactCoeffs<Real>& c, Real kn, Real gamma_n, Real delta, Vec3<Real> n,
     Vec3<Real> dv, Real c_i, Vec3<Real> w_i, Real c_j, Vec3<Real> w_j, Real dt, Vec3<Real>& s) {
-  const Real kn = hooke_kn(c, r_eff, m_eff);
-  const Real gamma_n = tsqrt(c.damp_factor * m_eff * kn);
   const Real v_n = dot(dv, n);
   const Real f_n = kn * delta - gamma_n * v_n;  // may turn slightly attractive
   ContactResult<Real> r;
@@ -82,6 +86,16 @@ KOKKOS_INLINE_FUNCTION ContactResult<Real> hooke_history(
     r.torque_j = (-c_j) * nxft;
   }
   return r;
+}
+
+// The same with kn and gamma_n computed from R* and m* (walls, tests).
+template <class Real, bool HasTangential>
+KOKKOS_INLINE_FUNCTION ContactResult<Real> hooke_history(
+    const ContactCoeffs<Real>& c, Real r_eff, Real m_eff, Real delta, Vec3<Real> n,
+    Vec3<Real> dv, Real c_i, Vec3<Real> w_i, Real c_j, Vec3<Real> w_j, Real dt, Vec3<Real>& s) {
+  const Real kn = hooke_kn(c, r_eff, m_eff);
+  return hooke_history_k<Real, HasTangential>(c, kn, hooke_gamma_n(c, m_eff, kn), delta, n, dv, c_i, w_i, c_j, w_j,
+                                              dt, s);
 }
 
 }  // namespace tumbler

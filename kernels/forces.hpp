@@ -28,6 +28,33 @@ struct ForceParams {
   Vec3<Real> gravity; // body acceleration now (m/s^2)
 };
 
+// kn and gamma_n of every listed pair: they depend only on the two radii and
+// masses, so they are computed once per neighbor build instead of one pow()
+// per contact per step. Same formula, same pair orientation as the forces.
+template <class Space, class Real>
+void compute_pair_stiffness(const Space& space, const ContactTable<Real>& table, const Particles<Real, Space>& p,
+                            const NeighborList<Real, Space>& list) {
+  const auto offsets = list.offsets;
+  const auto nbr = list.nbr;
+  const auto nbr_gid = list.nbr_gid;
+  const auto stiffness = list.stiffness;
+  Kokkos::parallel_for(
+      "tumbler::forces::pair_stiffness", Kokkos::RangePolicy<Space>(space, 0, list.n_rows), KOKKOS_LAMBDA(int i) {
+        for (int k = offsets(i); k < offsets(i + 1); ++k) {
+          const int j = nbr(k);
+          const bool i_is_a = p.gid(i) < nbr_gid(k);
+          const int a = i_is_a ? i : j, b = i_is_a ? j : i;
+          const Real ra = p.radius(a), rb = p.radius(b), ma = p.mass(a), mb = p.mass(b);
+          const Real r_eff = ra * rb / (ra + rb);
+          const Real m_eff = ma * mb / (ma + mb);
+          const ContactCoeffs<Real>& c = table.pair[p.species(a)][p.species(b)];
+          const Real kn = hooke_kn(c, r_eff, m_eff);
+          stiffness(k, 0) = kn;
+          stiffness(k, 1) = hooke_gamma_n(c, m_eff, kn);
+        }
+      });
+}
+
 template <class Model, class Space, class Real>
 void compute_forces(const Space& space, const ForceParams<Real>& prm, const Particles<Real, Space>& p,
                     const NeighborList<Real, Space>& list) {
@@ -35,6 +62,7 @@ void compute_forces(const Space& space, const ForceParams<Real>& prm, const Part
   const auto nbr = list.nbr;
   const auto nbr_gid = list.nbr_gid;
   const auto hist = list.hist;
+  const auto stiffness = list.stiffness;
   Kokkos::parallel_for(
       "tumbler::forces", Kokkos::RangePolicy<Space>(space, 0, p.n_local), KOKKOS_LAMBDA(int i) {
         (void)hist;  // nvcc: a lambda may not first-capture inside if constexpr
@@ -62,13 +90,10 @@ void compute_forces(const Space& space, const ForceParams<Real>& prm, const Part
           const Real dist = tsqrt(dist_sq);
           const Real delta = sum_r - dist;
           const Vec3<Real> n{dx / dist, dy / dist, dz / dist};
-          const Real ma = p.mass(a), mb = p.mass(b);
-          const Real r_eff = ra * rb / sum_r;
-          const Real m_eff = ma * mb / (ma + mb);
           Vec3<Real> s{0, 0, 0};
           if constexpr (Model::has_tangential) s = load3(hist, k);
-          const ContactResult<Real> res = hooke_history<Real, Model::has_tangential>(
-              prm.table.pair[p.species(a)][p.species(b)], r_eff, m_eff, delta, n,
+          const ContactResult<Real> res = hooke_history_k<Real, Model::has_tangential>(
+              prm.table.pair[p.species(a)][p.species(b)], stiffness(k, 0), stiffness(k, 1), delta, n,
               load3(p.v, a) - load3(p.v, b), ra - Real(0.5) * delta, load3(p.w, a),
               rb - Real(0.5) * delta, load3(p.w, b), prm.dt, s);
           if constexpr (Model::has_tangential) store3(hist, k, s);

@@ -17,6 +17,7 @@ struct NeighborList {
   Kokkos::View<int*, Mem> nbr;            // entry index of the neighbor
   Kokkos::View<GlobalId*, Mem> nbr_gid;   // its global id (row sort key, history key)
   Kokkos::View<Real* [3], Mem> hist;      // tangential history of the pair
+  Kokkos::View<Real* [2], Mem> stiffness; // kn, gamma_n of the pair (forces.hpp fills it)
   int n_rows = 0;
   int n_slots = 0;
 };
@@ -84,6 +85,7 @@ void build_neighbor_list(const Space& space, const CellGrid<Real>& grid, const B
     out.nbr_gid = Kokkos::View<GlobalId*, Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::nbr_gid"), cap);
     if (has_history)
       out.hist = Kokkos::View<Real* [3], Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::hist"), cap);
+    out.stiffness = Kokkos::View<Real* [2], Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::stiffness"), cap);
   }
   out.n_rows = n;
   out.n_slots = total;

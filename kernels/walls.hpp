@@ -18,7 +18,7 @@ struct WallContact {
 };
 
 template <class Real, bool HasTangential>
-KOKKOS_INLINE_FUNCTION WallContact<Real> cylinder_contact(const ContactCoeffs<Real>& c, Real cyl_radius,
+KOKKOS_FORCEINLINE_FUNCTION WallContact<Real> cylinder_contact(const ContactCoeffs<Real>& c, Real cyl_radius,
                                                           Real omega, Real dt, Vec3<Real> x, Vec3<Real> v,
                                                           Vec3<Real> w, Real r, Real m, Vec3<Real>& s) {
   WallContact<Real> out;

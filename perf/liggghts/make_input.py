@@ -24,7 +24,7 @@ import tomllib
 
 import numpy as np
 
-DEFAULT_SKIN = 0.0005      # m, when the scene has no [neighbor] skin
+SKIN_FACTOR = 0.25         # no [neighbor] skin: 0.25 x smallest diameter, as tumbler
 FACET_TOL = 0.005          # default facet count: radial error <= this x r_min
 TWO_SEVENTHS = 2.0 / 7.0
 
@@ -37,7 +37,13 @@ class SceneError(Exception):
 # scene and initial state
 # --------------------------------------------------------------------------
 
-def load_scene(path):
+def load_scene(path, species_order="sorted"):
+    """Scene values LIGGGHTS needs, with tumbler's defaults (src/scene/scene.cpp).
+
+    species_order: "sorted" = species index i is the i-th species name in
+    sorted order, which is what tumbler does (it walks the toml++ table, a
+    sorted map); "file" = the order of the [species.*] tables in the file.
+    """
     with open(path, "rb") as f:
         try:
             sc = tomllib.load(f)
@@ -53,6 +59,12 @@ def load_scene(path):
     if not species:
         raise SceneError(f"scene {path}: no [species.*] tables")
     names = list(species.keys())
+    if species_order == "sorted":
+        names = sorted(names)
+    elif species_order != "file":
+        raise SceneError(f"species order {species_order!r}: expected 'sorted' or 'file'")
+    spread = [float(species[n].get("spread", 0.05)) for n in names]
+    d_min = min(float(species[n]["diameter"]) * (1 - sp) for n, sp in zip(names, spread))
     out = {
         "path": os.path.abspath(path),
         "diameter": float(tb["diameter"]),
@@ -60,6 +72,9 @@ def load_scene(path):
         "ends": tb.get("ends", "periodic"),
         "rpm": float(tb.get("rpm", 0.0)),
         "species_names": names,
+        "species_order": species_order,
+        "species_diameter": [float(species[n]["diameter"]) for n in names],
+        "species_spread": spread,
         "density": [float(species[n]["density"]) for n in names],
         # optional per-species elastic constants, else the global ones
         "youngs": [float(species[n].get("youngs_modulus", mat["youngs_modulus"])) for n in names],
@@ -76,23 +91,42 @@ def load_scene(path):
         "tangential_damping": mat.get("tangential_damping", None),
         "g": float(sc.get("gravity", {}).get("g", 9.81)),
         "dt": dt,
-        "skin": float(sc.get("neighbor", {}).get("skin", DEFAULT_SKIN)),
+        "skin": float(sc.get("neighbor", {}).get("skin", SKIN_FACTOR * d_min)),
     }
     if out["ends"] not in ("periodic", "walls"):
         raise SceneError(f"tumbler.ends = {out['ends']!r}: expected 'periodic' or 'walls'")
     return out
 
 
-def load_initial(path, snapshot="000000"):
+def pick_snapshot(snaps, snapshot):
+    """'first', 'last', an exact group name, or a step number (000000 = 0)."""
+    if not snaps:
+        return None
+    if snapshot == "first":
+        return snaps[0]
+    if snapshot == "last":
+        return snaps[-1]
+    if snapshot in snaps:
+        return snapshot
+    try:
+        want = int(snapshot)
+    except ValueError:
+        return None
+    hits = [s for s in snaps if s.isdigit() and int(s) == want]
+    return hits[0] if hits else None
+
+
+def load_initial(path, snapshot="first"):
     import h5py
     with h5py.File(path, "r") as f:
         if "snapshots" not in f:
             raise SceneError(f"{path}: no /snapshots group")
         snaps = sorted(f["snapshots"].keys())
-        if snapshot == "last":
-            snapshot = snaps[-1]
-        if snapshot not in f["snapshots"]:
-            raise SceneError(f"{path}: no /snapshots/{snapshot} (have {snaps[:5]}...)")
+        name = pick_snapshot(snaps, snapshot)
+        if name is None:
+            raise SceneError(f"{path}: no snapshot {snapshot!r} (have {', '.join(snaps[:5])}"
+                             f"{', ...' if len(snaps) > 5 else ''})")
+        snapshot = name
         g = f["snapshots"][snapshot]
         missing = [k for k in ("position", "velocity", "radius", "species", "id") if k not in g]
         if missing:
@@ -227,6 +261,26 @@ def write_stl(path, tris, name="tumbler_cylinder"):
 # data file
 # --------------------------------------------------------------------------
 
+def check_species(sc, st):
+    """Refuse a species mapping that does not fit the particle sizes."""
+    sp = st["species"].astype(np.int64)
+    nsp = len(sc["species_names"])
+    if sp.min() < 0 or sp.max() >= nsp:
+        raise SceneError(f"species index out of range [0, {nsp})")
+    bad = []
+    for i, (name, d, s) in enumerate(zip(sc["species_names"], sc["species_diameter"],
+                                         sc["species_spread"])):
+        dd = 2.0 * st["radius"][sp == i]
+        if len(dd) and (dd.min() < d * (1 - s) * (1 - 1e-6) or dd.max() > d * (1 + s) * (1 + 1e-6)):
+            bad.append(f"index {i} -> {name} (diameter {d} +- {s:.0%}) has particles of "
+                       f"{dd.min():.4g}..{dd.max():.4g} m")
+    if bad:
+        other = "file" if sc["species_order"] == "sorted" else "sorted"
+        raise SceneError("species sizes do not match the scene with species order "
+                         f"'{sc['species_order']}': " + "; ".join(bad) +
+                         f" (try --species-order {other})")
+
+
 def write_data(path, sc, st, box):
     n = len(st["radius"])
     ntypes = len(sc["species_names"]) + 1
@@ -279,10 +333,11 @@ def matrix(vals_pp, val_pw, nsp):
 
 def make(scene_path, h5_path, outdir, steps=2000, facets=None,
          axial_segments=None, wall_motion="surface_ang_vel", processors="* 1 1",
-         final_dump=False, thermo=None, snapshot="000000", check_timestep=False,
-         mesh_phase=0.0, tangential_off=False):
-    sc = load_scene(scene_path)
+         final_dump=False, thermo=None, snapshot="first", check_timestep=False,
+         mesh_phase=0.0, tangential_off=False, species_order="sorted"):
+    sc = load_scene(scene_path, species_order)
     st = load_initial(h5_path, snapshot)
+    check_species(sc, st)
     os.makedirs(outdir, exist_ok=True)
     R, L = 0.5 * sc["diameter"], sc["length"]
     nsp = len(sc["species_names"])
@@ -409,7 +464,11 @@ def add_common_args(ap):
                          "that really turns (fix move/mesh rotate)")
     ap.add_argument("--processors", default="* 1 1",
                     help="LIGGGHTS processors grid (default '* 1 1': slabs along x)")
-    ap.add_argument("--snapshot", default="000000", help="snapshot name or 'last' (default 000000)")
+    ap.add_argument("--snapshot", default="first",
+                    help="snapshot: 'first' (default), 'last', a group name or a step number")
+    ap.add_argument("--species-order", choices=["sorted", "file"], default="sorted",
+                    help="species index -> [species.NAME]: 'sorted' names (tumbler's order, "
+                         "default) or the order in the file")
     ap.add_argument("--tangential-off", action="store_true",
                     help="for tangential = 'none' use LIGGGHTS' 'tangential off' (unoptimised "
                          "kernel) instead of 'no_history' with zero friction (same forces)")
@@ -435,7 +494,7 @@ def main():
                     axial_segments=a.axial_segments, wall_motion=a.wall_motion,
                     processors=a.processors, final_dump=a.final_dump, snapshot=a.snapshot,
                     check_timestep=a.check_timestep, mesh_phase=a.mesh_phase,
-                    tangential_off=a.tangential_off)
+                    tangential_off=a.tangential_off, species_order=a.species_order)
     except (SceneError, OSError) as e:
         sys.exit(f"make_input: {e}")
     mi = info["mesh"]

@@ -7,7 +7,8 @@ Writes OUTDIR/scene.toml and OUTDIR/initial.h5 in tumbler's layout: a bed of
 randomly placed, non-overlapping spheres (2 mm and 5 mm species, equal total
 volume) in the bottom half (z < 0) of a D = 6 cm, L = 18 cm tumbler, at rest.
 Placement is random sequential addition (large spheres first), with the
-periodic image in x taken into account when ends = "periodic".
+periodic image in x taken into account when ends = "periodic". Species
+indices follow tumbler: sorted names, so large = 0 and small = 1.
 """
 import argparse
 import math
@@ -71,8 +72,10 @@ def place(n_small, n_large, d_small, d_large, spread, diameter, length,
     radii = np.concatenate([
         0.5 * d_large * (1 + spread * rng.uniform(-1, 1, n_large)),
         0.5 * d_small * (1 + spread * rng.uniform(-1, 1, n_small))])
-    species = np.concatenate([np.ones(n_large, np.int32),
-                              np.zeros(n_small, np.int32)])
+    # species index as tumbler numbers them: the sorted species names, so
+    # "large" = 0 and "small" = 1 (see make_input.load_scene)
+    species = np.concatenate([np.zeros(n_large, np.int32),
+                              np.ones(n_small, np.int32)])
     rmax = radii.max()
     cell = 2 * rmax + gap
     nx = max(1, int(length // cell))
@@ -151,7 +154,7 @@ def main():
         g.attrs["time"] = 0.0
     vol = (4 / 3 * math.pi * radii ** 3)
     print(f"wrote {a.outdir}/scene.toml, initial.h5: {n_small} small + {n_large} large, "
-          f"volume small/large = {vol[species == 0].sum():.3e}/{vol[species == 1].sum():.3e} m^3")
+          f"volume small/large = {vol[species == 1].sum():.3e}/{vol[species == 0].sum():.3e} m^3")
 
 
 if __name__ == "__main__":

@@ -136,7 +136,7 @@ def main():
         fail(f"{a.mpirun} not found: install openmpi-bin")
 
     workdir = a.keep or tempfile.mkdtemp(prefix="liggghts-tumbler-")
-    done = False
+    done = ran = False
     try:
         want_dump = a.check or a.final_h5 is not None
         try:
@@ -144,7 +144,8 @@ def main():
                                    axial_segments=a.axial_segments, wall_motion=a.wall_motion,
                                    processors=a.processors, final_dump=want_dump,
                                    snapshot=a.snapshot, check_timestep=a.check_timestep,
-                                   mesh_phase=a.mesh_phase, tangential_off=a.tangential_off)
+                                   mesh_phase=a.mesh_phase, tangential_off=a.tangential_off,
+                                   species_order=a.species_order)
         except (make_input.SceneError, OSError) as e:
             fail(f"make_input: {e}")
         cmd = [mpirun, "-np", str(a.np), "--oversubscribe", "--allow-run-as-root",
@@ -155,6 +156,7 @@ def main():
             sys.stderr.write(f"run.py: note: load average {load:.2f} before the run; other "
                              f"processes on this machine may slow LIGGGHTS down\n")
         best = None
+        ran = True
         for rep in range(max(1, a.repeat)):
             try:
                 p = subprocess.run(cmd, cwd=workdir, env=env, stdout=subprocess.PIPE,
@@ -201,7 +203,7 @@ def main():
         if not ok:
             sys.exit(2)
     finally:
-        if a.keep is None and done:
+        if a.keep is None and (done or not ran):
             shutil.rmtree(workdir, ignore_errors=True)
         elif a.keep is None:
             sys.stderr.write(f"run.py: kept {workdir} for inspection\n")

@@ -166,6 +166,7 @@ void Simulation<Real, ExecSpace>::rebuild(bool wrap, bool reset_build_positions,
     build_neighbor_list(space, grid, bins_, p_, length, build_skin, list_,
                         Kokkos::View<const int*, Mem>(old_row_), scene_.tangential, spare_);
     std::swap(list_, spare_);
+    compute_pair_stiffness(space, params_.table, p_, list_);
   });
   if (reset_build_positions) {
     auto xb = p_.x_build;

@@ -1,0 +1,182 @@
+"""Small reader for tumbler run output (DIR/tumbler.h5).
+
+    from tumbler_h5 import Run
+    run = Run("/tmp/demo_full")          # a run directory or an .h5 file
+    run.scene["tumbler"]["diameter"]     # the resolved scene (TOML -> dict)
+    run.series("time"), run.series("f_large")   # numpy arrays
+    run.series_units("wall_torque")      # "N m"
+    for snap in run.snapshots: print(snap.name, snap.time, snap.step)
+    s = run.load_snapshot(-1)            # dict of arrays + attrs (time, step, ...)
+
+Species are indexed in alphabetical order of their names in the scene
+(run.species_names); run.large_species is the index of the species with the
+largest nominal diameter (the one f_large refers to).
+"""
+
+from __future__ import annotations
+
+import os
+import tomllib
+from dataclasses import dataclass
+
+import h5py
+import numpy as np
+
+H5_NAME = "tumbler.h5"
+
+
+def _text(v) -> str:
+    """HDF5 string attributes come back as bytes, numpy bytes or str."""
+    if isinstance(v, (bytes, np.bytes_)):
+        return v.decode("utf-8")
+    if isinstance(v, np.ndarray) and v.shape == ():
+        return _text(v[()])
+    return str(v)
+
+
+def resolve_path(path: str) -> str:
+    """A run directory (containing tumbler.h5) or an HDF5 file -> the file path."""
+    if os.path.isdir(path):
+        f = os.path.join(path, H5_NAME)
+        if not os.path.isfile(f):
+            raise FileNotFoundError(f"{path}: no {H5_NAME} in this directory")
+        return f
+    if os.path.isfile(path):
+        return path
+    raise FileNotFoundError(f"{path}: no such run directory or HDF5 file")
+
+
+def run_label(path: str) -> str:
+    """A short name for legends: the run directory's name (or the file stem)."""
+    p = os.path.abspath(path.rstrip("/"))
+    if os.path.isdir(p):
+        return os.path.basename(p)
+    stem = os.path.splitext(os.path.basename(p))[0]
+    if stem == os.path.splitext(H5_NAME)[0]:
+        return os.path.basename(os.path.dirname(p)) or stem
+    return stem
+
+
+@dataclass(frozen=True)
+class SnapshotInfo:
+    name: str      # group name under /snapshots (zero-padded step)
+    time: float    # s
+    step: int
+
+
+class Run:
+    """Read-only view of one run's HDF5 output. Opens the file per call, so a
+    file being appended to by a running simulation can be re-read."""
+
+    def __init__(self, path: str):
+        self.path = resolve_path(path)
+        self.dir = os.path.dirname(os.path.abspath(self.path))
+        self.label = run_label(path)
+        with h5py.File(self.path, "r") as f:
+            self.attrs = {k: (_text(v) if isinstance(v, (bytes, np.bytes_, str)) else v)
+                          for k, v in f.attrs.items()}
+            self._series_names = sorted(f["series"].keys()) if "series" in f else []
+            self._units = {k: _text(f["series"][k].attrs.get("units", ""))
+                           for k in self._series_names}
+            snaps = []
+            if "snapshots" in f:
+                for name, g in f["snapshots"].items():
+                    t = float(g.attrs["time"]) if "time" in g.attrs else float("nan")
+                    step = int(g.attrs["step"]) if "step" in g.attrs else int(name)
+                    snaps.append(SnapshotInfo(name, t, step))
+            snaps.sort(key=lambda s: s.step)
+            self.snapshots: list[SnapshotInfo] = snaps
+        toml_text = self.attrs.get("scene_toml", "")
+        self.scene: dict = tomllib.loads(toml_text) if toml_text else {}
+
+    # ---- scene helpers -------------------------------------------------
+    @property
+    def diameter(self) -> float:
+        return float(self.scene["tumbler"]["diameter"])
+
+    @property
+    def radius(self) -> float:
+        return 0.5 * self.diameter
+
+    @property
+    def length(self) -> float:
+        return float(self.scene["tumbler"]["length"])
+
+    @property
+    def species_names(self) -> list[str]:
+        return sorted(self.scene.get("species", {}).keys())
+
+    def species_diameter(self, index: int) -> float:
+        return float(self.scene["species"][self.species_names[index]]["diameter"])
+
+    def species_density(self, index: int) -> float:
+        return float(self.scene["species"][self.species_names[index]]["density"])
+
+    @property
+    def large_species(self) -> int:
+        names = self.species_names
+        return int(np.argmax([self.species_diameter(i) for i in range(len(names))])) if names else 0
+
+    @property
+    def d_large(self) -> float:
+        return self.species_diameter(self.large_species)
+
+    @property
+    def d_small(self) -> float:
+        names = self.species_names
+        return min(self.species_diameter(i) for i in range(len(names)))
+
+    @property
+    def rpm(self) -> float:
+        return float(self.scene["tumbler"].get("rpm", 0.0))
+
+    # ---- series ----------------------------------------------------------
+    @property
+    def series_names(self) -> list[str]:
+        return list(self._series_names)
+
+    def has_series(self, name: str) -> bool:
+        return name in self._units
+
+    def series(self, name: str) -> np.ndarray:
+        with h5py.File(self.path, "r") as f:
+            return np.asarray(f["series"][name][()], dtype=float)
+
+    def series_units(self, name: str) -> str:
+        return self._units.get(name, "")
+
+    def all_series(self) -> dict[str, np.ndarray]:
+        with h5py.File(self.path, "r") as f:
+            return {k: np.asarray(f["series"][k][()], dtype=float) for k in self._series_names}
+
+    # ---- snapshots ---------------------------------------------------------
+    @property
+    def snapshot_times(self) -> np.ndarray:
+        return np.array([s.time for s in self.snapshots])
+
+    def load_snapshot(self, which) -> dict:
+        """which: list index (int, negative allowed), a SnapshotInfo or a group name.
+        Returns {'position','velocity','angular_velocity','radius','species','id',
+        'time','step','wall_angle','n_particles','name'} (whatever is stored)."""
+        if isinstance(which, SnapshotInfo):
+            name = which.name
+        elif isinstance(which, (int, np.integer)):
+            name = self.snapshots[which].name
+        else:
+            name = str(which)
+        with h5py.File(self.path, "r") as f:
+            g = f["snapshots"][name]
+            out = {k: g[k][()] for k in g.keys()}
+            for k, v in g.attrs.items():
+                out[k] = v.item() if isinstance(v, np.generic) else v
+        out["name"] = name
+        return out
+
+    def __repr__(self) -> str:
+        return (f"Run({self.path!r}: {self.attrs.get('n_particles', '?')} particles, "
+                f"{len(self.series('time')) if self.has_series('time') else 0} series rows, "
+                f"{len(self.snapshots)} snapshots)")
+
+
+def open_run(path: str) -> Run:
+    return Run(path)
