@@ -134,9 +134,13 @@ def test_find_surface():
 def test_top_layer():
     rng = np.random.default_rng(1)
     x, y = rng.uniform(0, 1, (2, 2000))
-    h = 0.3 * y + rng.uniform(-0.5, 0.0, 2000)         # inclined, rough surface
+    h = 0.1 * y + rng.uniform(-0.5, 0.0, 2000)         # gently inclined (curved in reality), rough
     m = P.top_layer_mask(x, y, h, np.full(2000, 0.01), depth=0.05, tile=0.1)
-    assert m.sum() > 50 and np.all((h + 0.3 * 0)[m] > -0.25 + 0.3 * y[m] - 0.25)
+    depth_below_plane = 0.1 * y - h                    # 0 at the (local) top of the bed
+    # selected: near the top (the local maximum is taken over 3 x 3 tiles, slope 0.1)
+    assert m.sum() > 50 and np.all(depth_below_plane[m] < 0.05 + 0.1 * 0.2 + 0.02), depth_below_plane[m].max()
+    # and the very top ones are all kept
+    assert np.all(m[depth_below_plane < 0.02])
 
 
 def main():

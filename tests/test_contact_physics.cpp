@@ -43,11 +43,6 @@ Outcome collide(const Scene& s, const HostParticles& hp, long max_steps = 200000
   return {sim.particles_by_gid(), n_touch * s.dt};
 }
 
-std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& b) {
-  a.insert(a.end(), b.begin(), b.end());
-  return a;
-}
-
 }  // namespace
 
 TEMPLATE_LIST_TEST_CASE("normal impact: restitution and contact time, particle pairs", "[physics][restitution]",

@@ -1,0 +1,554 @@
+#!/usr/bin/python3
+"""Figures of tumbler runs.
+
+    /usr/bin/python3 analysis/figures.py RUN [RUN ...] [--out DIR] [--window T0 T1]
+                                         [--only series,spacetime,...]
+
+RUN: a run directory (with tumbler.h5) or an HDF5 file. PNGs go into the first
+run's directory unless --out is given. Per-run figures (series, spacetime,
+topview, crosssection, depth_profile) are made for every RUN: the first run's
+under their plain names, the others' prefixed with their run name
+("<name>_series.png"); iseg.png overlays I_seg(t) of all RUNs.
+
+Figures:
+  series.png         kinetic energy, dynamic repose angle, surface/bed speed ratio vs time
+  spacetime.png      f_large(x, t) (red: large, blue: small, centred on 0.5)
+  iseg.png           I_seg(t), one curve per RUN
+  topview.png        the free surface seen from above (last snapshot), particles by species
+  crosssection.png   y-z cut (slab of 2 large diameters in the middle) and f_large(y, z)
+  depth_profile.png  phi(z'), f_large(z') and the downhill velocity through the flowing
+                     layer, in |y'| < half-width around the middle of the free surface,
+                     averaged over the snapshots in --window (default: the last half)
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.collections import EllipseCollection  # noqa: E402
+from matplotlib.colors import ListedColormap, Normalize  # noqa: E402
+from matplotlib.patches import Circle, FancyArrowPatch  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import profiles as P  # noqa: E402
+from tumbler_h5 import Run  # noqa: E402
+
+FIGURES = ("series", "spacetime", "iseg", "topview", "crosssection", "depth_profile")
+RED, BLUE = "#d62728", "#1f5fa8"           # large, small
+CM = 100.0                                 # m -> cm
+
+plt.rcParams.update({"font.size": 10, "axes.titlesize": 11, "axes.labelsize": 10,
+                     "legend.fontsize": 9, "figure.dpi": 100, "savefig.dpi": 150})
+
+
+class Skip(Exception):
+    """Not enough data for this figure."""
+
+
+def note(msg: str) -> None:
+    print(f"note: {msg}")
+
+
+def species_colors(run: Run, species: np.ndarray) -> np.ndarray:
+    """Red for the large species, blue for the others (a third species: grey)."""
+    names = run.species_names
+    cols = np.array([RED if i == run.large_species else BLUE for i in range(len(names))] or [BLUE])
+    if len(names) > 2:
+        order = np.argsort([run.species_diameter(i) for i in range(len(names))])
+        cols[order[0]] = BLUE
+        for i in order[1:-1]:
+            cols[i] = "#999999"
+    return cols[np.clip(species, 0, len(cols) - 1)]
+
+
+def particle_weights(run: Run, radius, species):
+    """Masses up to a constant (for the bed centroid)."""
+    try:
+        dens = np.array([run.species_density(i) for i in range(len(run.species_names))])
+        return radius ** 3 * dens[species]
+    except (KeyError, IndexError):
+        return radius ** 3
+
+
+def last_moving_snapshot(run: Run):
+    """The last snapshot, provided it is not the initial state."""
+    if not run.snapshots:
+        raise Skip("no snapshots")
+    info = run.snapshots[-1]
+    if len(run.snapshots) < 2 or info.time <= 0:
+        raise Skip(f"only the initial snapshot (t = {info.time:g} s)")
+    return run.load_snapshot(info)
+
+
+def window_snapshots(run: Run, window):
+    snaps = run.snapshots
+    if window is None:
+        chosen = snaps[len(snaps) // 2:] if len(snaps) > 1 else []
+    else:
+        chosen = [s for s in snaps if window[0] <= s.time <= window[1]]
+    chosen = [s for s in chosen if s.time > 0 or window is not None]
+    if not chosen:
+        raise Skip(f"no snapshot after t = 0 in the window "
+                   f"({'last half' if window is None else f'{window[0]:g}..{window[1]:g} s'}; "
+                   f"{len(snaps)} snapshots in the run)")
+    return chosen
+
+
+def draw_circles(ax, x, y, r, colors, lw=0.25, zorder=2, alpha=1.0):
+    """Circles with radii in data units (aspect must be equal)."""
+    ec = EllipseCollection(2 * r, 2 * r, np.zeros(len(r)), units="xy", offsets=np.column_stack([x, y]),
+                           offset_transform=ax.transData, facecolors=colors, edgecolors="k",
+                           linewidths=lw, zorder=zorder, alpha=alpha)
+    ax.add_collection(ec)
+    return ec
+
+
+def species_legend(ax, run: Run, loc="upper right", anchor=None):
+    from matplotlib.lines import Line2D
+    handles = []
+    for i, name in enumerate(run.species_names):
+        col = species_colors(run, np.array([i]))[0]
+        d = run.species_diameter(i) * 1000
+        handles.append(Line2D([], [], ls="", marker="o", mfc=col, mec="k", mew=0.4, ms=8 if i == run.large_species else 5,
+                              label=f"{name} ({d:g} mm)"))
+    ax.legend(handles=handles, loc=loc, framealpha=0.9, bbox_to_anchor=anchor,
+              borderaxespad=0.3 if anchor is None else 0.0)
+
+
+# ---- series -------------------------------------------------------------------
+
+def fig_series(run: Run, path: str):
+    s = run.all_series()
+    t = s.get("time")
+    if t is None or len(t) < 2:
+        raise Skip(f"{0 if t is None else len(t)} series rows")
+    fig, axes = plt.subplots(3, 1, figsize=(7, 7.5), sharex=True)
+    late = t >= 0.5 * t[-1]
+
+    ax = axes[0]
+    ke = s["kinetic_energy"]
+    ax.plot(t, ke, color="k", lw=1.2)
+    if np.any(ke > 0) and ke[ke > 0].max() / max(ke[ke > 0].min(), 1e-300) > 30:
+        ax.set_yscale("log")
+        ax.set_ylim(bottom=ke[ke > 0].min() / 1.5)
+        # label the 2, 5 minor ticks too when the axis spans few decades
+        if np.log10(ke[ke > 0].max() / ke[ke > 0].min()) < 2.5:
+            from matplotlib.ticker import LogFormatterSciNotation, LogLocator
+            ax.yaxis.set_minor_locator(LogLocator(subs=(2.0, 5.0)))
+            ax.yaxis.set_minor_formatter(LogFormatterSciNotation(labelOnlyBase=False, minor_thresholds=(10, 10)))
+    ax.set_ylabel(f"kinetic energy ({run.series_units('kinetic_energy') or 'J'})")
+
+    ax = axes[1]
+    ang = s["repose_angle_deg"]
+    ax.plot(t, ang, color="C0", lw=1.2)
+    mean_late = float(np.mean(ang[late]))
+    ax.axhline(mean_late, color="C0", ls=":", lw=1)
+    ax.text(0.99, 0.05, f"mean over t ≥ {0.5 * t[-1]:.2g} s: {mean_late:.1f}°", transform=ax.transAxes,
+            ha="right", va="bottom", color="C0")
+    # the first rows (bed not yet settled) can be far off: keep the late range readable
+    lo, hi = np.percentile(ang[late], [0, 100])
+    pad = max(5.0, 0.3 * (hi - lo))
+    ax.set_ylim(min(lo - pad, max(ang.min(), lo - 30)), max(hi + pad, min(ang.max(), hi + 30)))
+    ax.set_ylabel("dynamic repose angle (°)")
+
+    ax = axes[2]
+    vs, vb = s["surface_speed"], s["bed_speed"]
+    ok = vb > 0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = np.where(ok, vs / np.where(ok, vb, 1), np.nan)
+    ax.plot(t, ratio, color="C3", lw=1.2)
+    if np.nanmin(ratio) > 0 and np.nanmax(ratio) / np.nanmin(ratio) > 10:
+        ax.set_yscale("log")
+    ax.set_ylabel("surface / bed speed")
+    ax.set_xlabel("time (s)")
+    ax2 = ax.twinx()
+    ax2.plot(t, vs * CM, color="0.5", lw=0.8, ls="--", label="surface speed")
+    ax2.plot(t, vb * CM, color="0.5", lw=0.8, ls=":", label="bed speed")
+    ax2.set_ylabel("speed (cm/s)", color="0.4")
+    ax2.legend(loc="upper right", frameon=False)
+    for a in axes:
+        a.grid(alpha=0.3)
+    axes[0].set_title(f"{run.label}: {run.attrs.get('n_particles', '?')} particles, "
+                      f"D = {run.diameter * CM:g} cm, L = {run.length * CM:g} cm, {run.rpm:g} rpm")
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+# ---- space-time diagram ----------------------------------------------------------
+
+def fig_spacetime(run: Run, path: str, frange=None):
+    if not run.has_series("f_large"):
+        raise Skip("no f_large series")
+    t = run.series("time")
+    f = run.series("f_large")
+    if f.ndim != 2 or len(t) < 2:
+        raise Skip(f"{len(t)} series rows")
+    n_slices = f.shape[1]
+    x_edges = np.linspace(0, run.length, n_slices + 1) * CM
+    tm = 0.5 * (t[1:] + t[:-1])
+    t_edges = np.concatenate([[t[0] - (tm[0] - t[0])], tm, [t[-1] + (t[-1] - tm[-1])]])
+    if frange is None:
+        dev = np.nanmax(np.abs(f[t > 0] - 0.5)) if np.any(t > 0) else np.nanmax(np.abs(f - 0.5))
+        half = float(np.clip(np.ceil(dev * 20) / 20, 0.1, 0.5))
+    else:
+        half = float(frange)
+    fig, ax = plt.subplots(figsize=(6.5, 6))
+    m = ax.pcolormesh(x_edges, t_edges, f, cmap="RdBu_r", norm=Normalize(0.5 - half, 0.5 + half),
+                      shading="flat")
+    cb = fig.colorbar(m, ax=ax, pad=0.02)
+    cb.set_label("f_large: volume fraction of large particles")
+    ax.set_xlabel("axial position x (cm)")
+    ax.set_ylabel("time (s)")
+    ax.set_title(f"{run.label}: axial segregation ({n_slices} slices of {run.length / n_slices * 1000:.2g} mm)")
+    ax.set_xlim(0, run.length * CM)
+    ax.set_ylim(t_edges[0], t_edges[-1])
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+# ---- I_seg overlay -------------------------------------------------------------
+
+def fig_iseg(runs: list[Run], path: str):
+    have = [r for r in runs if r.has_series("i_seg") and len(r.series("time")) >= 2]
+    if not have:
+        raise Skip("no run with at least 2 series rows")
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    labels = [r.label for r in have]
+    if len(set(labels)) < len(labels):              # same directory names: use more of the path
+        labels = [os.path.relpath(r.dir) for r in have]
+    for r, lab in zip(have, labels):
+        sp = sorted(r.species_diameter(i) for i in range(len(r.species_names)))
+        extra = f" (d_l/d_s = {sp[-1] / sp[0]:.3g})" if len(sp) >= 2 and len(have) > 1 else ""
+        ax.plot(r.series("time"), r.series("i_seg"), lw=1.4, label=lab + extra)
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("segregation index I_seg")
+    ax.set_ylim(bottom=0)
+    ax.grid(alpha=0.3)
+    ax.legend(loc="best")
+    ax.set_title("axial segregation index")
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+# ---- top view -----------------------------------------------------------------------
+
+def fig_topview(run: Run, path: str):
+    s = last_moving_snapshot(run)
+    pos, rad, sp = s["position"], s["radius"], s["species"].astype(int)
+    L, R, dl = run.length, run.radius, run.d_large
+    p = pos.copy()
+    p[:, 0] = np.mod(p[:, 0], L)
+    frame = P.surface_frame(p, particle_weights(run, rad, sp))
+    loc = frame.to_local(p)
+    x, yd, h = loc[:, 0], loc[:, 1], loc[:, 2]
+    top = P.top_layer_mask(x, yd, h, rad, depth=2 * dl, tile=2 * dl)
+    x, yd, h, r, sp_t = x[top], yd[top], h[top], rad[top], sp[top]
+    # periodic images across x = 0 and x = L
+    lo, hi = x < r, x > L - r
+    x = np.concatenate([x, x[lo] + L, x[hi] - L])
+    yd, h, r, sp_t = (np.concatenate([a, a[lo], a[hi]]) for a in (yd, h, r, sp_t))
+    order = np.argsort(h + r)                 # highest drawn last
+    up = -yd                                  # up the slope is up the page
+    hs = float(np.percentile((loc[:, 2] + rad)[top], 50))
+    chord = np.sqrt(max(R * R - hs * hs, 0.0))
+    height = 2 * (chord + 0.5 * dl)                         # extent along the slope
+    # a long tumbler is cut into strips stacked top to bottom (x continues in the next strip)
+    n_rows = int(max(1, np.ceil(L / height / 4.0)))
+    seg = L / n_rows
+    aspect = height / seg                                   # height / width of one strip
+    w = float(np.clip(8.0 / (aspect * n_rows), 3.5, 15.0))  # axes width (inches)
+    h_row = w * aspect
+    if h_row * n_rows > 9.0:
+        h_row = 9.0 / n_rows
+        w = h_row / aspect
+    fig, axes = plt.subplots(n_rows, 1, figsize=(w + 3.0, h_row * n_rows + 1.3 + 0.5 * (n_rows - 1)),
+                             squeeze=False)
+    axes = axes[:, 0]
+    # small circles: thinner edges
+    px_per_m = w * 150 / seg
+    lw = 0.2 if run.d_small * px_per_m > 12 else 0.05
+    for i, ax in enumerate(axes):
+        x0, x1 = i * seg, (i + 1) * seg
+        sel = (x[order] > x0 - 2 * dl) & (x[order] < x1 + 2 * dl)
+        o = order[sel]
+        draw_circles(ax, x[o] * CM, up[o] * CM, r[o] * CM, species_colors(run, sp_t[o]), lw=lw)
+        for yy in (-chord, chord):
+            ax.axhline(yy * CM, color="0.4", ls="--", lw=0.8)
+        ax.set_xlim(x0 * CM, x1 * CM)
+        ax.set_ylim(-0.5 * height * CM, 0.5 * height * CM)
+        ax.set_aspect("equal")
+        ax.set_ylabel("up-slope (cm)" if n_rows > 1 else "up the slope from the middle of the surface (cm)")
+    axes[-1].set_xlabel("axial position x (cm)")
+    ax = axes[0]
+    ax.annotate("", xy=(1.04, 0.2), xytext=(1.04, 0.8), xycoords="axes fraction",
+                arrowprops=dict(arrowstyle="->", lw=1.5))
+    ax.text(1.06, 0.5, "downhill", rotation=90, transform=ax.transAxes, va="center", ha="left")
+    ax.set_title(f"{run.label}: free surface from above, t = {s['time']:.2f} s\n"
+                 f"(top {2:g} large diameters; surface at {frame.angle_deg:.1f}°; dashed: wall)", fontsize=10)
+    species_legend(axes[-1], run, loc="lower left", anchor=(1.02, 0.0))
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+# ---- cross-section --------------------------------------------------------------------
+
+def fig_crosssection(run: Run, path: str, window=None):
+    s = last_moving_snapshot(run)
+    pos, rad, sp = s["position"], s["radius"], s["species"].astype(int)
+    L, R, dl = run.length, run.radius, run.d_large
+    x = np.mod(pos[:, 0], L)
+    fig, axes = plt.subplots(1, 2, figsize=(12, 5.8))
+
+    # left: slab of thickness 2 d_large around the middle of the length
+    ax = axes[0]
+    dx = np.abs(x - 0.5 * L)
+    sel = dx < dl
+    order = np.argsort(-dx[sel])              # nearest the mid-plane drawn last
+    y, z, r, spp = pos[sel, 1][order], pos[sel, 2][order], rad[sel][order], sp[sel][order]
+    draw_circles(ax, y * CM, z * CM, r * CM, species_colors(run, spp), lw=0.25)
+    frame = P.surface_frame(np.column_stack([x, pos[:, 1:]]), particle_weights(run, rad, sp))
+    decorate_section(ax, run, frame, np.column_stack([x, pos[:, 1:]]), rad)
+    ax.set_title(f"slab |x - L/2| < {dl * 1000:g} mm, t = {s['time']:.2f} s")
+    species_legend(ax, run, loc="lower left")
+
+    # right: f_large(y, z) over the whole length, averaged over the window's snapshots
+    ax = axes[1]
+    try:
+        snaps = window_snapshots(run, window)
+    except Skip:
+        snaps = [run.snapshots[-1]]
+    nb = max(10, int(round(2 * R / (1.5 * run.d_small))))
+    edges = np.linspace(-R, R, nb + 1)
+    vol_l = np.zeros((nb, nb))
+    vol = np.zeros((nb, nb))
+    for info in snaps:
+        d = run.load_snapshot(info)
+        v = d["radius"] ** 3
+        big = d["species"] == run.large_species
+        h_all, _, _ = np.histogram2d(d["position"][:, 1], d["position"][:, 2], [edges, edges], weights=v)
+        h_l, _, _ = np.histogram2d(d["position"][big, 1], d["position"][big, 2], [edges, edges], weights=v[big])
+        vol += h_all
+        vol_l += h_l
+    cell_v = (edges[1] - edges[0]) ** 2 * L * len(snaps) * 3 / (4 * np.pi)      # so that vol/cell_v ~ phi
+    with np.errstate(invalid="ignore", divide="ignore"):
+        f = np.where(vol / cell_v > 0.1, vol_l / vol, np.nan)
+    m = ax.pcolormesh(edges * CM, edges * CM, f.T, cmap="RdBu_r", norm=Normalize(0, 1))
+    cb = fig.colorbar(m, ax=ax, pad=0.02, shrink=0.9)
+    cb.set_label("f_large (volume fraction of large)")
+    decorate_section(ax, run, frame, None, None)
+    tw = f"{snaps[0].time:.2f}-{snaps[-1].time:.2f} s" if len(snaps) > 1 else f"t = {snaps[0].time:.2f} s"
+    ax.set_title(f"f_large over the whole length, {len(snaps)} snapshot(s) {tw}")
+    fig.suptitle(f"{run.label}: cross-section seen from +x (rotation about +x)", fontsize=11)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def decorate_section(ax, run: Run, frame, pos, rad):
+    R = run.radius
+    ax.add_patch(Circle((0, 0), R * CM, fill=False, lw=1.8, color="k", zorder=3))
+    if pos is not None:
+        hs = float(np.max(frame.to_local(pos)[:, 2] + rad))
+        # free-surface line: through hs * e_up, along e_down
+        c = np.sqrt(max(R * R - hs * hs, 0))
+        p0 = hs * frame.e_up + c * frame.e_down
+        p1 = hs * frame.e_up - c * frame.e_down
+        ax.plot([p0[1] * CM, p1[1] * CM], [p0[2] * CM, p1[2] * CM], color="0.3", ls="--", lw=0.9, zorder=3)
+        ax.text(0.98, 0.02, f"free surface at {frame.angle_deg:.1f}°\n(normal through the bed centroid)",
+                transform=ax.transAxes, ha="right", va="bottom", fontsize=9)
+    # rotation direction: positive rpm is counter-clockwise seen from +x (y right, z up)
+    sgn = 1 if run.rpm >= 0 else -1
+    a0, a1 = np.radians(100), np.radians(140)
+    if sgn < 0:
+        a0, a1 = a1, a0
+    rr = 1.07 * R * CM
+    ax.add_patch(FancyArrowPatch((rr * np.cos(a0), rr * np.sin(a0)), (rr * np.cos(a1), rr * np.sin(a1)),
+                                 connectionstyle=f"arc3,rad={0.2 * sgn}", arrowstyle="->", mutation_scale=14,
+                                 lw=1.4, color="k"))
+    ax.annotate("g", xy=(1.05 * R * CM, 0.62 * R * CM), xytext=(1.05 * R * CM, 1.0 * R * CM),
+                arrowprops=dict(arrowstyle="->", lw=1.4), ha="center", va="bottom")
+    lim = 1.15 * R * CM
+    ax.set_xlim(-lim, lim)
+    ax.set_ylim(-lim, lim)
+    ax.set_aspect("equal")
+    ax.set_xlabel("y (cm)")
+    ax.set_ylabel("z (cm)")
+
+
+# ---- depth profile --------------------------------------------------------------------
+
+def compute_depth_profile(run: Run, window=None, dz=None, half_width=0.005):
+    snaps = window_snapshots(run, window)
+    dz = dz or run.d_small / 8
+    n_species = len(run.species_names) or 2
+    dens = [run.species_density(i) for i in range(n_species)]
+    dp = P.depth_profile((run.load_snapshot(s) for s in snaps), cyl_radius=run.radius, length=run.length,
+                         half_width=half_width, dz=dz, z_below=run.radius, z_above=2 * run.d_large,
+                         n_species=n_species, densities=dens)
+    if dp is None:
+        raise Skip("no free surface found (phi never reaches 0.3)")
+    return dp, snaps
+
+
+def fig_depth_profile(run: Run, path: str, window=None, dz=None, half_width=0.005):
+    dp, snaps = compute_depth_profile(run, window, dz, half_width)
+    z = dp.z * CM
+    bottom = -(run.radius - float(np.mean(dp.surface_heights)))       # the wall below the middle of the surface
+    fl = dp.fraction(run.large_species)
+    fig, axes = plt.subplots(1, 3, figsize=(11, 6.2), sharey=True)
+    ax = axes[0]
+    ax.fill_betweenx(z, dp.phi - dp.phi_std, dp.phi + dp.phi_std, color="0.8", lw=0,
+                     label="± std between snapshots" if len(dp.times) > 1 else None)
+    ax.plot(dp.phi, z, color="k", lw=1.2, label="all")
+    for i in range(len(run.species_names)):
+        col = species_colors(run, np.array([i]))[0]
+        ax.plot(dp.phi_species[i], z, color=col, lw=0.9, label=run.species_names[i])
+    ax.axvline(0.3, color="0.5", ls=":", lw=0.8)
+    ax.set_xlabel("solid volume fraction φ")
+    ax.set_ylabel("z' normal to the free surface (cm)")
+    ax.set_xlim(0, max(0.8, float(np.nanmax(dp.phi + dp.phi_std)) * 1.05))
+    ax.legend(loc="upper right", fontsize=8)
+
+    ax = axes[1]
+    ax.plot(fl, z, color=RED, lw=1.2)
+    ax.axvline(0.5, color="0.5", ls=":", lw=0.8)
+    ax.set_xlim(0, 1)
+    ax.set_xlabel("f_large = φ_large / φ")
+
+    ax = axes[2]
+    delta = None
+    if dp.velocity is not None:
+        v = np.where(dp.phi > 0.01, dp.velocity[1], np.nan) * CM     # not in the dilute saltation above
+        ax.plot(v, z, color="C2", lw=1.2)
+        ax.axvline(0, color="0.5", ls=":", lw=0.8)
+        # flowing layer: from the surface down to where the downhill velocity changes sign
+        good = (dp.phi > 0.3) & np.isfinite(v)
+        below = np.where(good & (z < 0) & (v <= 0))[0]
+        if len(below):
+            k = below[-1]
+            delta = -z[k]
+            for a in axes:
+                a.axhline(-delta, color="C2", ls="--", lw=0.8)
+            ax.text(0.98, -delta, f"flowing layer\n{delta:.2f} cm", transform=ax.get_yaxis_transform(),
+                    ha="right", va="bottom", color="C2", fontsize=9)
+    ax.set_xlabel("downhill velocity u_y' (cm/s)")
+    for a in axes:
+        a.axhline(0, color="k", lw=0.6)
+        a.grid(alpha=0.3)
+    dense = np.where(dp.phi > 0.005)[0]
+    top = min(dp.edges[-1], dp.z[dense[-1]] + 0.5 * run.d_small) if len(dense) else dp.edges[-1]
+    axes[0].set_ylim(bottom * CM, top * CM)
+    tw = f"{dp.times[0]:.2f}-{dp.times[-1]:.2f} s" if len(dp.times) > 1 else f"t = {dp.times[0]:.2f} s"
+    fig.suptitle(f"{run.label}: depth profile at the middle of the free surface (|y'| < {half_width * CM:g} cm), "
+                 f"{len(dp.times)} snapshots {tw}, bins {(dp.edges[1] - dp.edges[0]) * 1000:.2g} mm\n"
+                 f"surface angle {np.mean(dp.angles_deg):.1f}°, z' = 0 where φ = 0.3", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+    return dp, delta
+
+
+# ---- driver ------------------------------------------------------------------------------
+
+def summary_depth(dp, delta, run: Run):
+    z = dp.z
+    fl = dp.fraction(run.large_species)
+    def mean_in(a, lo, hi):
+        m = (z >= lo) & (z < hi) & np.isfinite(a)
+        return float(np.mean(a[m])) if m.any() else float("nan")
+    d = run.d_large
+    lines = [f"  depth profile ({len(dp.times)} snapshots): phi max {np.nanmax(dp.phi):.3f}",
+             f"    phi  in z' in [-1, 0) d_large: {mean_in(dp.phi, -d, 0):.3f}, [-3, -1) d_large: "
+             f"{mean_in(dp.phi, -3 * d, -d):.3f}, deep [-R/2, -3 d_large): {mean_in(dp.phi, -run.radius / 2, -3 * d):.3f}",
+             f"    f_large in the same ranges: {mean_in(fl, -d, 0):.3f}, {mean_in(fl, -3 * d, -d):.3f}, "
+             f"{mean_in(fl, -run.radius / 2, -3 * d):.3f}"]
+    if delta is not None:
+        lines.append(f"    flowing layer (downhill velocity > 0): {delta:.2f} cm")
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("runs", nargs="+", metavar="RUN", help="run directory or HDF5 file")
+    ap.add_argument("--out", help="output directory (default: the first run's directory)")
+    ap.add_argument("--window", nargs=2, type=float, metavar=("T0", "T1"),
+                    help="time window (s) of the snapshots averaged in the depth profile "
+                         "(default: the last half of the snapshots)")
+    ap.add_argument("--only", help=f"comma-separated subset of: {', '.join(FIGURES)}")
+    ap.add_argument("--dz", type=float, help="depth-profile bin width (m), default: small diameter / 8")
+    ap.add_argument("--half-width", type=float, default=0.005,
+                    help="half-width of the depth-profile slab along the slope (m), default 0.005")
+    ap.add_argument("--frange", type=float,
+                    help="space-time colour range 0.5 ± FRANGE (default: from the data, at least 0.1)")
+    args = ap.parse_args(argv)
+
+    wanted = FIGURES if not args.only else tuple(w.strip() for w in args.only.split(",") if w.strip())
+    bad = [w for w in wanted if w not in FIGURES]
+    if bad:
+        ap.error(f"unknown figure(s) {', '.join(bad)}; choose from {', '.join(FIGURES)}")
+    try:
+        runs = [Run(r) for r in args.runs]
+    except (FileNotFoundError, OSError, KeyError) as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    out = args.out or runs[0].dir
+    os.makedirs(out, exist_ok=True)
+    window = tuple(args.window) if args.window else None
+    written = []
+    t_start = time.perf_counter()
+
+    def make(name, fn, *a, prefix=""):
+        path = os.path.join(out, f"{prefix}{name}.png")
+        t0 = time.perf_counter()
+        try:
+            res = fn(*a, path)
+        except Skip as e:
+            note(f"{prefix}{name}.png skipped: {e}")
+            return None
+        written.append(path)
+        print(f"  wrote {path} ({time.perf_counter() - t0:.1f} s)")
+        return res
+
+    for k, run in enumerate(runs):
+        prefix = "" if k == 0 else f"{run.label}_"
+        print(f"{run}")
+        if "series" in wanted:
+            make("series", fig_series, run, prefix=prefix)
+        if "spacetime" in wanted:
+            make("spacetime", lambda r, p: fig_spacetime(r, p, args.frange), run, prefix=prefix)
+        if "topview" in wanted:
+            make("topview", fig_topview, run, prefix=prefix)
+        if "crosssection" in wanted:
+            make("crosssection", lambda r, p: fig_crosssection(r, p, window), run, prefix=prefix)
+        if "depth_profile" in wanted:
+            res = make("depth_profile",
+                       lambda r, p: fig_depth_profile(r, p, window, args.dz, args.half_width), run, prefix=prefix)
+            if res is not None:
+                print(summary_depth(res[0], res[1], run))
+                if np.nanmax(res[0].phi) < 0.5 or res[1] is None or res[1] < run.d_small * CM:
+                    note(f"{prefix}depth_profile.png: the bed looks unsettled in this window (phi max "
+                         f"{np.nanmax(res[0].phi):.2f}, flowing layer {'not found' if res[1] is None else 'found'}); "
+                         f"use a later --window or a longer run")
+    if "iseg" in wanted:
+        make("iseg", fig_iseg, runs)
+
+    print(f"files written ({len(written)}, {time.perf_counter() - t_start:.1f} s):")
+    for p in written:
+        print(p)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
