@@ -28,7 +28,7 @@ TEST_CASE("a snapshot round-trips through the HDF5 file", "[io]") {
   const HostParticles p = insert_particles(s);
   const fs::path dir = fresh_dir("snap");
   {
-    RunOutput out(dir.string(), true, s.resolved_toml, s.source, long(p.size()));
+    RunOutput out(dir.string(), true, s, long(p.size()));
     out.append_series({{"time", {0.0}}, {"f_large", {0.1, 0.2, 0.3}}}, {{"time", "s"}});
     out.append_series({{"time", {0.5}}, {"f_large", {0.4, 0.5, 0.6}}}, {{"time", "s"}});
     out.write_snapshot(p, 1.25, 250000, 0.5);

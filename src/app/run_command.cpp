@@ -59,7 +59,7 @@ void print_header(const Scene& s, const DerivedConstants& c, double n) {
 template <class Real>
 int run_loop(const Scene& scene, const RunOptions& opt, const std::string& out_dir, Simulation<Real>& sim,
              bool appending) {
-  RunOutput out(out_dir, !appending, scene.resolved_toml, scene.source, sim.n_particles());
+  RunOutput out(out_dir, !appending, scene, sim.n_particles());
   sim.set_profiling(opt.profile);
   const double dt = scene.dt;
   const long total_steps = std::lround(scene.duration / dt);

@@ -1,6 +1,9 @@
+// In-situ diagnostics (see diagnostics.hpp). Reductions in double whatever
+// the state's precision.
 #include "diagnostics.hpp"
 
 #include <cmath>
+#include <complex>
 #include <cstdio>
 
 namespace tumbler {
@@ -16,32 +19,64 @@ double segregation_index(const std::vector<double>& f_large) {
   return n ? sum / n : 0.0;
 }
 
+Band dominant_band(const std::vector<double>& f, double length) {
+  const int n = int(f.size());
+  Band b;
+  if (n < 4) return b;
+  double mean = 0;
+  int m = 0;
+  for (double v : f) if (std::isfinite(v)) { mean += v; ++m; }
+  if (m == 0) return b;
+  mean /= m;
+  double best = 0;
+  for (int k = 1; k <= n / 2; ++k) {
+    std::complex<double> c = 0;
+    for (int s = 0; s < n; ++s) {
+      const double v = std::isfinite(f[s]) ? f[s] - mean : 0.0;
+      c += v * std::polar(1.0, -2 * M_PI * k * s / n);
+    }
+    const double amp = 2 * std::abs(c) / n * (k == n / 2 && n % 2 == 0 ? 0.5 : 1.0);
+    if (amp > best) { best = amp; b.wavelength = length / k; b.amplitude = amp; }
+  }
+  return b;
+}
+
 Diagnostics::Diagnostics(const Scene& scene) : scene_(scene) {
-  double d_max = 0;
-  for (std::size_t s = 0; s < scene.species.size(); ++s)
+  double d_max = 0, d_min = 1e300;
+  for (std::size_t s = 0; s < scene.species.size(); ++s) {
     if (scene.species[s].diameter > d_max) { d_max = scene.species[s].diameter; large_species_ = int(s); }
-  n_slices_ = scene.axial_slices > 0 ? scene.axial_slices : std::max(1, int(scene.length / d_max));
+    d_min = std::min(d_min, scene.species[s].diameter);
+  }
+  // default: slices one small diameter wide (volumes are split exactly)
+  n_slices_ = scene.axial_slices > 0 ? scene.axial_slices : std::max(1, int(scene.length / d_min));
 }
 
 template <class Sim>
 void Diagnostics::append(const Sim& sim, std::map<std::string, std::vector<double>>& row,
                          std::map<std::string, std::string>& units) const {
   using Space = typename Sim::Space;
+  using Mem = typename Space::memory_space;
   const auto& p = sim.particles();
   const int n = p.n_local;
   const double length = scene_.length;
   const int n_slices = n_slices_;
+  const double width = length / n_slices;
   const int large = large_species_;
 
-  // axial profile
-  Kokkos::View<double**, typename Space::memory_space> vol("tumbler::diag::slice_volume", n_slices, 2);
+  // axial profile: each sphere split between the slices it spans (periodic)
+  Kokkos::View<double**, Mem> vol("tumbler::diag::slice_volume", n_slices, 2);
   Kokkos::parallel_for("tumbler::diag::axial_profile", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(int i) {
-    double x = p.x(i, 0);
-    x -= length * Kokkos::Experimental::floor(x / length);
-    int s = int(x / length * n_slices);
-    s = s < 0 ? 0 : (s >= n_slices ? n_slices - 1 : s);
     const double r = p.radius(i);
-    Kokkos::atomic_add(&vol(s, p.species(i) == large ? 1 : 0), 4.18879020478639 * r * r * r);
+    double c = p.x(i, 0);
+    c -= length * Kokkos::Experimental::floor(c / length);
+    const int col = p.species(i) == large ? 1 : 0;
+    const int first = int(Kokkos::Experimental::floor((c - r) / width));
+    const int last = int(Kokkos::Experimental::floor((c + r) / width));
+    for (int s = first; s <= last; ++s) {
+      const double v = sphere_slab_volume(c, r, s * width, (s + 1) * width);
+      const int slot = ((s % n_slices) + n_slices) % n_slices;
+      Kokkos::atomic_add(&vol(slot, col), v);
+    }
   });
   auto hv = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), vol);
   std::vector<double> f_large(n_slices);
@@ -50,9 +85,14 @@ void Diagnostics::append(const Sim& sim, std::map<std::string, std::vector<doubl
     f_large[s] = tot > 0 ? hv(s, 1) / tot : std::nan("");
   }
   row["f_large"] = f_large;
-  units["f_large"] = "1 (per axial slice of width L / n_slices)";
+  units["f_large"] = "1";
   row["i_seg"] = {segregation_index(f_large)};
   units["i_seg"] = "1";
+  const Band band = dominant_band(f_large, length);
+  row["band_wavelength"] = {band.wavelength};
+  units["band_wavelength"] = "m";
+  row["band_amplitude"] = {band.amplitude};
+  units["band_amplitude"] = "1";
 
   // bed centroid in the y-z plane -> free-surface normal and repose angle
   double sm = 0, smy = 0, smz = 0;
@@ -69,24 +109,43 @@ void Diagnostics::append(const Sim& sim, std::map<std::string, std::vector<doubl
   row["repose_angle_deg"] = {std::atan2(cy, -cz) * 180.0 / M_PI};
   units["repose_angle_deg"] = "degree";
 
-  double top = -1e300;
-  Kokkos::parallel_reduce(
-      "tumbler::diag::surface_height", Kokkos::RangePolicy<Space>(0, n),
-      KOKKOS_LAMBDA(int i, double& acc) {
-        const double h = uy * p.x(i, 1) + uz * p.x(i, 2) + p.radius(i);
-        if (h > acc) acc = h;
-      },
-      Kokkos::Max<double>(top));
-  const double band = 5 * 2 * scene_.min_radius() / 0.95 * 1.0;
-  const double deep = top - 0.5 * scene_.cyl_radius();
+  // free surface: solid volume in slabs parallel to it, 1 small diameter thick
+  const double big_r = scene_.cyl_radius();
+  const double dz = 2 * scene_.min_radius();
+  const int n_slabs = std::max(2, int(2 * big_r / dz));
+  Kokkos::View<double*, Mem> slab("tumbler::diag::surface_slabs", n_slabs);
+  Kokkos::parallel_for("tumbler::diag::surface_slabs", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(int i) {
+    const double h = uy * p.x(i, 1) + uz * p.x(i, 2);
+    const double r = p.radius(i);
+    const int first = int(Kokkos::Experimental::floor((h - r + big_r) / dz));
+    const int last = int(Kokkos::Experimental::floor((h + r + big_r) / dz));
+    for (int s = first; s <= last; ++s) {
+      if (s < 0 || s >= n_slabs) continue;
+      Kokkos::atomic_add(&slab(s), sphere_slab_volume(h, r, s * dz - big_r, (s + 1) * dz - big_r));
+    }
+  });
+  auto hs = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), slab);
+  double surface = -big_r;
+  for (int s = n_slabs - 1; s >= 0; --s) {
+    const double mid = (s + 0.5) * dz - big_r;
+    const double chord = 2 * std::sqrt(std::max(0.0, big_r * big_r - mid * mid));
+    if (chord > 0 && hs(s) / (chord * dz * length) >= 0.3) { surface = (s + 1) * dz - big_r; break; }
+  }
+  row["surface_height"] = {surface};
+  units["surface_height"] = "m";
+
+  const double band_depth = 10 * scene_.min_radius();
+  const double deep = surface - 0.5 * big_r;
+  const double half_chord = 0.5 * std::sqrt(std::max(0.0, big_r * big_r - surface * surface));
   double n_surf = 0, v_surf = 0, n_deep = 0, v_deep = 0;
   Kokkos::parallel_reduce(
       "tumbler::diag::layer_speeds", Kokkos::RangePolicy<Space>(0, n),
       KOKKOS_LAMBDA(int i, double& a, double& b, double& c, double& d) {
         const double h = uy * p.x(i, 1) + uz * p.x(i, 2);
-        const double speed = Kokkos::Experimental::sqrt(double(p.v(i, 0)) * p.v(i, 0) + double(p.v(i, 1)) * p.v(i, 1) +
-                                                        double(p.v(i, 2)) * p.v(i, 2));
-        if (h > top - band) { a += 1; b += speed; }
+        const double along = uz * p.x(i, 1) - uy * p.x(i, 2);  // position along the chord
+        const double vx = p.v(i, 0), vy = p.v(i, 1), vz = p.v(i, 2);
+        const double speed = Kokkos::Experimental::sqrt(vx * vx + vy * vy + vz * vz);
+        if (h <= surface && h > surface - band_depth && (along < 0 ? -along : along) < half_chord) { a += 1; b += speed; }
         else if (h < deep) { c += 1; d += speed; }
       },
       n_surf, v_surf, n_deep, v_deep);

@@ -1,12 +1,21 @@
-// In-situ diagnostics appended to every series row (device reductions):
-//   f_large(x)        axial profile: volume fraction of the largest species
-//                     per axial slice (particle volume binned by centre)
+// In-situ diagnostics appended to every series row (device reductions over
+// owned particles; physics.md section 2):
+//   f_large(x)        axial profile: volume fraction of the largest species in
+//                     each axial slice, every sphere's volume split exactly
+//                     between the slices it spans (spherical segments)
 //   i_seg             (1/L) int |<f_l> - f_l(x)| + |<f_s> - f_s(x)| dx with
-//                     <f> = 0.5 (physics.md section 2), over slices with solid
-//   repose_angle_deg  dynamic angle of repose: the bed's centroid in the
-//                     y-z plane lies on the free-surface normal through the axis
-//   surface_speed     mean speed of particles within 5 small diameters of the
-//                     free surface, bed_speed: of those deeper than R/2 below it
+//                     <f> = 0.5 (slices with no solid are skipped)
+//   band_wavelength, band_amplitude
+//                     dominant axial wavelength (m) and amplitude of f_large(x)
+//                     from its discrete Fourier transform (mean removed)
+//   repose_angle_deg  dynamic angle of repose: the bed's centroid in the y-z
+//                     plane lies on the free-surface normal through the axis
+//   surface_height    distance of the free surface from the axis along that
+//                     normal: the highest slab (parallel to the surface,
+//                     1 small diameter thick) whose solid fraction reaches 0.3
+//   surface_speed     mean speed of particles within 5 small diameters below
+//                     the free surface, in the middle half of the chord
+//   bed_speed         mean speed of particles deeper than R/2 below it
 #pragma once
 #include <map>
 #include <string>
@@ -24,6 +33,7 @@ class Diagnostics {
               std::map<std::string, std::string>& units) const;
   std::string headline(const std::map<std::string, std::vector<double>>& row) const;
   int n_slices() const { return n_slices_; }
+  int large_species() const { return large_species_; }
 
  private:
   Scene scene_;
@@ -33,5 +43,20 @@ class Diagnostics {
 
 // I_seg from a profile of large-species fractions (slices with no solid: NaN, skipped).
 double segregation_index(const std::vector<double>& f_large);
+
+struct Band {
+  double wavelength = 0;  // m (0 if the profile is flat or too short)
+  double amplitude = 0;   // amplitude of the dominant Fourier mode of f_large
+};
+// Dominant mode of a periodic profile over length L (NaN slices taken as the mean).
+Band dominant_band(const std::vector<double>& f_large, double length);
+
+// Volume of the part of a sphere (centre c, radius r) between planes a < b.
+KOKKOS_INLINE_FUNCTION double sphere_slab_volume(double c, double r, double a, double b) {
+  const double lo = (a - c) < -r ? -r : ((a - c) > r ? r : (a - c));
+  const double hi = (b - c) < -r ? -r : ((b - c) > r ? r : (b - c));
+  const double pi = 3.14159265358979323846;
+  return pi * ((r * r * hi - hi * hi * hi / 3) - (r * r * lo - lo * lo * lo / 3));
+}
 
 }  // namespace tumbler

@@ -8,16 +8,24 @@
 namespace tumbler {
 namespace fs = std::filesystem;
 
-RunOutput::RunOutput(const std::string& dir, bool create, const std::string& scene_toml,
-                     const std::string& scene_source, long n_particles)
-    : dir_(dir) {
+RunOutput::RunOutput(const std::string& dir, bool create, const Scene& scene, long n_particles) : dir_(dir) {
   fs::create_directories(dir);
   h5_path_ = (fs::path(dir) / "tumbler.h5").string();
   xdmf_path_ = (fs::path(dir) / "tumbler.xdmf").string();
   if (create || !fs::exists(h5_path_)) {
     file_ = h5::create_file(h5_path_);
-    h5::set_attr(file_.id(), "scene_toml", scene_toml);
-    h5::set_attr(file_.id(), "scene_source", scene_source);
+    h5::set_attr(file_.id(), "scene_toml", scene.resolved_toml);
+    h5::set_attr(file_.id(), "scene_source", scene.source);
+    std::string names;
+    int large = 0;
+    for (std::size_t s = 0; s < scene.species.size(); ++s) {
+      names += (s ? "," : "") + scene.species[s].name;
+      if (scene.species[s].diameter > scene.species[large].diameter) large = int(s);
+    }
+    h5::set_attr(file_.id(), "species_names", names);
+    h5::set_attr(file_.id(), "large_species", std::int64_t(large));
+    h5::set_attr(file_.id(), "axis", std::string("x (cylinder axis through y = z = 0, rotation about +x)"));
+    h5::set_attr(file_.id(), "gravity_direction", std::string("-z"));
     h5::set_attr(file_.id(), "tumbler_version", std::string(TUMBLER_VERSION));
     h5::set_attr(file_.id(), "n_particles", std::int64_t(n_particles));
     h5::create_group(file_.id(), "series");

@@ -1,7 +1,8 @@
 // The run's HDF5 file (DIR/tumbler.h5) and its XDMF companion
 // (DIR/tumbler.xdmf, so ParaView opens the snapshots as a time series).
 // Layout:
-//   /                 attrs: scene_toml, scene_source, tumbler_version, n_particles
+//   /                 attrs: scene_toml, scene_source, tumbler_version, n_particles,
+//                     species_names (by index, ","-joined), large_species, axis, gravity_direction
 //   /series/<name>    one value (or row) per series time, attr "units"
 //   /snapshots/NNNNNN position, velocity, angular_velocity (N x 3), radius,
 //                     species, id (N); attrs time, step, wall_angle
@@ -11,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "../scene/scene.hpp"
 #include "../state/insertion.hpp"
 #include "h5.hpp"
 
@@ -19,8 +21,7 @@ namespace tumbler {
 class RunOutput {
  public:
   // create == true: new file (with scene); false: append to an existing one.
-  RunOutput(const std::string& dir, bool create, const std::string& scene_toml, const std::string& scene_source,
-            long n_particles);
+  RunOutput(const std::string& dir, bool create, const Scene& scene, long n_particles);
 
   // One time-series row: name -> value (or row for profiles); units by name.
   void append_series(const std::map<std::string, std::vector<double>>& values,
