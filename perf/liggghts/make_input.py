@@ -152,24 +152,24 @@ def load_initial(path, snapshot="first"):
 # contact model
 # --------------------------------------------------------------------------
 
-def contact_model(sc, tangential_off=False):
+def contact_model(sc, none_model="off"):
     """The model part shared by pair_style gran and every fix wall/gran.
 
     Returns (models, keywords, zero_friction). tangential = "none" (no
-    tangential force at all) is `tangential no_history` with every friction
-    coefficient 0 -- an exactly zero tangential force in a contact model that
-    this LIGGGHTS build has optimised (whitelisted) -- or, with
-    tangential_off, the literal `tangential off`, which LIGGGHTS 3.8 runs in
-    its unoptimised generic kernel ("not located in any whitelist").
+    tangential force at all) is `tangential off` -- which LIGGGHTS 3.8 warns
+    is "not located in any whitelist" and runs in its generic kernel -- or,
+    with none_model = "no_history", `tangential no_history` with every
+    friction coefficient 0: also an exactly zero tangential force, in a
+    whitelisted model. Both ran equally fast in the 3000-particle test bed.
     """
     tang = sc["tangential"]
     words = ["model", "hooke"]
     zero_friction = False
     if tang == "history":
         words += ["tangential", "history"]
-    elif tang == "none" and tangential_off:
+    elif tang == "none" and none_model == "off":
         words += ["tangential", "off"]
-    elif tang == "none":
+    elif tang == "none" and none_model == "no_history":
         words += ["tangential", "no_history"]
         zero_friction = True
     elif tang == "no_history":
@@ -334,7 +334,7 @@ def matrix(vals_pp, val_pw, nsp):
 def make(scene_path, h5_path, outdir, steps=2000, facets=None,
          axial_segments=None, wall_motion="surface_ang_vel", processors="* 1 1",
          final_dump=False, thermo=None, snapshot="first", check_timestep=False,
-         mesh_phase=0.0, tangential_off=False, species_order="sorted"):
+         mesh_phase=0.0, none_model="off", species_order="sorted"):
     sc = load_scene(scene_path, species_order)
     st = load_initial(h5_path, snapshot)
     check_species(sc, st)
@@ -372,7 +372,7 @@ def make(scene_path, h5_path, outdir, steps=2000, facets=None,
     box = ((xlo, ylo, ylo), (xhi, -ylo, -ylo))
     n = write_data(os.path.join(outdir, "data.tumbler"), sc, st, box)
 
-    model, model_kw, zero_friction = contact_model(sc, tangential_off)
+    model, model_kw, zero_friction = contact_model(sc, none_model)
     mu, mu_w = (0.0, 0.0) if zero_friction else (sc["friction"], sc["wall_friction"])
     omega = sc["rpm"] * 2 * math.pi / 60.0
     Y = sc["youngs"] + [sc["wall_youngs"]]
@@ -469,9 +469,9 @@ def add_common_args(ap):
     ap.add_argument("--species-order", choices=["sorted", "file"], default="sorted",
                     help="species index -> [species.NAME]: 'sorted' names (tumbler's order, "
                          "default) or the order in the file")
-    ap.add_argument("--tangential-off", action="store_true",
-                    help="for tangential = 'none' use LIGGGHTS' 'tangential off' (unoptimised "
-                         "kernel) instead of 'no_history' with zero friction (same forces)")
+    ap.add_argument("--none-model", choices=["off", "no_history"], default="off",
+                    help="tangential = 'none' as 'tangential off' (default) or as "
+                         "'tangential no_history' with zero friction (same forces)")
     ap.add_argument("--mesh-phase", type=float, default=0.0,
                     help="turn the mesh by this fraction of a facet (0: a node at the bottom, "
                          "0.5: a facet centre at the bottom)")
@@ -494,7 +494,7 @@ def main():
                     axial_segments=a.axial_segments, wall_motion=a.wall_motion,
                     processors=a.processors, final_dump=a.final_dump, snapshot=a.snapshot,
                     check_timestep=a.check_timestep, mesh_phase=a.mesh_phase,
-                    tangential_off=a.tangential_off, species_order=a.species_order)
+                    none_model=a.none_model, species_order=a.species_order)
     except (SceneError, OSError) as e:
         sys.exit(f"make_input: {e}")
     mi = info["mesh"]

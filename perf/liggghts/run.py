@@ -144,7 +144,7 @@ def main():
                                    axial_segments=a.axial_segments, wall_motion=a.wall_motion,
                                    processors=a.processors, final_dump=want_dump,
                                    snapshot=a.snapshot, check_timestep=a.check_timestep,
-                                   mesh_phase=a.mesh_phase, tangential_off=a.tangential_off,
+                                   mesh_phase=a.mesh_phase, none_model=a.none_model,
                                    species_order=a.species_order)
         except (make_input.SceneError, OSError) as e:
             fail(f"make_input: {e}")

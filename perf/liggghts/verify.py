@@ -19,7 +19,8 @@ on a triangle diagonal, on an axial segment boundary, on the MPI slab boundary
           leave a slip of Omega r = 3.3 % of Omega R. (A sphere at rest at the
           bottom would spin at omega_x = Omega R_f / (r - d/2); the spheres
           here still rock about the bottom, so the centre's motion is included.)
- none     tangential = "none": the wall cannot spin the sphere (omega_x = 0).
+ none     tangential = "none" (as `tangential off` and as `no_history` with
+          zero friction): the wall cannot spin the sphere (omega_x = 0).
 
 Exits 0 when every check passes. Uses make_input.py, so it checks the
 generated input as the benchmark runs it.
@@ -87,7 +88,8 @@ def wall_kn():
     return m, kn
 
 
-def case(workdir, name, rpm, tangential, steps, np_, wall_motion="surface_ang_vel"):
+def case(workdir, name, rpm, tangential, steps, np_, wall_motion="surface_ang_vel",
+         none_model="off"):
     d = os.path.join(workdir, name)
     os.makedirs(d, exist_ok=True)
     scene = os.path.join(d, "scene.toml")
@@ -109,7 +111,7 @@ def case(workdir, name, rpm, tangential, steps, np_, wall_motion="surface_ang_ve
         gr["id"] = np.arange(n, dtype=np.int64)
     info = make_input.make(scene, os.path.join(d, "initial.h5"), d, steps=steps,
                            final_dump=True, mesh_phase=0.5, wall_motion=wall_motion,
-                           facets=nf)
+                           facets=nf, none_model=none_model)
     assert abs(info["mesh"]["facet_radius"] - Rf) < 1e-15
     p = subprocess.run(["mpirun", "-np", str(np_), "--oversubscribe", "--allow-run-as-root",
                         "liggghts", "-in", "in.tumbler"], cwd=d, stdout=subprocess.PIPE,
@@ -182,10 +184,12 @@ def main():
                   f"{omega * Rf / (r - 0.5 * delta):+.4f} rad/s")
 
         # no tangential force: the wall cannot spin the sphere
-        st, info, delta, Rf, warn = case(workdir, "none", 15.0, "none", 4000, a.np)
-        report(np.abs(st["omegax"]).max() < 1e-9 and np.abs(st["vy"]).max() < 1e-9,
-               f"none: max |omega_x| = {np.abs(st['omegax']).max():.2e}, "
-               f"max |v_y| = {np.abs(st['vy']).max():.2e}")
+        for nm in ("off", "no_history"):
+            st, info, delta, Rf, warn = case(workdir, "none_" + nm, 15.0, "none", 4000, a.np,
+                                             none_model=nm)
+            report(np.abs(st["omegax"]).max() < 1e-9 and np.abs(st["vy"]).max() < 1e-9,
+                   f"none ({nm}): max |omega_x| = {np.abs(st['omegax']).max():.2e}, "
+                   f"max |v_y| = {np.abs(st['vy']).max():.2e}")
     finally:
         if a.keep is None:
             shutil.rmtree(workdir, ignore_errors=True)
