@@ -70,13 +70,13 @@ KOKKOS_FORCEINLINE_FUNCTION ContactResult<Real> hooke_history_k(
     const Real gamma_t = c.gammat_over_gamman * gamma_n;
     s = s + dt * v_t;
     s = s - dot(s, n) * n;  // project onto the tangent plane, no rescaling
-    const Real ft_elastic = kt * tsqrt(dot(s, s));
     const Real ft_max = c.mu * tfabs(f_n);
+    const Real s_sq = dot(s, s);
     Vec3<Real> f_t;
-    if (ft_elastic > ft_max) {  // slip: capped, no damping, history follows
-      const Real ratio = ft_max / ft_elastic;
+    if (kt * kt * s_sq > ft_max * ft_max) {  // slip: capped at mu |F_n|, no damping
+      const Real ratio = ft_max / (kt * tsqrt(s_sq));
       f_t = (-ratio * kt) * s;
-      s = (Real(-1) / kt) * f_t;
+      s = ratio * s;  // = -f_t / kt: the history follows the cap
     } else {
       f_t = (-kt) * s - gamma_t * v_t;
     }

@@ -73,7 +73,7 @@ void compute_forces(const Space& space, const ForceParams<Real>& prm, const Part
         const Real xi_axial = xi.x;
         Vec3<Real> f = mi * prm.gravity;
         Vec3<Real> t{0, 0, 0};
-        Real max_ratio = 0;
+        Real worst_delta = 0, worst_radius = 1;  // largest delta / smaller radius, compared without dividing
         for (int k = offsets(i); k < offsets(i + 1); ++k) {
           const int j = nbr(k);
           const bool i_is_a = gi < nbr_gid(k);
@@ -84,12 +84,17 @@ void compute_forces(const Space& space, const ForceParams<Real>& prm, const Part
           const Real dist_sq = dx * dx + dy * dy + dz * dz;
           const Real sum_r = ra + rb;
           if (dist_sq >= sum_r * sum_r) {
-            if constexpr (Model::has_tangential) { hist(k, 0) = 0; hist(k, 1) = 0; hist(k, 2) = 0; }
+            if constexpr (Model::has_tangential) {  // the contact ended (or never was): drop its history
+              if (hist(k, 0) != Real(0) || hist(k, 1) != Real(0) || hist(k, 2) != Real(0)) {
+                hist(k, 0) = 0; hist(k, 1) = 0; hist(k, 2) = 0;
+              }
+            }
             continue;
           }
           const Real dist = tsqrt(dist_sq);
           const Real delta = sum_r - dist;
-          const Vec3<Real> n{dx / dist, dy / dist, dz / dist};
+          const Real inv_dist = Real(1) / dist;
+          const Vec3<Real> n{dx * inv_dist, dy * inv_dist, dz * inv_dist};
           Vec3<Real> s{0, 0, 0};
           if constexpr (Model::has_tangential) s = load3(hist, k);
           const ContactResult<Real> res = hooke_history_k<Real, Model::has_tangential>(
@@ -99,15 +104,19 @@ void compute_forces(const Space& space, const ForceParams<Real>& prm, const Part
           if constexpr (Model::has_tangential) store3(hist, k, s);
           if (i_is_a) { f = f + res.force_i; t = t + res.torque_i; }
           else        { f = f - res.force_i; t = t + res.torque_j; }
-          const Real ratio = delta / (ra < rb ? ra : rb);
-          if (ratio > max_ratio) max_ratio = ratio;
+          const Real r_min = ra < rb ? ra : rb;
+          if (delta * worst_radius > worst_delta * r_min) { worst_delta = delta; worst_radius = r_min; }
         }
+        Real max_ratio = worst_delta / worst_radius;
         // rotating cylinder
         Vec3<Real> s_cyl{0, 0, 0};
         if constexpr (Model::has_tangential) s_cyl = load3(p.hist_cyl, i);
         const WallContact<Real> cyl = cylinder_contact<Real, Model::has_tangential>(prm.table.wall[si], prm.cyl_radius,
                                                                    prm.omega, prm.dt, xi, vi, wi, ri, mi, s_cyl);
-        if constexpr (Model::has_tangential) store3(p.hist_cyl, i, s_cyl);
+        // write the history only when it changed (touching, or just separated)
+        if constexpr (Model::has_tangential)
+          if (cyl.touching || p.hist_cyl(i, 0) != Real(0) || p.hist_cyl(i, 1) != Real(0) || p.hist_cyl(i, 2) != Real(0))
+            store3(p.hist_cyl, i, s_cyl);
         f = f + cyl.force;
         t = t + cyl.torque;
         if (cyl.overlap_ratio > max_ratio) max_ratio = cyl.overlap_ratio;

@@ -15,6 +15,7 @@ struct WallContact {
   Vec3<Real> torque{0, 0, 0};
   Real overlap_ratio = 0;  // delta / R_i
   Real axial_torque_on_wall = 0;
+  bool touching = false;
 };
 
 template <class Real, bool HasTangential>
@@ -28,7 +29,8 @@ KOKKOS_FORCEINLINE_FUNCTION WallContact<Real> cylinder_contact(const ContactCoef
     s = {0, 0, 0};
     return out;
   }
-  const Vec3<Real> e_r{0, x.y / rho, x.z / rho};
+  const Real inv_rho = Real(1) / rho;
+  const Vec3<Real> e_r{0, x.y * inv_rho, x.z * inv_rho};
   const Vec3<Real> n = -e_r;                                  // from the wall towards the centre
   const Vec3<Real> p{x.x, cyl_radius * e_r.y, cyl_radius * e_r.z};  // contact point on the wall
   const Vec3<Real> v_wall{0, -omega * p.z, omega * p.y};      // (omega, 0, 0) x p
@@ -38,6 +40,7 @@ KOKKOS_FORCEINLINE_FUNCTION WallContact<Real> cylinder_contact(const ContactCoef
   out.force = res.force_i;
   out.torque = res.torque_i;
   out.overlap_ratio = delta / r;
+  out.touching = true;
   // torque about the axis of the reaction -F acting at p
   out.axial_torque_on_wall = -(p.y * res.force_i.z - p.z * res.force_i.y);
   return out;
@@ -61,6 +64,7 @@ KOKKOS_INLINE_FUNCTION WallContact<Real> plate_contact(const ContactCoeffs<Real>
   out.force = res.force_i;
   out.torque = res.torque_i;
   out.overlap_ratio = delta / r;
+  out.touching = true;
   return out;
 }
 

@@ -75,6 +75,7 @@ int run_loop(const Scene& scene, const RunOptions& opt, const std::string& out_d
   };
 
   Kokkos::Timer wall;
+  double stepping_seconds = 0;  // time inside sim.step() only (what benchmarks compare)
   Progress progress;
   double last_checkpoint_wall = 0;
   long steps_done = 0;
@@ -116,7 +117,9 @@ int run_loop(const Scene& scene, const RunOptions& opt, const std::string& out_d
   std::signal(SIGTERM, on_signal);
   try {
     while (sim.step_count() < total_steps) {
+      const double t0 = wall.seconds();
       sim.step();
+      stepping_seconds += wall.seconds() - t0;
       ++steps_done;
       const long s = sim.step_count();
       if (series_every && s % series_every == 0) write_series();
@@ -161,9 +164,13 @@ int run_loop(const Scene& scene, const RunOptions& opt, const std::string& out_d
   const double secs = wall.seconds();
   std::printf("done: %ld steps of %d particles in %.1f s: %.4g particle-steps/s (%ld neighbor rebuilds)\n", steps_done,
               sim.n_particles(), secs, steps_done * double(sim.n_particles()) / std::max(secs, 1e-9), sim.n_rebuilds());
+  std::printf("stepping: %.4f s, %.4g particle-steps/s, %.1f neighbors per particle\n", stepping_seconds,
+              steps_done * double(sim.n_particles()) / std::max(stepping_seconds, 1e-9),
+              double(sim.n_neighbor_slots()) / std::max(1, sim.n_particles()));
   if (opt.profile) {
     std::printf("stage times (s, fenced):\n");
-    for (const auto& [stage, t] : sim.stage_times()) std::printf("  %-24s %9.3f  %5.1f %%\n", stage.c_str(), t, 100 * t / secs);
+    for (const auto& [stage, t] : sim.stage_times())
+      std::printf("  %-24s %9.3f  %5.1f %%\n", stage.c_str(), t, 100 * t / std::max(stepping_seconds, 1e-9));
   }
   std::printf("output: %s\n", out.h5_path().c_str());
   return 0;

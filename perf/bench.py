@@ -1,0 +1,125 @@
+#!/usr/bin/python3
+"""tumbler vs LIGGGHTS 3.8, side by side, on settled tumbler beds.
+
+    perf/bench.py [--scenes inputs/demo.toml inputs/bench_20k.toml] [--steps 2000]
+                  [--settle 0.25] [--repeat 3] [--np 2] [--out perf/results]
+
+For each scene: tumbler inserts the particles and settles them under gravity
+with the drum turning (--settle seconds); from that state (positions,
+velocities, spins) both codes run the same number of steps with the same
+contact model, wall, time step and skin: tumbler on all cores (OpenMP),
+LIGGGHTS on --np MPI ranks (perf/liggghts/run.py, meshed rotating wall).
+Each is run --repeat times and the fastest is kept (the machine is shared).
+A tumbler run with --profile gives the per-kernel split. Results go to
+OUT/bench.csv (appended, one row per code and scene) and OUT/bench.md.
+Timings are loop times: tumbler's time inside the step loop, LIGGGHTS'
+"Loop time".
+"""
+import argparse
+import csv
+import datetime
+import os
+import platform
+import re
+import subprocess
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+TUMBLER = os.path.join(ROOT, "build", "tumbler")
+
+
+def run(cmd, env=None):
+    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
+    if p.returncode != 0:
+        sys.exit(f"bench: {' '.join(cmd)} failed:\n{p.stdout[-3000:]}")
+    return p.stdout
+
+
+def cpu_model():
+    try:
+        for line in open("/proc/cpuinfo"):
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor()
+
+
+def tumbler_run(scene, settled_dir, steps, out, profile):
+    env = dict(os.environ, OMP_PROC_BIND="spread", OMP_PLACES="threads")
+    cmd = [TUMBLER, "run", "--restart", settled_dir, "--out", out, "--set", "time.duration=1e6",
+           "--set", "output.series_every=1e6", "--set", "output.snapshot_every=0",
+           "--set", "output.checkpoint_wall_seconds=0", "--max-steps", str(steps)]
+    if profile:
+        cmd.append("--profile")
+    text = run(cmd, env)
+    m = re.search(r"stepping: ([0-9.]+) s, ([0-9.e+]+) particle-steps/s, ([0-9.]+) neighbors", text)
+    n = int(re.search(r"done: \d+ steps of (\d+) particles", text).group(1))
+    stages = dict((k, float(v)) for k, v in re.findall(r"^  (\S+)\s+([0-9.]+)\s+[0-9.]+ %", text, re.M))
+    return n, float(m.group(1)), float(m.group(2)), float(m.group(3)), stages
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--scenes", nargs="+", default=["inputs/demo.toml", "inputs/bench_20k.toml"])
+    ap.add_argument("--steps", type=int, default=2000)
+    ap.add_argument("--settle", type=float, default=0.25)
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--np", type=int, default=2)
+    ap.add_argument("--out", default=os.path.join(ROOT, "perf", "results"))
+    ap.add_argument("--work", default=os.path.join(ROOT, "runs", "perf"))
+    a = ap.parse_args()
+    os.makedirs(a.out, exist_ok=True)
+    os.makedirs(a.work, exist_ok=True)
+    stamp = datetime.datetime.now().strftime("%Y-%m-%d %H:%M")
+    machine = f"{os.cpu_count()} cores, {cpu_model()}"
+    rows = []
+    for scene in a.scenes:
+        name = os.path.splitext(os.path.basename(scene))[0]
+        settled = os.path.join(a.work, name + "-settled")
+        if not os.path.exists(os.path.join(settled, "tumbler.h5")):
+            print(f"[bench] settling {scene} for {a.settle} s", flush=True)
+            run([TUMBLER, "run", scene, "--out", settled, "--force", "--set", f"time.duration={a.settle}",
+                 "--set", f"output.snapshot_every={a.settle}", "--set", f"output.series_every={a.settle}"],
+                dict(os.environ, OMP_PROC_BIND="spread", OMP_PLACES="threads"))
+        best = None
+        for k in range(a.repeat):
+            r = tumbler_run(scene, settled, a.steps, os.path.join(a.work, name + "-t"), False)
+            best = r if best is None or r[1] < best[1] else best
+        n, secs, rate, nbrs, _ = best
+        _, _, _, _, stages = tumbler_run(scene, settled, a.steps, os.path.join(a.work, name + "-p"), True)
+        total = sum(stages.values()) or 1.0
+        split = " ".join(f"{k}={100 * v / total:.0f}%" for k, v in sorted(stages.items(), key=lambda kv: -kv[1]))
+        rows.append(dict(date=stamp, machine=machine, scene=name, code="tumbler", backend="OpenMP",
+                         workers=os.cpu_count(), n_particles=n, steps=a.steps, seconds=f"{secs:.4f}",
+                         particle_steps_per_second=f"{rate:.4g}", note=f"{nbrs:.1f} neighbors/particle; {split}"))
+        print(f"[bench] tumbler  {name}: {rate:.4g} particle-steps/s", flush=True)
+        lg = run(["/usr/bin/python3", os.path.join(ROOT, "perf", "liggghts", "run.py"),
+                  os.path.join(settled, "..", os.path.basename(settled), "scene.toml") if False else scene,
+                  os.path.join(settled, "tumbler.h5"), "--snapshot", "last", "--steps", str(a.steps),
+                  "--np", str(a.np), "--repeat", str(a.repeat)])
+        line = [l for l in lg.splitlines() if l.startswith("liggghts,")][-1].split(",")
+        rows.append(dict(date=stamp, machine=machine, scene=name, code="liggghts-3.8", backend="MPI",
+                         workers=a.np, n_particles=int(line[1]), steps=int(line[2]), seconds=line[3],
+                         particle_steps_per_second=line[4], note="meshed rotating wall (surface_ang_vel)"))
+        print(f"[bench] liggghts {name}: {float(line[4]):.4g} particle-steps/s", flush=True)
+    path = os.path.join(a.out, "bench.csv")
+    new = not os.path.exists(path)
+    with open(path, "a", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
+        if new:
+            w.writeheader()
+        w.writerows(rows)
+    with open(os.path.join(a.out, "bench.md"), "w") as f:
+        f.write(f"Measured {stamp} on {machine}; {a.steps} steps from a bed settled {a.settle} s; fastest of {a.repeat}.\n\n")
+        f.write("| scene | particles | tumbler (OpenMP, all cores) | LIGGGHTS 3.8 (%d ranks) | ratio |\n|---|---|---|---|---|\n" % a.np)
+        for t, l in zip(rows[0::2], rows[1::2]):
+            ratio = float(t["particle_steps_per_second"]) / float(l["particle_steps_per_second"])
+            f.write(f"| {t['scene']} | {t['n_particles']} | {float(t['particle_steps_per_second']):.3g} | "
+                    f"{float(l['particle_steps_per_second']):.3g} | {ratio:.2f}x |\n")
+        f.write("\nKernel split (tumbler, fenced): " + "; ".join(f"{t['scene']}: {t['note']}" for t in rows[0::2]) + "\n")
+    print(open(os.path.join(a.out, "bench.md")).read())
+
+
+if __name__ == "__main__":
+    main()
