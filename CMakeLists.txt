@@ -9,7 +9,6 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(TUMBLER_BUILD_TESTS "Build the Catch2 test suite" ON)
-option(TUMBLER_KERNELS_ONLY "Build only the device kernels check (CUDA compile-only CI)" OFF)
 
 # Kokkos: scripts/setup builds one into .deps/kokkos-openmp; -DKokkos_ROOT=... picks yours.
 if(NOT Kokkos_ROOT AND NOT DEFINED ENV{Kokkos_ROOT} AND EXISTS ${CMAKE_SOURCE_DIR}/.deps/kokkos-openmp)
@@ -24,12 +23,6 @@ add_library(tumbler_kernels INTERFACE)
 target_include_directories(tumbler_kernels INTERFACE ${CMAKE_SOURCE_DIR}/kernels)
 target_link_libraries(tumbler_kernels INTERFACE Kokkos::kokkos)
 
-if(TUMBLER_KERNELS_ONLY)
-  add_library(tumbler_kernels_check OBJECT tests/kernels_compile_check.cpp)
-  target_link_libraries(tumbler_kernels_check PRIVATE tumbler_kernels)
-  message(STATUS "tumbler: kernels-only build (Kokkos ${Kokkos_VERSION}, devices: ${Kokkos_DEVICES})")
-  return()
-endif()
 
 find_package(MPI REQUIRED COMPONENTS CXX)
 set(HDF5_PREFER_PARALLEL TRUE)
@@ -40,8 +33,13 @@ endif()
 find_path(TOMLPP_INCLUDE toml++/toml.h REQUIRED)
 find_path(CLI11_INCLUDE CLI/CLI.hpp REQUIRED)
 
+# Scene parsing is host-only and independent of Kokkos (toml++ does not go
+# through nvcc, so this target must not link Kokkos).
+add_library(tumbler_scene src/scene/scene.cpp)
+target_include_directories(tumbler_scene PUBLIC ${CMAKE_SOURCE_DIR}/src PRIVATE ${TOMLPP_INCLUDE})
+target_compile_options(tumbler_scene PRIVATE ${TUMBLER_WARNINGS})
+
 add_library(tumbler_core
-  src/scene/scene.cpp
   src/scene/contact_params.cpp
   src/state/insertion.cpp
   src/sim/simulation.cpp
@@ -51,10 +49,9 @@ add_library(tumbler_core
   src/io/run_output.cpp
   src/app/info.cpp
   src/app/run_command.cpp)
-target_include_directories(tumbler_core PUBLIC ${CMAKE_SOURCE_DIR}/src ${TOMLPP_INCLUDE} ${CLI11_INCLUDE}
-                                               ${HDF5_INCLUDE_DIRS})
+target_include_directories(tumbler_core PUBLIC ${CMAKE_SOURCE_DIR}/src ${CLI11_INCLUDE} ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(tumbler_core PUBLIC TUMBLER_VERSION="${PROJECT_VERSION}" ${HDF5_DEFINITIONS})
-target_link_libraries(tumbler_core PUBLIC tumbler_kernels MPI::MPI_CXX ${HDF5_C_LIBRARIES})
+target_link_libraries(tumbler_core PUBLIC tumbler_scene tumbler_kernels MPI::MPI_CXX ${HDF5_C_LIBRARIES})
 target_compile_options(tumbler_core PRIVATE ${TUMBLER_WARNINGS})
 
 add_executable(tumbler src/app/main.cpp)

@@ -51,4 +51,22 @@ void permute_particles(const Space& space, Particles<Real, Space>& p,
   permute_rows(space, p.hist_end_lo, perm, n); permute_rows(space, p.hist_end_hi, perm, n);
 }
 
+// old_row(i) = the row particle i had in the previous neighbor list: perm(i)
+// after a reordering, i otherwise (perm empty).
+template <class Space>
+void set_old_rows(const Space& space, Kokkos::View<const int*, typename Space::memory_space> perm,
+                  Kokkos::View<int*, typename Space::memory_space> old_row, int n) {
+  const bool identity = perm.extent(0) == 0;
+  Kokkos::parallel_for("tumbler::reorder::old_row", Kokkos::RangePolicy<Space>(space, 0, n),
+                       KOKKOS_LAMBDA(int i) { old_row(i) = identity ? i : perm(i); });
+}
+
+// x_build = x for owned particles (the reference of the rebuild criterion).
+template <class Space, class Real>
+void save_build_positions(const Space& space, const Particles<Real, Space>& p) {
+  Kokkos::parallel_for("tumbler::rebuild::x_build", Kokkos::RangePolicy<Space>(space, 0, p.n_local), KOKKOS_LAMBDA(int i) {
+    for (int d = 0; d < 3; ++d) p.x_build(i, d) = p.x(i, d);
+  });
+}
+
 }  // namespace tumbler

@@ -137,18 +137,15 @@ void Simulation<Real, ExecSpace>::rebuild(bool wrap, bool reset_build_positions,
   const int n = p_.n_local;
   if (int(old_row_.extent(0)) < n)
     old_row_ = Kokkos::View<int*, Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::old_row"), n + n / 4 + 16);
-  auto old_row = old_row_;
   timed("rebuild::wrap_reorder", [&] {
     if (scene_.reorder) {
       p_.n_ghost = 0;
       bin_particles(space, grid, length, p_, n, order_bins_);
-      auto perm = order_bins_.entries;  // new index -> old index (cell order)
-      Kokkos::parallel_for("tumbler::reorder::old_row", Kokkos::RangePolicy<Space>(space, 0, n),
-                           KOKKOS_LAMBDA(int i) { old_row(i) = perm(i); });
-      permute_particles(space, p_, Kokkos::View<const int*, Mem>(perm));
+      const Kokkos::View<const int*, Mem> perm = order_bins_.entries;  // new index -> old index (cell order)
+      set_old_rows(space, perm, old_row_, n);
+      permute_particles(space, p_, perm);
     } else {
-      Kokkos::parallel_for("tumbler::reorder::identity", Kokkos::RangePolicy<Space>(space, 0, n),
-                           KOKKOS_LAMBDA(int i) { old_row(i) = i; });
+      set_old_rows(space, Kokkos::View<const int*, Mem>(), old_row_, n);
     }
   });
   timed("rebuild::halo", [&] {
@@ -168,13 +165,7 @@ void Simulation<Real, ExecSpace>::rebuild(bool wrap, bool reset_build_positions,
     std::swap(list_, spare_);
     compute_pair_stiffness(space, params_.table, p_, list_);
   });
-  if (reset_build_positions) {
-    auto xb = p_.x_build;
-    auto x = p_.x;
-    Kokkos::parallel_for("tumbler::rebuild::x_build", Kokkos::RangePolicy<Space>(space, 0, n), KOKKOS_LAMBDA(int i) {
-      for (int d = 0; d < 3; ++d) xb(i, d) = x(i, d);
-    });
-  }
+  if (reset_build_positions) save_build_positions(space, p_);
   ++n_rebuilds_;
 }
 
