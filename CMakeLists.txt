@@ -42,6 +42,8 @@ target_compile_options(tumbler_scene PRIVATE ${TUMBLER_WARNINGS})
 add_library(tumbler_core
   src/scene/contact_params.cpp
   src/state/insertion.cpp
+  src/comm/slabs.cpp
+  src/comm/migrate.cpp
   src/sim/simulation.cpp
   src/diag/diagnostics.cpp
   src/io/h5.cpp

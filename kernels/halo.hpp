@@ -88,4 +88,72 @@ void refresh_self_halo(const Space& space, const HaloPlan<Space>& plan,
       });
 }
 
+// Plan the faces of a slab [lo, hi) for a multi-rank halo: owned particles
+// within `range` of lo go to the left neighbor, within `range` of hi to the
+// right one; `shift_*` is the image change of copies that cross the periodic
+// seam (+1 from rank 0 to the last rank, -1 the other way, else 0).
+template <class Space, class Real>
+void plan_slab_face(const Space& space, Real edge, Real range, bool lower_face, int shift,
+                    const Particles<Real, Space>& p, HaloPlan<Space>& plan) {
+  const auto x = p.x;
+  auto pick = [=] KOKKOS_FUNCTION(int i) -> int {
+    return lower_face ? (x(i, 0) < edge + range ? 1 : 0) : (x(i, 0) >= edge - range ? 1 : 0);
+  };
+  int n = 0;
+  Kokkos::parallel_reduce("tumbler::halo::face_count", Kokkos::RangePolicy<Space>(space, 0, p.n_local),
+                          KOKKOS_LAMBDA(int i, int& acc) { acc += pick(i); }, n);
+  if (int(plan.src.extent(0)) < n) {
+    plan.src = Kokkos::View<int*, typename Space::memory_space>(
+        Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::halo::src"), n + n / 4 + 16);
+    plan.shift = Kokkos::View<int*, typename Space::memory_space>(
+        Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::halo::shift"), plan.src.extent(0));
+  }
+  auto src = plan.src;
+  auto sh = plan.shift;
+  Kokkos::parallel_scan("tumbler::halo::face_fill", Kokkos::RangePolicy<Space>(space, 0, p.n_local),
+                        KOKKOS_LAMBDA(int i, int& offset, bool final) {
+                          const int take = pick(i);
+                          if (final && take) { src(offset) = i; sh(offset) = shift; }
+                          offset += take;
+                        });
+  plan.n = n;
+}
+
+// Ghost record in a message: x, v, w (9 values), then radius, mass,
+// species, gid, image (5 more) when the static part is sent (rebuilds).
+constexpr int kGhostMotion = 9;
+constexpr int kGhostAll = 14;
+
+template <class Space, class Real>
+void pack_ghosts(const Space& space, const HaloPlan<Space>& plan, const Particles<Real, Space>& p,
+                 Kokkos::View<double*, typename Space::memory_space> buf, bool with_static) {
+  const int w = with_static ? kGhostAll : kGhostMotion;
+  auto src = plan.src;
+  auto shift = plan.shift;
+  Kokkos::parallel_for("tumbler::halo::pack", Kokkos::RangePolicy<Space>(space, 0, plan.n), KOKKOS_LAMBDA(int g) {
+    const int i = src(g);
+    double* out = &buf(std::size_t(g) * w);
+    for (int d = 0; d < 3; ++d) { out[d] = p.x(i, d); out[3 + d] = p.v(i, d); out[6 + d] = p.w(i, d); }
+    if (with_static) {
+      out[9] = p.radius(i); out[10] = p.mass(i); out[11] = p.species(i);
+      out[12] = double(p.gid(i)); out[13] = p.image(i) + shift(g);
+    }
+  });
+}
+
+template <class Space, class Real>
+void unpack_ghosts(const Space& space, Kokkos::View<const double*, typename Space::memory_space> buf, int first,
+                   int n, const Particles<Real, Space>& p, bool with_static) {
+  const int w = with_static ? kGhostAll : kGhostMotion;
+  Kokkos::parallel_for("tumbler::halo::unpack", Kokkos::RangePolicy<Space>(space, 0, n), KOKKOS_LAMBDA(int g) {
+    const int e = first + g;
+    const double* in = &buf(std::size_t(g) * w);
+    for (int d = 0; d < 3; ++d) { p.x(e, d) = Real(in[d]); p.v(e, d) = Real(in[3 + d]); p.w(e, d) = Real(in[6 + d]); }
+    if (with_static) {
+      p.radius(e) = Real(in[9]); p.mass(e) = Real(in[10]); p.species(e) = int(in[11]);
+      p.gid(e) = GlobalId(in[12]); p.image(e) = int(in[13]);
+    }
+  });
+}
+
 }  // namespace tumbler

@@ -15,6 +15,9 @@
 int main(int argc, char** argv) {
   MPI_Init(&argc, &argv);
   Kokkos::initialize(argc, argv);
+  int rank = 0, size = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
   int rc = 0;
   {
     CLI::App app{"tumbler: DEM simulation of rotating tumblers on Kokkos"};
@@ -47,16 +50,18 @@ int main(int argc, char** argv) {
         std::printf("%s", tumbler::build_info().c_str());
       }
     } catch (const CLI::ParseError& e) {
-      rc = app.exit(e);
-    } catch (const tumbler::SceneError& e) {
-      std::fprintf(stderr, "tumbler: scene error: %s\n", e.what());
+      rc = rank == 0 ? app.exit(e) : (e.get_exit_code());
+    } catch (const tumbler::SceneError& e) {  // the same on every rank: say it once
+      if (rank == 0) std::fprintf(stderr, "tumbler: scene error: %s\n", e.what());
       rc = 2;
     } catch (const tumbler::CheckpointError& e) {
-      std::fprintf(stderr, "tumbler: checkpoint error: %s\n", e.what());
+      if (rank == 0) std::fprintf(stderr, "tumbler: checkpoint error: %s\n", e.what());
       rc = 2;
     } catch (const std::exception& e) {
-      std::fprintf(stderr, "tumbler: error: %s\n", e.what());
+      std::fprintf(stderr, "tumbler: error%s: %s\n", size > 1 ? (" on rank " + std::to_string(rank)).c_str() : "",
+                   e.what());
       rc = 1;
+      if (size > 1) MPI_Abort(MPI_COMM_WORLD, rc);  // the other ranks may be waiting in a collective
     }
   }
   Kokkos::finalize();

@@ -20,13 +20,24 @@
 #include "../io/checkpoint.hpp"
 #include "../io/run_output.hpp"
 #include "../scene/contact_params.hpp"
+#include "../comm/slabs.hpp"
 #include "progress.hpp"
+
+#include <mpi.h>
+#include <optional>
 
 namespace tumbler {
 namespace fs = std::filesystem;
 namespace {
 
 std::atomic<int> g_signal{0};
+
+int world_rank() {
+  int r = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &r);
+  return r;
+}
+bool is_root() { return world_rank() == 0; }
 extern "C" void on_signal(int sig) { g_signal = sig; }
 
 long steps_for(double interval, double dt) { return interval > 0 ? std::max(1L, std::lround(interval / dt)) : 0; }
@@ -59,7 +70,11 @@ void print_header(const Scene& s, const DerivedConstants& c, double n) {
 template <class Real>
 int run_loop(const Scene& scene, const RunOptions& opt, const std::string& out_dir, Simulation<Real>& sim,
              bool appending) {
-  RunOutput out(out_dir, !appending, scene, sim.n_particles());
+  const bool root = is_root();
+  const bool distributed = sim.slabs().distributed();
+  const long n_total = sim.n_particles_total();
+  std::optional<RunOutput> out;  // only rank 0 writes files
+  if (root) out.emplace(out_dir, !appending, scene, n_total);
   sim.set_profiling(opt.profile);
   const double dt = scene.dt;
   const long total_steps = std::lround(scene.duration / dt);
@@ -68,10 +83,15 @@ int run_loop(const Scene& scene, const RunOptions& opt, const std::string& out_d
   const long checkpoint_every = steps_for(scene.checkpoint_every, dt);
   Diagnostics diag(scene);
 
-  auto checkpoint = [&](const char* why) {
-    Checkpoint c{scene.resolved_toml, scene.source, scene.seed, sim.snapshot()};
+  auto checkpoint = [&](const char* why) {  // collective: gathers the whole state
+    Checkpoint c{scene.resolved_toml, scene.source, scene.seed, sim.global_snapshot()};
+    if (!root) return;
     const std::string path = write_checkpoint(out_dir, c);
     std::printf("checkpoint (%s): %s\n", why, path.c_str());
+  };
+  auto snapshot = [&](long step) {  // collective
+    const HostParticles all = sim.particles_by_gid();
+    if (root) out->write_snapshot(all, sim.time(), step, sim.wall_angle());
   };
 
   Kokkos::Timer wall;
@@ -86,7 +106,7 @@ int run_loop(const Scene& scene, const RunOptions& opt, const std::string& out_d
     sim.check_state();
     const auto m = sim.measure();
     const double now = wall.seconds();
-    const double rate = (sim.step_count() - last_series_step) * double(sim.n_particles()) /
+    const double rate = (sim.step_count() - last_series_step) * double(n_total) /
                         std::max(1e-9, now - last_series_wall);
     last_series_step = sim.step_count();
     last_series_wall = now;
@@ -104,14 +124,16 @@ int run_loop(const Scene& scene, const RunOptions& opt, const std::string& out_d
         {"time", "s"}, {"step", "1"}, {"kinetic_energy", "J"}, {"max_overlap", "overlap / smaller radius"},
         {"contacts", "1"}, {"wall_torque", "N m"}, {"wall_angle", "rad"}, {"particle_steps_per_second", "1/s"}};
     diag.append(sim, row, units);
-    out.append_series(row, units);
-    out.flush();
+    if (root) {
+      out->append_series(row, units);
+      out->flush();
+    }
     headline = diag.headline(row);
   };
 
   if (!appending) {
     write_series();
-    if (snapshot_every) out.write_snapshot(sim.particles_by_gid(), sim.time(), sim.step_count(), sim.wall_angle());
+    if (snapshot_every) snapshot(sim.step_count());
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -124,69 +146,83 @@ int run_loop(const Scene& scene, const RunOptions& opt, const std::string& out_d
       const long s = sim.step_count();
       if (series_every && s % series_every == 0) write_series();
       else if (s % 200 == 0) sim.check_state();
-      if (snapshot_every && s % snapshot_every == 0)
-        out.write_snapshot(sim.particles_by_gid(), sim.time(), s, sim.wall_angle());
+      if (snapshot_every && s % snapshot_every == 0) snapshot(s);
       const double now = wall.seconds();
-      if ((checkpoint_every && s % checkpoint_every == 0) ||
-          (scene.checkpoint_wall_seconds > 0 && now - last_checkpoint_wall > scene.checkpoint_wall_seconds)) {
+      // signals and wall-clock checkpoints: ranks agree at the same steps
+      int flags[2] = {int(g_signal), scene.checkpoint_wall_seconds > 0 && now - last_checkpoint_wall > scene.checkpoint_wall_seconds};
+      if (distributed) {
+        if (s % 50 == 0) MPI_Allreduce(MPI_IN_PLACE, flags, 2, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+        else flags[0] = flags[1] = 0;
+      }
+      if ((checkpoint_every && s % checkpoint_every == 0) || flags[1]) {
         checkpoint("interval");
         last_checkpoint_wall = now;
       }
-      if (g_signal) {
-        progress.finish();
-        checkpoint(g_signal == SIGINT ? "SIGINT" : "SIGTERM");
-        std::printf("stopped by signal at step %ld; continue with: tumbler run %s --restart %s\n", s,
-                    scene.source.c_str(), out_dir.c_str());
-        return 128 + g_signal;
+      if (flags[0]) {
+        const int sig = flags[0];
+        if (root) progress.finish();
+        checkpoint(sig == SIGINT ? "SIGINT" : "SIGTERM");
+        if (root)
+          std::printf("stopped by signal at step %ld; continue with: tumbler run --restart %s\n", s, out_dir.c_str());
+        return 128 + sig;
       }
-      const double rate = steps_done * double(sim.n_particles()) / std::max(1e-9, now);
+      const double rate = steps_done * double(n_total) / std::max(1e-9, now);
       const double sps = steps_done / std::max(1e-9, now);
       const double eta = (total_steps - s) / std::max(1e-9, sps);
       char line[256];
       const double turns = sim.wall_angle() / (2 * M_PI);
       std::snprintf(line, sizeof line, "t = %.4f / %.4g s  turns %.2f  %.0f steps/s  %.3g particle-steps/s  ETA %.0f s  %s",
                     sim.time(), scene.duration, turns, sps, rate, eta, headline.c_str());
-      progress.update(now, line);
+      if (root) progress.update(now, line);
       if (opt.max_steps >= 0 && steps_done >= opt.max_steps) break;
     }
     if (series_every && sim.step_count() % series_every != 0) write_series();
-  } catch (const RunFault& e) {
-    progress.finish();
-    Checkpoint c{scene.resolved_toml, scene.source, scene.seed, sim.snapshot()};
-    const std::string path = write_checkpoint((fs::path(out_dir) / "fault").string(), c);
-    std::fprintf(stderr, "tumbler: run stopped: %s\nstate at the fault written to %s\n", e.what(), path.c_str());
+  } catch (const RunFault& e) {  // every rank throws at the same step (check_state agrees)
+    if (root) progress.finish();
+    Checkpoint c{scene.resolved_toml, scene.source, scene.seed, sim.global_snapshot()};
+    std::fprintf(stderr, "tumbler: run stopped: %s\n", e.what());
+    if (root) {
+      const std::string path = write_checkpoint((fs::path(out_dir) / "fault").string(), c);
+      std::fprintf(stderr, "state at the fault written to %s\n", path.c_str());
+    }
     return 3;
   }
-  progress.finish();
+  if (root) progress.finish();
   checkpoint("end");
-  if (snapshot_every && sim.step_count() % snapshot_every != 0)
-    out.write_snapshot(sim.particles_by_gid(), sim.time(), sim.step_count(), sim.wall_angle());
+  if (snapshot_every && sim.step_count() % snapshot_every != 0) snapshot(sim.step_count());
   const double secs = wall.seconds();
-  std::printf("done: %ld steps of %d particles in %.1f s: %.4g particle-steps/s (%ld neighbor rebuilds)\n", steps_done,
-              sim.n_particles(), secs, steps_done * double(sim.n_particles()) / std::max(secs, 1e-9), sim.n_rebuilds());
+  if (!root) return 0;
+  std::printf("done: %ld steps of %ld particles in %.1f s: %.4g particle-steps/s (%ld neighbor rebuilds)\n", steps_done,
+              n_total, secs, steps_done * double(n_total) / std::max(secs, 1e-9), sim.n_rebuilds());
   std::printf("stepping: %.4f s, %.4g particle-steps/s, %.1f neighbors per particle\n", stepping_seconds,
-              steps_done * double(sim.n_particles()) / std::max(stepping_seconds, 1e-9),
+              steps_done * double(n_total) / std::max(stepping_seconds, 1e-9),
               double(sim.n_neighbor_slots()) / std::max(1, sim.n_particles()));
   if (opt.profile) {
     std::printf("stage times (s, fenced):\n");
     for (const auto& [stage, t] : sim.stage_times())
       std::printf("  %-24s %9.3f  %5.1f %%\n", stage.c_str(), t, 100 * t / std::max(stepping_seconds, 1e-9));
   }
-  std::printf("output: %s\n", out.h5_path().c_str());
+  std::printf("output: %s\n", out->h5_path().c_str());
   return 0;
 }
 
 template <class Real>
 int run_with(const Scene& scene, const RunOptions& opt, const std::string& out_dir, const Checkpoint* restart) {
+  int size = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  const Slabs slabs = size > 1 ? Slabs::uniform(MPI_COMM_WORLD, scene.length, scene.periodic,
+                                                2 * scene.max_radius() + 2 * scene.skin)
+                               : Slabs::single(scene.length, scene.periodic);
+  if (size > 1 && is_root()) std::printf("MPI: %d ranks, slabs of %.4g m along the axis\n", size, scene.length / size);
   if (restart) {
-    Simulation<Real> sim(scene, restart->state);
-    std::printf("restarted at step %ld (t = %.6g s)\n", sim.step_count(), sim.time());
+    Simulation<Real> sim(scene, restart->state, slabs);
+    if (is_root()) std::printf("restarted at step %ld (t = %.6g s)\n", sim.step_count(), sim.time());
     return run_loop(scene, opt, out_dir, sim, true);
   }
   Kokkos::Timer t;
-  const HostParticles initial = insert_particles(scene);
-  std::printf("inserted %zu particles in %.2f s\n", initial.size(), t.seconds());
-  Simulation<Real> sim(scene, initial);
+  const HostParticles initial = insert_particles(scene);  // every rank draws the same particles
+  if (is_root()) std::printf("inserted %zu particles in %.2f s\n", initial.size(), t.seconds());
+  Simulation<Real> sim(scene, initial, slabs);
   return run_loop(scene, opt, out_dir, sim, false);
 }
 
@@ -210,29 +246,33 @@ int run_command(const RunOptions& opt) {
     std::string used;
     std::vector<std::string> warnings;
     restart = load_latest_checkpoint(opt.restart, used, warnings);
-    for (const auto& w : warnings) std::fprintf(stderr, "tumbler: warning: %s\n", w.c_str());
-    std::printf("restart from %s\n", used.c_str());
+    if (is_root()) {
+      for (const auto& w : warnings) std::fprintf(stderr, "tumbler: warning: %s\n", w.c_str());
+      std::printf("restart from %s\n", used.c_str());
+    }
     scene = load_scene_from_string(restart.scene_toml, restart.scene_source, opt.overrides);
     if (out_dir.empty()) out_dir = fs::is_directory(opt.restart) ? opt.restart : fs::path(used).parent_path().string();
   } else {
     scene = load_scene(opt.scene_path, opt.overrides);
     if (out_dir.empty()) out_dir = scene.out_dir;
     if (out_dir.empty()) out_dir = (fs::path("runs") / fs::path(opt.scene_path).stem()).string();
-    if (fs::exists(out_dir) && !fs::is_empty(out_dir)) {
-      if (!opt.force) {
+    int refuse = fs::exists(out_dir) && !fs::is_empty(out_dir) && !opt.force;
+    MPI_Bcast(&refuse, 1, MPI_INT, 0, MPI_COMM_WORLD);
+    if (refuse) {
+      if (is_root())
         std::fprintf(stderr,
                      "tumbler: output directory '%s' exists and is not empty; use --force to overwrite it, "
                      "--out DIR for another, or --restart %s to continue it\n",
                      out_dir.c_str(), out_dir.c_str());
-        return 2;
-      }
-      fs::remove_all(out_dir);
+      return 2;
     }
+    if (is_root() && fs::exists(out_dir)) fs::remove_all(out_dir);
+    MPI_Barrier(MPI_COMM_WORLD);
   }
   const DerivedConstants c = derive_constants(scene);
-  print_header(scene, c, restarting ? double(restart.state.particles.size()) : expected_particle_count(scene));
+  if (is_root()) print_header(scene, c, restarting ? double(restart.state.particles.size()) : expected_particle_count(scene));
   check_time_step(scene, c);
-  std::printf("output directory: %s\n", out_dir.c_str());
+  if (is_root()) std::printf("output directory: %s\n", out_dir.c_str());
   const Checkpoint* rp = restarting ? &restart : nullptr;
   if (scene.precision == "float") return run_with<float>(scene, opt, out_dir, rp);
   return run_with<double>(scene, opt, out_dir, rp);

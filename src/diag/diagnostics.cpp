@@ -2,11 +2,19 @@
 // the state's precision.
 #include "diagnostics.hpp"
 
+#include <mpi.h>
+
 #include <cmath>
 #include <complex>
 #include <cstdio>
 
 namespace tumbler {
+namespace {
+// Sum host values over the ranks of a distributed run (no-op on one rank).
+void sum_over_ranks(const Slabs& slabs, double* values, int n) {
+  if (slabs.distributed()) MPI_Allreduce(MPI_IN_PLACE, values, n, MPI_DOUBLE, MPI_SUM, slabs.comm);
+}
+}  // namespace
 
 double segregation_index(const std::vector<double>& f_large) {
   double sum = 0;
@@ -79,6 +87,7 @@ void Diagnostics::append(const Sim& sim, std::map<std::string, std::vector<doubl
     }
   });
   auto hv = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), vol);
+  sum_over_ranks(sim.slabs(), hv.data(), 2 * n_slices);
   std::vector<double> f_large(n_slices);
   for (int s = 0; s < n_slices; ++s) {
     const double tot = hv(s, 0) + hv(s, 1);
@@ -103,6 +112,9 @@ void Diagnostics::append(const Sim& sim, std::map<std::string, std::vector<doubl
         a += m; b += m * p.x(i, 1); c += m * p.x(i, 2);
       },
       sm, smy, smz);
+  double centroid[3] = {sm, smy, smz};
+  sum_over_ranks(sim.slabs(), centroid, 3);
+  sm = centroid[0]; smy = centroid[1]; smz = centroid[2];
   const double cy = sm > 0 ? smy / sm : 0, cz = sm > 0 ? smz / sm : -1;
   const double norm = std::sqrt(cy * cy + cz * cz);
   const double uy = norm > 0 ? -cy / norm : 0, uz = norm > 0 ? -cz / norm : 1;  // up, out of the bed
@@ -125,6 +137,7 @@ void Diagnostics::append(const Sim& sim, std::map<std::string, std::vector<doubl
     }
   });
   auto hs = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), slab);
+  sum_over_ranks(sim.slabs(), hs.data(), n_slabs);
   double surface = -big_r;
   for (int s = n_slabs - 1; s >= 0; --s) {
     const double mid = (s + 0.5) * dz - big_r;
@@ -149,6 +162,9 @@ void Diagnostics::append(const Sim& sim, std::map<std::string, std::vector<doubl
         else if (h < deep) { c += 1; d += speed; }
       },
       n_surf, v_surf, n_deep, v_deep);
+  double speeds[4] = {n_surf, v_surf, n_deep, v_deep};
+  sum_over_ranks(sim.slabs(), speeds, 4);
+  n_surf = speeds[0]; v_surf = speeds[1]; n_deep = speeds[2]; v_deep = speeds[3];
   row["surface_speed"] = {n_surf > 0 ? v_surf / n_surf : 0.0};
   row["bed_speed"] = {n_deep > 0 ? v_deep / n_deep : 0.0};
   units["surface_speed"] = "m/s";

@@ -1,6 +1,8 @@
 // The step pipeline and neighbor rebuilds of Simulation<Real>.
 #include "simulation.hpp"
 
+#include "../comm/migrate.hpp"
+
 #include <Kokkos_Timer.hpp>
 #include <algorithm>
 #include <cmath>
@@ -47,14 +49,32 @@ void Simulation<Real, ExecSpace>::timed(const char* stage, F&& f) {
 }
 
 template <class Real, class ExecSpace>
-Simulation<Real, ExecSpace>::Simulation(const Scene& scene, const HostParticles& initial) : scene_(scene) {
-  upload(initial);
+Simulation<Real, ExecSpace>::Simulation(const Scene& scene, const HostParticles& initial, const Slabs& slabs)
+    : scene_(scene), slabs_(slabs) {
+  if (slabs_.distributed()) {
+    StateSnapshot global;
+    global.particles = initial;
+    upload(select_slab(slabs_, global).particles);
+  } else {
+    upload(initial);
+  }
   rebuild(true, true, Real(scene_.skin));
   compute_forces_now();
 }
 
 template <class Real, class ExecSpace>
-Simulation<Real, ExecSpace>::Simulation(const Scene& scene, const StateSnapshot& s) : scene_(scene) {
+Simulation<Real, ExecSpace>::Simulation(const Scene& scene, const StateSnapshot& s, const Slabs& slabs)
+    : scene_(scene), slabs_(slabs) {
+  load_snapshot(slabs_.distributed() ? select_slab(slabs_, s) : s);
+  // No wrap (raw positions stay bitwise as saved), keep x_build so the next
+  // regular rebuild happens at the same step as in an uninterrupted run, and
+  // list with twice the skin: every particle may be skin/2 from x_build now
+  // and skin/2 from it at the next rebuild.
+  rebuild(false, false, Real(2 * scene_.skin));
+}
+
+template <class Real, class ExecSpace>
+void Simulation<Real, ExecSpace>::load_snapshot(const StateSnapshot& s) {
   upload(s.particles);
   const int n = p_.n_local;
   to_device3(p_.f, s.f, n);
@@ -70,27 +90,20 @@ Simulation<Real, ExecSpace>::Simulation(const Scene& scene, const StateSnapshot&
   n_rebuilds_ = s.n_rebuilds;
   // The saved contact history becomes the "old" list, rows in saved order.
   using Mem = typename Space::memory_space;
-  spare_.n_rows = n;
-  spare_.n_slots = int(s.list_gid.size());
-  spare_.offsets = Kokkos::View<int*, Mem>("tumbler::restart::offsets", n + 1);
-  spare_.nbr_gid = Kokkos::View<GlobalId*, Mem>("tumbler::restart::gid", std::max<std::size_t>(1, s.list_gid.size()));
-  spare_.hist = Kokkos::View<Real* [3], Mem>("tumbler::restart::hist", std::max<std::size_t>(1, s.list_gid.size()));
-  {
-    auto ho = Kokkos::create_mirror_view(spare_.offsets);
-    for (int i = 0; i <= n; ++i) ho(i) = s.list_offsets.empty() ? 0 : s.list_offsets[i];
-    Kokkos::deep_copy(spare_.offsets, ho);
-    auto hg = Kokkos::create_mirror_view(spare_.nbr_gid);
-    for (std::size_t k = 0; k < s.list_gid.size(); ++k) hg(k) = s.list_gid[k];
-    Kokkos::deep_copy(spare_.nbr_gid, hg);
-    if (!s.list_gid.empty()) to_device3(spare_.hist, s.list_hist, s.list_gid.size());
-  }
-  list_ = spare_;
-  spare_ = NeighborList<Real, ExecSpace>{};
-  // No wrap (raw positions stay bitwise as saved), keep x_build so the next
-  // regular rebuild happens at the same step as in an uninterrupted run, and
-  // list with twice the skin: every particle may be skin/2 from x_build now
-  // and skin/2 from it at the next rebuild.
-  rebuild(false, false, Real(2 * scene_.skin));
+  NeighborList<Real, Space> saved;
+  saved.n_rows = n;
+  saved.n_slots = int(s.list_gid.size());
+  saved.offsets = Kokkos::View<int*, Mem>("tumbler::saved::offsets", n + 1);
+  saved.nbr_gid = Kokkos::View<GlobalId*, Mem>("tumbler::saved::gid", std::max<std::size_t>(1, s.list_gid.size()));
+  saved.hist = Kokkos::View<Real* [3], Mem>("tumbler::saved::hist", std::max<std::size_t>(1, s.list_gid.size()));
+  auto ho = Kokkos::create_mirror_view(saved.offsets);
+  for (int i = 0; i <= n; ++i) ho(i) = s.list_offsets.empty() ? 0 : s.list_offsets[i];
+  Kokkos::deep_copy(saved.offsets, ho);
+  auto hg = Kokkos::create_mirror_view(saved.nbr_gid);
+  for (std::size_t k = 0; k < s.list_gid.size(); ++k) hg(k) = s.list_gid[k];
+  Kokkos::deep_copy(saved.nbr_gid, hg);
+  if (!s.list_gid.empty()) to_device3(saved.hist, s.list_hist, s.list_gid.size());
+  list_ = saved;
 }
 
 template <class Real, class ExecSpace>
@@ -126,6 +139,9 @@ void Simulation<Real, ExecSpace>::rebuild(bool wrap, bool reset_build_positions,
   timed("rebuild::wrap_reorder", [&] {
     if (wrap && scene_.periodic) wrap_axial(space, length, p_);
   });
+  if (wrap && slabs_.distributed()) {  // regular rebuild: particles move to their slab's rank
+    timed("rebuild::migrate", [&] { load_snapshot(migrate(slabs_, snapshot())); });
+  }
   // grid over the tumbler plus ghost layers and a margin for unwrapped strays
   const Real margin = Real(scene_.skin) + range;
   const Real big_r = Real(scene_.cyl_radius());
@@ -149,7 +165,9 @@ void Simulation<Real, ExecSpace>::rebuild(bool wrap, bool reset_build_positions,
     }
   });
   timed("rebuild::halo", [&] {
-    if (scene_.periodic) {
+    if (slabs_.distributed()) {
+      exchange_.plan(slabs_, range, p_);
+    } else if (scene_.periodic) {
       plan_periodic_halo(space, length, range, p_, halo_);
       p_.n_ghost = halo_.n;
       p_.reserve(p_.n_total(), !scene_.periodic);
@@ -192,9 +210,16 @@ void Simulation<Real, ExecSpace>::step() {
   const Real dt = Real(scene_.dt);
   Real max_disp_sq = 0;
   timed("integrate", [&] { max_disp_sq = integrate_first_half(space, dt, p_); });
+  if (slabs_.distributed()) {  // every rank rebuilds at the same steps
+    double local = max_disp_sq, global = 0;
+    MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_MAX, slabs_.comm);
+    max_disp_sq = Real(global);
+  }
   const Real half_skin = Real(0.5 * scene_.skin);
   if (max_disp_sq > half_skin * half_skin) {
     rebuild(true, true, Real(scene_.skin));
+  } else if (slabs_.distributed()) {
+    timed("halo", [&] { exchange_.refresh(slabs_, p_); });
   } else if (scene_.periodic) {
     timed("halo", [&] { refresh_self_halo(space, halo_, p_, false); });
   }
@@ -217,21 +242,54 @@ void Simulation<Real, ExecSpace>::check_state() {
       << hx(1) << ", " << hx(2) << ") m, velocity (" << hv(0) << ", " << hv(1) << ", " << hv(2) << ") m/s";
     return o.str();
   };
+  std::string message;
   if (fault.kind == Fault::non_finite)
-    throw RunFault("non-finite state: " + describe(fault.index) +
+    message = ("non-finite state: " + describe(fault.index) +
                    ". Likely cause: time.dt too large for the contact stiffness, or an overlapping insertion.");
-  if (fault.kind == Fault::outside)
-    throw RunFault("particle left the tumbler: " + describe(fault.index) +
-                   ". Likely cause: time.dt too large (contacts pass through the wall), or a wall speed too high.");
-  const auto m = measure();
-  if (m.max_overlap_ratio > scene_.max_overlap_fraction) {
+  else if (fault.kind == Fault::outside)
+    message = ("particle left the tumbler: " + describe(fault.index) +
+               ". Likely cause: time.dt too large (contacts pass through the wall), or a wall speed too high.");
+  const auto m = measure_state(space, p_, list_, Real(scene_.length));
+  if (message.empty() && m.max_overlap_ratio > scene_.max_overlap_fraction) {
     std::ostringstream o;
     o << "overlap " << m.max_overlap_ratio << " of the smaller radius exceeds guards.max_overlap_fraction = "
       << scene_.max_overlap_fraction << ": " << describe(m.max_overlap_index)
       << ". Likely cause: particles too soft for their speed (raise material.characteristic_velocity or "
          "material.youngs_modulus) or time.dt too large.";
-    throw RunFault(o.str());
+    message = o.str();
   }
+  int bad = message.empty() ? 0 : 1, any_bad = bad;
+  if (slabs_.distributed()) MPI_Allreduce(&bad, &any_bad, 1, MPI_INT, MPI_MAX, slabs_.comm);
+  if (bad) throw RunFault(message);
+  if (any_bad) throw RunFault("a fault on another rank stopped the run at step " + std::to_string(step_));
+}
+
+template <class Real, class ExecSpace>
+StateMeasures<Real> Simulation<Real, ExecSpace>::measure() const {
+  StateMeasures<Real> m = measure_state(Space(), p_, list_, Real(scene_.length));
+  if (slabs_.distributed()) {
+    double sums[2] = {m.kinetic_energy, m.wall_torque}, gsums[2];
+    MPI_Allreduce(sums, gsums, 2, MPI_DOUBLE, MPI_SUM, slabs_.comm);
+    m.kinetic_energy = gsums[0];
+    m.wall_torque = gsums[1];
+    double worst = m.max_overlap_ratio;
+    MPI_Allreduce(&worst, &m.max_overlap_ratio, 1, MPI_DOUBLE, MPI_MAX, slabs_.comm);
+    long contacts = m.n_contacts;
+    MPI_Allreduce(&contacts, &m.n_contacts, 1, MPI_LONG, MPI_SUM, slabs_.comm);
+  }
+  return m;
+}
+
+template <class Real, class ExecSpace>
+long Simulation<Real, ExecSpace>::n_particles_total() const {
+  long n = p_.n_local, total = n;
+  if (slabs_.distributed()) MPI_Allreduce(&n, &total, 1, MPI_LONG, MPI_SUM, slabs_.comm);
+  return total;
+}
+
+template <class Real, class ExecSpace>
+StateSnapshot Simulation<Real, ExecSpace>::global_snapshot() const {
+  return slabs_.distributed() ? gather(slabs_, snapshot()) : snapshot();
 }
 
 template <class Real, class ExecSpace>
@@ -257,6 +315,10 @@ StateSnapshot Simulation<Real, ExecSpace>::snapshot() const {
   s.x_build = to_host3(p_.x_build, n);
   s.hist_cyl = to_host3(p_.hist_cyl, n);
   if (!scene_.periodic) { s.hist_end_lo = to_host3(p_.hist_end_lo, n); s.hist_end_hi = to_host3(p_.hist_end_hi, n); }
+  if (list_.offsets.extent(0) == 0 || list_.n_rows != n) {  // no list yet (first build)
+    s.list_offsets.assign(std::size_t(n) + 1, 0);
+    return s;
+  }
   auto off = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list_.offsets);
   s.list_offsets.assign(off.data(), off.data() + n + 1);
   if (scene_.tangential && list_.n_slots > 0) {
@@ -281,7 +343,7 @@ StateSnapshot Simulation<Real, ExecSpace>::snapshot() const {
 
 template <class Real, class ExecSpace>
 HostParticles Simulation<Real, ExecSpace>::particles_by_gid() const {
-  const StateSnapshot s = snapshot();
+  const StateSnapshot s = global_snapshot();
   const auto& in = s.particles;
   std::vector<int> order(in.size());
   std::iota(order.begin(), order.end(), 0);

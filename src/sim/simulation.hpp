@@ -18,7 +18,10 @@
 #include "../../kernels/integrate.hpp"
 #include "../../kernels/reorder.hpp"
 #include "../scene/contact_params.hpp"
+#include "../comm/halo_exchange.hpp"
+#include "../comm/slabs.hpp"
 #include "../state/insertion.hpp"
+#include "state_snapshot.hpp"
 #include "backends.hpp"
 
 namespace tumbler {
@@ -26,19 +29,6 @@ namespace tumbler {
 // A run that went wrong: what, where and what to change.
 struct RunFault : std::runtime_error {
   using std::runtime_error::runtime_error;
-};
-
-// Everything a checkpoint holds beyond the scene, in the simulation's
-// current particle order (host copies, double precision for any Real).
-struct StateSnapshot {
-  long step = 0;
-  double wall_angle = 0;
-  long n_rebuilds = 0;
-  HostParticles particles;          // owned, in index order
-  std::vector<double> f, t, x_build, hist_cyl, hist_end_lo, hist_end_hi;  // 3 per particle
-  std::vector<int> list_offsets;    // CSR rows of the contact history
-  std::vector<std::int64_t> list_gid;
-  std::vector<double> list_hist;    // 3 per slot
 };
 
 // Wall-clock seconds per pipeline stage (filled when profiling is on).
@@ -49,8 +39,14 @@ class Simulation {
  public:
   using Space = ExecSpace;
 
-  Simulation(const Scene& scene, const HostParticles& initial);
-  Simulation(const Scene& scene, const StateSnapshot& restart);
+  // `initial` and `restart` are the whole system; with several ranks each
+  // keeps the particles of its slab.
+  Simulation(const Scene& scene, const HostParticles& initial, const Slabs& slabs);
+  Simulation(const Scene& scene, const StateSnapshot& restart, const Slabs& slabs);
+  Simulation(const Scene& scene, const HostParticles& initial)
+      : Simulation(scene, initial, Slabs::single(scene.length, scene.periodic)) {}
+  Simulation(const Scene& scene, const StateSnapshot& restart)
+      : Simulation(scene, restart, Slabs::single(scene.length, scene.periodic)) {}
 
   void step();
   void run_steps(long n) { for (long k = 0; k < n; ++k) step(); }
@@ -60,17 +56,20 @@ class Simulation {
   double wall_angle() const { return wall_angle_; }
   double omega_now() const { return omega_at(time()); }
   long n_rebuilds() const { return n_rebuilds_; }
-  int n_particles() const { return p_.n_local; }
+  int n_particles() const { return p_.n_local; }   // on this rank
+  long n_particles_total() const;                  // on all ranks
+  const Slabs& slabs() const { return slabs_; }
   int n_ghosts() const { return p_.n_ghost; }
   int n_neighbor_slots() const { return list_.n_slots; }
 
   // Raise RunFault if a particle is non-finite, outside the tumbler, or an
   // overlap exceeds the scene's limit.
   void check_state();
-  StateMeasures<Real> measure() const { return measure_state(Space(), p_, list_, Real(scene_.length)); }
+  StateMeasures<Real> measure() const;      // over all ranks
 
-  HostParticles particles_by_gid() const;  // owned, sorted by global id
-  StateSnapshot snapshot() const;          // full state for a checkpoint
+  HostParticles particles_by_gid() const;  // all ranks' particles, sorted by global id
+  StateSnapshot snapshot() const;          // this rank's state
+  StateSnapshot global_snapshot() const;   // the whole system (checkpoints); collective
 
   void set_profiling(bool on) { profile_ = on; }
   const StageTimes& stage_times() const { return times_; }
@@ -82,6 +81,7 @@ class Simulation {
 
  private:
   void upload(const HostParticles& hp);
+  void load_snapshot(const StateSnapshot& s);  // state + contact history as the "old" list
   void rebuild(bool wrap, bool reset_build_positions, Real build_skin);
   void compute_forces_now();
   double omega_at(double t) const { return t >= scene_.rotation_start ? scene_.omega() : 0.0; }
@@ -90,7 +90,9 @@ class Simulation {
   Scene scene_;
   ForceParams<Real> params_;
   Particles<Real, Space> p_;
-  HaloPlan<Space> halo_;
+  Slabs slabs_;
+  HaloPlan<Space> halo_;          // one rank: the periodic self-halo
+  HaloExchange<Real, Space> exchange_;  // several ranks
   Bins<Space> bins_, order_bins_;
   NeighborList<Real, Space> list_, spare_;
   Kokkos::View<int*, typename Space::memory_space> old_row_;

@@ -1,0 +1,16 @@
+# The same run on 1, 2 and 3 MPI ranks (slabs along the axis) ends in bitwise
+# the same state, so does a 2-rank run restarted from its checkpoint on 3
+# ranks, and every particle (by global id) is still there after many slab
+# crossings. $MPIRUN carries the launcher and its flags.
+source "$(dirname "$0")/common.sh"
+export OMP_NUM_THREADS=1
+"$TUMBLER" run "$SCENE" --out np1 > np1.log
+for np in 2 3; do
+  $MPIRUN -np $np "$TUMBLER" run "$SCENE" --out np$np > np$np.log 2>&1 || { cat np$np.log; fail "np $np run"; }
+  grep -q "MPI: $np ranks" np$np.log || fail "np $np did not run distributed"
+  same_final_state np1 np$np
+done
+$MPIRUN -np 2 "$TUMBLER" run "$SCENE" --out split --max-steps 5000 > split1.log 2>&1 || { cat split1.log; fail "2-rank part"; }
+$MPIRUN -np 3 "$TUMBLER" run --restart split > split2.log 2>&1 || { cat split2.log; fail "3-rank restart"; }
+grep -q "restarted at step 5000" split2.log || fail "3-rank restart did not continue at step 5000"
+same_final_state np1 split
