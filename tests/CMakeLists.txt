@@ -10,7 +10,8 @@ add_executable(tumbler_tests
   test_pipeline.cpp
   test_scene.cpp
   test_io.cpp
-  test_diagnostics.cpp)
+  test_diagnostics.cpp
+  test_mpi.cpp)
 target_link_libraries(tumbler_tests PRIVATE tumbler_core Catch2::Catch2)
 target_compile_options(tumbler_tests PRIVATE ${TUMBLER_WARNINGS})
 target_compile_definitions(tumbler_tests PRIVATE TUMBLER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
@@ -24,8 +25,10 @@ execute_process(COMMAND id -u OUTPUT_VARIABLE TUMBLER_UID OUTPUT_STRIP_TRAILING_
 if(TUMBLER_UID STREQUAL "0")
   list(APPEND TUMBLER_MPI_FLAGS --allow-run-as-root)
 endif()
-add_test(NAME mpi_np2 COMMAND ${TUMBLER_MPIEXEC} ${TUMBLER_MPI_FLAGS} -np 2 $<TARGET_FILE:tumbler_tests> "[mpi]")
-set_tests_properties(mpi_np2 PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false;OMP_NUM_THREADS=1")
+foreach(np 2 3)
+  add_test(NAME mpi_np${np} COMMAND ${TUMBLER_MPIEXEC} ${TUMBLER_MPI_FLAGS} -np ${np} $<TARGET_FILE:tumbler_tests> "[mpi]")
+  set_tests_properties(mpi_np${np} PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false;OMP_NUM_THREADS=1")
+endforeach()
 
 # Whole-program tests driven by shell/python (tests/cli/*.sh)
 set(TUMBLER_PY /usr/bin/python3)

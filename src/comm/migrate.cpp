@@ -1,5 +1,6 @@
 #include "migrate.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -76,38 +77,59 @@ StateSnapshot select_slab(const Slabs& slabs, const StateSnapshot& global) {
   return out;
 }
 
-StateSnapshot migrate(const Slabs& slabs, const StateSnapshot& local) {
-  std::vector<double> stay, to_left, to_right;
-  const bool end_walls = !slabs.periodic;
+StateSnapshot migrate(const Slabs& slabs, const StateSnapshot& local, bool any_rank) {
+  std::vector<std::vector<double>> out(slabs.size);
   for (std::size_t i = 0; i < local.particles.size(); ++i) {
     const int owner = slabs.owner(wrapped(local.particles.x[3 * i], slabs.length()));
-    if (owner == slabs.rank) append_record(local, i, stay);
-    else if (owner == slabs.left()) append_record(local, i, to_left);
-    else if (owner == slabs.right()) append_record(local, i, to_right);
-    else {
+    if (!any_rank && owner != slabs.rank && owner != slabs.left() && owner != slabs.right()) {
       std::ostringstream o;
       o << "particle " << local.particles.gid[i] << " at x = " << local.particles.x[3 * i] << " m jumped from slab "
         << slabs.rank << " to slab " << owner << " between two neighbor rebuilds (more than one slab); the time step "
         << "or the skin is too large for slabs this narrow";
       throw std::runtime_error(o.str());
     }
+    append_record(local, i, out[owner]);
   }
-  auto exchange = [&](const std::vector<double>& send, int to, int from, int tag) {
-    long n_send = long(send.size()), n_recv = 0;
-    MPI_Sendrecv(&n_send, 1, MPI_LONG, to >= 0 ? to : MPI_PROC_NULL, tag, &n_recv, 1, MPI_LONG,
-                 from >= 0 ? from : MPI_PROC_NULL, tag, slabs.comm, MPI_STATUS_IGNORE);
-    std::vector<double> recv(static_cast<std::size_t>(n_recv));
-    MPI_Sendrecv(send.data(), int(n_send), MPI_DOUBLE, to >= 0 ? to : MPI_PROC_NULL, tag + 1, recv.data(),
-                 int(n_recv), MPI_DOUBLE, from >= 0 ? from : MPI_PROC_NULL, tag + 1, slabs.comm, MPI_STATUS_IGNORE);
-    return recv;
-  };
-  const std::vector<double> from_right = exchange(to_left, slabs.left(), slabs.right(), 10);
-  const std::vector<double> from_left = exchange(to_right, slabs.right(), slabs.left(), 20);
-  StateSnapshot out = empty_like(local);
-  read_records(stay, end_walls, out);
-  read_records(from_left, end_walls, out);
-  read_records(from_right, end_walls, out);
-  return out;
+  std::vector<int> send_counts(slabs.size), recv_counts(slabs.size), send_displs(slabs.size, 0), recv_displs(slabs.size, 0);
+  for (int r = 0; r < slabs.size; ++r) send_counts[r] = int(out[r].size());
+  MPI_Alltoall(send_counts.data(), 1, MPI_INT, recv_counts.data(), 1, MPI_INT, slabs.comm);
+  std::vector<double> send;
+  for (int r = 0; r < slabs.size; ++r) {
+    send_displs[r] = int(send.size());
+    send.insert(send.end(), out[r].begin(), out[r].end());
+  }
+  for (int r = 1; r < slabs.size; ++r) recv_displs[r] = recv_displs[r - 1] + recv_counts[r - 1];
+  std::vector<double> recv(static_cast<std::size_t>(recv_displs.back() + recv_counts.back()));
+  MPI_Alltoallv(send.data(), send_counts.data(), send_displs.data(), MPI_DOUBLE, recv.data(), recv_counts.data(),
+                recv_displs.data(), MPI_DOUBLE, slabs.comm);
+  StateSnapshot result = empty_like(local);
+  read_records(recv, !slabs.periodic, result);
+  return result;
+}
+
+std::vector<double> balanced_bounds(const Slabs& slabs, const std::vector<double>& x_local, double min_width) {
+  const double length = slabs.length();
+  const int bins = 4096;
+  std::vector<double> hist(bins, 0.0);
+  for (double x : x_local) {
+    const int b = std::min(bins - 1, std::max(0, int(wrapped(x, length) / length * bins)));
+    hist[b] += 1;
+  }
+  MPI_Allreduce(MPI_IN_PLACE, hist.data(), bins, MPI_DOUBLE, MPI_SUM, slabs.comm);
+  double total = 0;
+  for (double h : hist) total += h;
+  std::vector<double> bounds(slabs.size + 1, 0.0);
+  bounds.back() = length;
+  double cum = 0;
+  int r = 1;
+  for (int b = 0; b < bins && r < slabs.size; ++b) {
+    cum += hist[b];
+    while (r < slabs.size && cum >= total * r / slabs.size) bounds[r++] = (b + 1) * length / bins;
+  }
+  // every slab at least min_width wide: push edges right, then left
+  for (int k = 1; k < slabs.size; ++k) bounds[k] = std::max(bounds[k], bounds[k - 1] + min_width);
+  for (int k = slabs.size - 1; k >= 1; --k) bounds[k] = std::min(bounds[k], bounds[k + 1] - min_width);
+  return bounds;
 }
 
 StateSnapshot gather(const Slabs& slabs, const StateSnapshot& local) {

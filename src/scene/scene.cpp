@@ -78,6 +78,9 @@ const std::map<std::string, std::vector<KeySpec>>& schema() {
         {"axial_slices", Kind::integer, false, 0, 1e7, nullptr, "slices of the axial profiles (0: auto)"}}},
       {"guards",
        {{"max_overlap_fraction", Kind::real, false, 1e-6, 1, nullptr, "stop above this overlap / smaller radius"}}},
+      {"parallel",
+       {{"balance_every", Kind::integer, false, 0, 1e9, nullptr, "MPI load check every this many neighbor rebuilds (0: never)"},
+        {"balance_tolerance", Kind::real, false, 0, 10, nullptr, "rebalance above (1 + tol) x the mean particle count"}}},
   };
   return s;
 }
@@ -360,6 +363,8 @@ Scene build(toml::table& root, const std::string& file) {
   s.checkpoint_wall_seconds = r.real("output", "checkpoint_wall_seconds", 600);
   s.axial_slices = int(r.real("output", "axial_slices", 0));
   s.max_overlap_fraction = r.real("guards", "max_overlap_fraction", 0.2);
+  s.balance_every = int(r.real("parallel", "balance_every", 10));
+  s.balance_tolerance = r.real("parallel", "balance_tolerance", 0.1);
 
   // cross-key physics checks
   const double r_max = s.max_radius();

@@ -60,6 +60,9 @@ struct Scene {
 
   double max_overlap_fraction = 0.2;  // stop above this overlap / smaller radius
 
+  int balance_every = 10;         // MPI: check the load every this many neighbor rebuilds (0: never)
+  double balance_tolerance = 0.1; // rebalance when the largest rank holds more than (1 + tol) x the mean
+
   double omega() const;        // rad/s
   double cyl_radius() const { return 0.5 * diameter; }
   double max_radius() const;   // largest radius any particle can have

@@ -140,7 +140,16 @@ void Simulation<Real, ExecSpace>::rebuild(bool wrap, bool reset_build_positions,
     if (wrap && scene_.periodic) wrap_axial(space, length, p_);
   });
   if (wrap && slabs_.distributed()) {  // regular rebuild: particles move to their slab's rank
-    timed("rebuild::migrate", [&] { load_snapshot(migrate(slabs_, snapshot())); });
+    timed("rebuild::migrate", [&] {
+      const StateSnapshot local = snapshot();
+      const bool rebalance = needs_rebalance();
+      if (rebalance) {  // move the slab edges to equal particle counts, then everyone migrates
+        std::vector<double> xs;
+        for (std::size_t i = 0; i < local.particles.size(); ++i) xs.push_back(local.particles.x[3 * i]);
+        slabs_.bounds = balanced_bounds(slabs_, xs, 2 * scene_.max_radius() + 2 * scene_.skin);
+      }
+      load_snapshot(migrate(slabs_, local, rebalance));
+    });
   }
   // grid over the tumbler plus ghost layers and a margin for unwrapped strays
   const Real margin = Real(scene_.skin) + range;
@@ -278,6 +287,15 @@ StateMeasures<Real> Simulation<Real, ExecSpace>::measure() const {
     MPI_Allreduce(&contacts, &m.n_contacts, 1, MPI_LONG, MPI_SUM, slabs_.comm);
   }
   return m;
+}
+
+template <class Real, class ExecSpace>
+bool Simulation<Real, ExecSpace>::needs_rebalance() const {
+  if (scene_.balance_every <= 0 || n_rebuilds_ % scene_.balance_every != 0) return false;
+  long n = p_.n_local, largest = 0, total = 0;
+  MPI_Allreduce(&n, &largest, 1, MPI_LONG, MPI_MAX, slabs_.comm);
+  MPI_Allreduce(&n, &total, 1, MPI_LONG, MPI_SUM, slabs_.comm);
+  return double(largest) > (1 + scene_.balance_tolerance) * double(total) / slabs_.size;
 }
 
 template <class Real, class ExecSpace>

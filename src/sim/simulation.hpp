@@ -82,6 +82,7 @@ class Simulation {
  private:
   void upload(const HostParticles& hp);
   void load_snapshot(const StateSnapshot& s);  // state + contact history as the "old" list
+  bool needs_rebalance() const;                 // collective
   void rebuild(bool wrap, bool reset_build_positions, Real build_skin);
   void compute_forces_now();
   double omega_at(double t) const { return t >= scene_.rotation_start ? scene_.omega() : 0.0; }
