@@ -1,0 +1,94 @@
+#!/usr/bin/python3
+"""Strong and weak scaling across MPI ranks (slabs along the axis).
+
+    perf/scaling.py [--steps 2000] [--settle 0.25] [--out perf/results]
+
+Strong: bench_20k (about 19k particles) from a settled bed on 1 rank x 1
+thread, 1 rank x 2 threads (OpenMP) and 2 ranks x 1 thread. Weak: the demo
+tumbler per rank (L = 3 cm per rank: 1 rank L = 3 cm, 2 ranks L = 6 cm). Each
+run uses --profile, so the communication share (halo exchange every step,
+migration at rebuilds) comes from fenced stage timers. On this 2-core machine
+the numbers show the cost of the MPI path, not large-scale behaviour.
+Results: OUT/scaling.csv (appended) and OUT/scaling.md.
+"""
+import argparse
+import datetime
+import os
+import re
+import subprocess
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+TUMBLER = os.path.join(ROOT, "build", "tumbler")
+MPI = ["mpirun", "--oversubscribe"] + (["--allow-run-as-root"] if os.geteuid() == 0 else [])
+
+
+def run(cmd, threads):
+    env = dict(os.environ, OMP_NUM_THREADS=str(threads), OMP_PROC_BIND="false")
+    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
+    if p.returncode != 0:
+        sys.exit(f"scaling: {' '.join(cmd)} failed:\n{p.stdout[-3000:]}")
+    return p.stdout
+
+
+def settle(scene, out, seconds, extra):
+    if not os.path.exists(os.path.join(out, "tumbler.h5")):
+        print(f"[scaling] settling {scene} {' '.join(extra)}", flush=True)
+        run([TUMBLER, "run", scene, "--out", out, "--force", "--set", f"time.duration={seconds}",
+             "--set", f"output.series_every={seconds}"] + extra, 2)
+
+
+def measure(settled, ranks, threads, steps, work):
+    cmd = ([] if ranks == 1 else MPI + ["-np", str(ranks)]) + [
+        TUMBLER, "run", "--restart", settled, "--out", work, "--set", "time.duration=1e6",
+        "--set", "output.series_every=1e6", "--set", "output.checkpoint_wall_seconds=0",
+        "--max-steps", str(steps), "--profile", f"--kokkos-threads={threads}"]
+    text = run(cmd, threads)
+    secs = float(re.search(r"stepping: ([0-9.]+) s", text).group(1))
+    n = int(re.search(r"done: \d+ steps of (\d+) particles", text).group(1))
+    stages = dict((k, float(v)) for k, v in re.findall(r"^  (\S+)\s+([0-9.]+)\s+[0-9.]+ %", text, re.M))
+    comm = sum(v for k, v in stages.items() if k in ("halo", "rebuild::halo", "rebuild::migrate"))
+    return n, secs, n * steps / secs, comm / max(sum(stages.values()), 1e-12)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--steps", type=int, default=2000)
+    ap.add_argument("--settle", type=float, default=0.25)
+    ap.add_argument("--out", default=os.path.join(ROOT, "perf", "results"))
+    ap.add_argument("--work", default=os.path.join(ROOT, "runs", "perf"))
+    a = ap.parse_args()
+    os.makedirs(a.out, exist_ok=True)
+    rows = []
+    strong = os.path.join(a.work, "bench_20k-settled")
+    settle("inputs/bench_20k.toml", strong, a.settle, [])
+    for ranks, threads in ((1, 1), (1, 2), (2, 1)):
+        n, secs, rate, comm = measure(strong, ranks, threads, a.steps, os.path.join(a.work, "scaling-tmp"))
+        rows.append(("strong", "bench_20k", n, ranks, threads, secs, rate, comm))
+        print(f"[scaling] strong {ranks}x{threads}: {rate:.4g} particle-steps/s, comm {100 * comm:.1f} %", flush=True)
+    for ranks in (1, 2):
+        settled = os.path.join(a.work, f"weak-{ranks}-settled")
+        settle("inputs/demo.toml", settled, a.settle, ["--set", f"tumbler.length={0.03 * ranks}"])
+        n, secs, rate, comm = measure(settled, ranks, 1, a.steps, os.path.join(a.work, "scaling-tmp"))
+        rows.append(("weak", f"demo x {ranks}", n, ranks, 1, secs, rate, comm))
+        print(f"[scaling] weak {ranks} ranks: {rate:.4g} particle-steps/s, comm {100 * comm:.1f} %", flush=True)
+    stamp = datetime.datetime.now().strftime("%Y-%m-%d %H:%M")
+    path = os.path.join(a.out, "scaling.csv")
+    new = not os.path.exists(path)
+    with open(path, "a") as f:
+        if new:
+            f.write("date,kind,scene,n_particles,ranks,threads_per_rank,seconds,particle_steps_per_second,comm_share\n")
+        for r in rows:
+            f.write(f"{stamp},{r[0]},{r[1]},{r[2]},{r[3]},{r[4]},{r[5]:.4f},{r[6]:.4g},{r[7]:.4f}\n")
+    with open(os.path.join(a.out, "scaling.md"), "w") as f:
+        f.write(f"Measured {stamp} on {os.cpu_count()} cores; {a.steps} steps from settled beds, fenced stage timers.\n\n")
+        f.write("| kind | scene | particles | ranks x threads | particle-steps/s | speed-up | communication share |\n")
+        f.write("|---|---|---|---|---|---|---|\n")
+        base = {"strong": rows[0][6], "weak": rows[3][6]}
+        for r in rows:
+            f.write(f"| {r[0]} | {r[1]} | {r[2]} | {r[3]} x {r[4]} | {r[6]:.3g} | {r[6] / base[r[0]]:.2f} | {100 * r[7]:.1f} % |\n")
+    print(open(os.path.join(a.out, "scaling.md")).read())
+
+
+if __name__ == "__main__":
+    main()
