@@ -24,7 +24,6 @@
 #include "progress.hpp"
 
 #include <mpi.h>
-#include <optional>
 
 namespace tumbler {
 namespace fs = std::filesystem;
@@ -73,8 +72,8 @@ int run_loop(const Scene& scene, const RunOptions& opt, const std::string& out_d
   const bool root = is_root();
   const bool distributed = sim.slabs().distributed();
   const long n_total = sim.n_particles_total();
-  std::optional<RunOutput> out;  // only rank 0 writes files
-  if (root) out.emplace(out_dir, !appending, scene, n_total);
+  const MPI_Comm comm = distributed ? sim.slabs().comm : MPI_COMM_SELF;
+  RunOutput out(out_dir, !appending, scene, n_total, comm);  // one file, parallel HDF5 across ranks
   sim.set_profiling(opt.profile);
   const double dt = scene.dt;
   const long total_steps = std::lround(scene.duration / dt);
@@ -83,15 +82,13 @@ int run_loop(const Scene& scene, const RunOptions& opt, const std::string& out_d
   const long checkpoint_every = steps_for(scene.checkpoint_every, dt);
   Diagnostics diag(scene);
 
-  auto checkpoint = [&](const char* why) {  // collective: gathers the whole state
-    Checkpoint c{scene.resolved_toml, scene.source, scene.seed, sim.global_snapshot()};
-    if (!root) return;
-    const std::string path = write_checkpoint(out_dir, c);
-    std::printf("checkpoint (%s): %s\n", why, path.c_str());
+  auto checkpoint = [&](const char* why) {  // collective: every rank writes its part
+    Checkpoint c{scene.resolved_toml, scene.source, scene.seed, sim.snapshot()};
+    const std::string path = write_checkpoint(out_dir, c, 2, comm);
+    if (root) std::printf("checkpoint (%s): %s\n", why, path.c_str());
   };
-  auto snapshot = [&](long step) {  // collective
-    const HostParticles all = sim.particles_by_gid();
-    if (root) out->write_snapshot(all, sim.time(), step, sim.wall_angle());
+  auto snapshot = [&](long step) {  // collective: every rank writes its particles
+    out.write_snapshot(sim.snapshot().particles, sim.time(), step, sim.wall_angle());
   };
 
   Kokkos::Timer wall;
@@ -124,10 +121,8 @@ int run_loop(const Scene& scene, const RunOptions& opt, const std::string& out_d
         {"time", "s"}, {"step", "1"}, {"kinetic_energy", "J"}, {"max_overlap", "overlap / smaller radius"},
         {"contacts", "1"}, {"wall_torque", "N m"}, {"wall_angle", "rad"}, {"particle_steps_per_second", "1/s"}};
     diag.append(sim, row, units);
-    if (root) {
-      out->append_series(row, units);
-      out->flush();
-    }
+    out.append_series(row, units);
+    out.flush();
     headline = diag.headline(row);
   };
 
@@ -179,12 +174,10 @@ int run_loop(const Scene& scene, const RunOptions& opt, const std::string& out_d
     if (series_every && sim.step_count() % series_every != 0) write_series();
   } catch (const RunFault& e) {  // every rank throws at the same step (check_state agrees)
     if (root) progress.finish();
-    Checkpoint c{scene.resolved_toml, scene.source, scene.seed, sim.global_snapshot()};
+    Checkpoint c{scene.resolved_toml, scene.source, scene.seed, sim.snapshot()};
     std::fprintf(stderr, "tumbler: run stopped: %s\n", e.what());
-    if (root) {
-      const std::string path = write_checkpoint((fs::path(out_dir) / "fault").string(), c);
-      std::fprintf(stderr, "state at the fault written to %s\n", path.c_str());
-    }
+    const std::string path = write_checkpoint((fs::path(out_dir) / "fault").string(), c, 2, comm);
+    if (root) std::fprintf(stderr, "state at the fault written to %s\n", path.c_str());
     return 3;
   }
   if (root) progress.finish();
@@ -202,7 +195,7 @@ int run_loop(const Scene& scene, const RunOptions& opt, const std::string& out_d
     for (const auto& [stage, t] : sim.stage_times())
       std::printf("  %-24s %9.3f  %5.1f %%\n", stage.c_str(), t, 100 * t / std::max(stepping_seconds, 1e-9));
   }
-  std::printf("output: %s\n", out->h5_path().c_str());
+  std::printf("output: %s\n", out.h5_path().c_str());
   return 0;
 }
 

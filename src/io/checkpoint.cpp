@@ -57,43 +57,63 @@ std::vector<fs::path> checkpoints_newest_first(const std::string& dir) {
 
 }  // namespace
 
-std::string write_checkpoint(const std::string& dir, const Checkpoint& c, int keep) {
-  fs::create_directories(dir);
+std::string write_checkpoint(const std::string& dir, const Checkpoint& c, int keep, MPI_Comm comm) {
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  if (rank == 0) fs::create_directories(dir);
+  MPI_Barrier(comm);
   char name[64];
   std::snprintf(name, sizeof name, "checkpoint-%012ld.h5", c.state.step);
   const std::string final_path = (fs::path(dir) / name).string();
   const std::string tmp = final_path + ".tmp";
   {
-    h5::Handle file = h5::create_file(tmp);
+    h5::Handle file = h5::create_file(tmp, comm);
     const hid_t f = file.id();
     const auto& s = c.state;
     const auto& p = s.particles;
-    const hsize_t n = p.size();
-    h5::write(f, "x", p.x, {n, 3}); h5::write(f, "v", p.v, {n, 3}); h5::write(f, "w", p.w, {n, 3});
-    h5::write(f, "radius", p.radius, {n}); h5::write(f, "mass", p.mass, {n});
-    h5::write(f, "species", p.species, {n}); h5::write(f, "gid", p.gid, {n});
-    h5::write(f, "f", s.f, {n, 3}); h5::write(f, "t", s.t, {n, 3}); h5::write(f, "x_build", s.x_build, {n, 3});
-    h5::write(f, "hist_cyl", s.hist_cyl, {hsize_t(s.hist_cyl.size() / 3), 3});
-    h5::write(f, "hist_end_lo", s.hist_end_lo, {hsize_t(s.hist_end_lo.size() / 3), 3});
-    h5::write(f, "hist_end_hi", s.hist_end_hi, {hsize_t(s.hist_end_hi.size() / 3), 3});
-    h5::write(f, "list_offsets", s.list_offsets, {hsize_t(s.list_offsets.size())});
-    h5::write(f, "list_gid", s.list_gid, {hsize_t(s.list_gid.size())});
-    h5::write(f, "list_hist", s.list_hist, {hsize_t(s.list_hist.size() / 3), 3});
+    const std::size_t n = p.size();
+    std::vector<int> counts(n);
+    for (std::size_t i = 0; i < n; ++i) counts[i] = s.list_offsets[i + 1] - s.list_offsets[i];
+    auto pad3 = [&](const std::vector<double>& v) { return v.empty() ? std::vector<double>(3 * n, 0.0) : v; };
+    h5::write_distributed(f, "x", p.x, 3, comm);
+    h5::write_distributed(f, "v", p.v, 3, comm);
+    h5::write_distributed(f, "w", p.w, 3, comm);
+    h5::write_distributed(f, "radius", p.radius, 1, comm);
+    h5::write_distributed(f, "mass", p.mass, 1, comm);
+    h5::write_distributed(f, "species", p.species, 1, comm);
+    h5::write_distributed(f, "gid", p.gid, 1, comm);
+    h5::write_distributed(f, "f", s.f, 3, comm);
+    h5::write_distributed(f, "t", s.t, 3, comm);
+    h5::write_distributed(f, "x_build", s.x_build, 3, comm);
+    h5::write_distributed(f, "hist_cyl", pad3(s.hist_cyl), 3, comm);
+    h5::write_distributed(f, "hist_end_lo", pad3(s.hist_end_lo), 3, comm);
+    h5::write_distributed(f, "hist_end_hi", pad3(s.hist_end_hi), 3, comm);
+    h5::write_distributed(f, "list_count", counts, 1, comm);
+    h5::write_distributed(f, "list_gid", s.list_gid, 1, comm);
+    h5::write_distributed(f, "list_hist", s.list_hist, 3, comm);
+    // one integrity record per writer: its sizes and the checksum of its part
+    h5::write_distributed(f, "part_particles", std::vector<std::int64_t>{std::int64_t(n)}, 1, comm);
+    h5::write_distributed(f, "part_slots", std::vector<std::int64_t>{std::int64_t(s.list_gid.size())}, 1, comm);
+    h5::write_distributed(f, "part_checksum", std::vector<std::int64_t>{std::int64_t(checksum(s))}, 1, comm);
     h5::set_attr(f, "scene_toml", c.scene_toml);
     h5::set_attr(f, "scene_source", c.scene_source);
     h5::set_attr(f, "rng_seed", std::int64_t(c.rng_seed));
     h5::set_attr(f, "step", std::int64_t(s.step));
     h5::set_attr(f, "n_rebuilds", std::int64_t(s.n_rebuilds));
     h5::set_attr(f, "wall_angle", s.wall_angle);
-    h5::set_attr(f, "checksum", std::int64_t(checksum(s)));
+    h5::set_attr(f, "end_walls", std::int64_t(s.hist_end_lo.empty() ? 0 : 1));
     h5::set_attr(f, "complete", std::int64_t(1));
     H5Fflush(f, H5F_SCOPE_GLOBAL);
   }
-  fsync_path(tmp);
-  fs::rename(tmp, final_path);
-  fsync_path(dir);
-  const auto all = checkpoints_newest_first(dir);
-  for (std::size_t k = std::size_t(std::max(keep, 1)); k < all.size(); ++k) fs::remove(all[k]);
+  MPI_Barrier(comm);
+  if (rank == 0) {
+    fsync_path(tmp);
+    fs::rename(tmp, final_path);
+    fsync_path(dir);
+    const auto all = checkpoints_newest_first(dir);
+    for (std::size_t k = std::size_t(std::max(keep, 1)); k < all.size(); ++k) fs::remove(all[k]);
+  }
+  MPI_Barrier(comm);
   return final_path;
 }
 
@@ -110,8 +130,9 @@ Checkpoint read_checkpoint(const std::string& path) {
     p.species = h5::read_ints(f, "species"); p.gid = h5::read_int64s(f, "gid");
     s.f = h5::read_doubles(f, "f"); s.t = h5::read_doubles(f, "t"); s.x_build = h5::read_doubles(f, "x_build");
     s.hist_cyl = h5::read_doubles(f, "hist_cyl");
-    s.hist_end_lo = h5::read_doubles(f, "hist_end_lo"); s.hist_end_hi = h5::read_doubles(f, "hist_end_hi");
-    s.list_offsets = h5::read_ints(f, "list_offsets");
+    const bool end_walls = h5::get_attr_int(f, "end_walls") != 0;
+    if (end_walls) { s.hist_end_lo = h5::read_doubles(f, "hist_end_lo"); s.hist_end_hi = h5::read_doubles(f, "hist_end_hi"); }
+    const std::vector<int> counts = h5::read_ints(f, "list_count");
     s.list_gid = h5::read_int64s(f, "list_gid");
     s.list_hist = h5::read_doubles(f, "list_hist");
     s.step = long(h5::get_attr_int(f, "step"));
@@ -120,11 +141,42 @@ Checkpoint read_checkpoint(const std::string& path) {
     c.scene_toml = h5::get_attr_string(f, "scene_toml");
     c.scene_source = h5::get_attr_string(f, "scene_source");
     c.rng_seed = std::uint64_t(h5::get_attr_int(f, "rng_seed"));
-    const auto want = std::uint64_t(h5::get_attr_int(f, "checksum"));
-    if (checksum(s) != want) throw CheckpointError(path + ": checksum mismatch (the file is corrupt)");
     const std::size_t n = p.radius.size();
-    if (p.x.size() != 3 * n || s.list_offsets.size() != n + 1)
+    if (p.x.size() != 3 * n || counts.size() != n || s.list_hist.size() != 3 * s.list_gid.size())
       throw CheckpointError(path + ": inconsistent array sizes (the file is corrupt)");
+    s.list_offsets.assign(1, 0);
+    for (int k : counts) s.list_offsets.push_back(s.list_offsets.back() + k);
+    if (std::size_t(s.list_offsets.back()) != s.list_gid.size())
+      throw CheckpointError(path + ": contact history rows do not add up (the file is corrupt)");
+    // verify every writer's part against its checksum
+    const auto parts_n = h5::read_int64s(f, "part_particles"), parts_k = h5::read_int64s(f, "part_slots");
+    const auto sums = h5::read_int64s(f, "part_checksum");
+    std::size_t i0 = 0, k0 = 0;
+    for (std::size_t part = 0; part < sums.size(); ++part) {
+      const std::size_t ni = std::size_t(parts_n[part]), nk = std::size_t(parts_k[part]);
+      if (i0 + ni > n || k0 + nk > s.list_gid.size()) throw CheckpointError(path + ": part sizes do not fit (corrupt)");
+      StateSnapshot q;
+      q.step = s.step; q.n_rebuilds = s.n_rebuilds; q.wall_angle = s.wall_angle;
+      auto sl = [&](const std::vector<double>& v, std::size_t a, std::size_t len, int w) {
+        return v.empty() ? std::vector<double>() : std::vector<double>(v.begin() + w * a, v.begin() + w * (a + len));
+      };
+      q.particles.x = sl(p.x, i0, ni, 3); q.particles.v = sl(p.v, i0, ni, 3); q.particles.w = sl(p.w, i0, ni, 3);
+      q.particles.radius = sl(p.radius, i0, ni, 1); q.particles.mass = sl(p.mass, i0, ni, 1);
+      q.particles.species.assign(p.species.begin() + i0, p.species.begin() + i0 + ni);
+      q.particles.gid.assign(p.gid.begin() + i0, p.gid.begin() + i0 + ni);
+      q.f = sl(s.f, i0, ni, 3); q.t = sl(s.t, i0, ni, 3); q.x_build = sl(s.x_build, i0, ni, 3);
+      q.hist_cyl = sl(s.hist_cyl, i0, ni, 3);
+      q.hist_end_lo = sl(s.hist_end_lo, i0, ni, 3); q.hist_end_hi = sl(s.hist_end_hi, i0, ni, 3);
+      q.list_offsets.assign(1, 0);
+      for (std::size_t i = i0; i < i0 + ni; ++i) q.list_offsets.push_back(q.list_offsets.back() + counts[i]);
+      q.list_gid.assign(s.list_gid.begin() + k0, s.list_gid.begin() + k0 + nk);
+      q.list_hist = sl(s.list_hist, k0, nk, 3);
+      if (std::int64_t(checksum(q)) != sums[part])
+        throw CheckpointError(path + ": checksum mismatch in part " + std::to_string(part) + " (the file is corrupt)");
+      i0 += ni;
+      k0 += nk;
+    }
+    if (i0 != n) throw CheckpointError(path + ": parts do not cover all particles (corrupt)");
   } catch (const h5::H5Error& e) {
     throw CheckpointError(path + ": not a readable checkpoint (" + e.what() + "); it may be truncated");
   }

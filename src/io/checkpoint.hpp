@@ -4,6 +4,8 @@
 // DIR/checkpoint-<step>.h5, keeping the newest two. A checksum over all the
 // state is stored and verified, so a truncated or corrupt file is refused.
 #pragma once
+#include <mpi.h>
+
 #include <string>
 #include <vector>
 
@@ -23,7 +25,10 @@ struct Checkpoint {
 };
 
 // Write atomically; returns the path written. Removes all but the newest `keep`.
-std::string write_checkpoint(const std::string& dir, const Checkpoint& c, int keep = 2);
+// With several ranks in `comm` this is collective: each rank passes its own
+// part of the state and writes it into the one file (parallel HDF5).
+std::string write_checkpoint(const std::string& dir, const Checkpoint& c, int keep = 2,
+                             MPI_Comm comm = MPI_COMM_SELF);
 
 // Read and verify one file; throws CheckpointError naming the file and the problem.
 Checkpoint read_checkpoint(const std::string& path);

@@ -61,6 +61,62 @@ Handle open_file(const std::string& path, bool writable) {
   return Handle(check(H5Fopen(path.c_str(), writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY, H5P_DEFAULT), "open " + path),
                 H5Fclose);
 }
+namespace {
+bool parallel(MPI_Comm comm) {
+  int size = 1;
+  MPI_Comm_size(comm, &size);
+  return size > 1;
+}
+Handle mpio_plist(MPI_Comm comm) {
+  Handle fapl(check(H5Pcreate(H5P_FILE_ACCESS), "file access list"), H5Pclose);
+  if (H5Pset_fapl_mpio(fapl.id(), comm, MPI_INFO_NULL) < 0) throw H5Error("HDF5: this HDF5 has no MPI-IO driver");
+  return fapl;
+}
+}  // namespace
+
+Handle create_file(const std::string& path, MPI_Comm comm) {
+  if (!parallel(comm)) return create_file(path);
+  Handle fapl = mpio_plist(comm);
+  return Handle(check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id()), "create " + path), H5Fclose);
+}
+Handle open_file(const std::string& path, bool writable, MPI_Comm comm) {
+  if (!parallel(comm)) return open_file(path, writable);
+  Handle fapl = mpio_plist(comm);
+  return Handle(check(H5Fopen(path.c_str(), writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY, fapl.id()), "open " + path),
+                H5Fclose);
+}
+
+template <class T>
+hsize_t write_distributed(hid_t parent, const std::string& name, const std::vector<T>& local, hsize_t width,
+                          MPI_Comm comm) {
+  unsigned long long rows = width ? local.size() / width : 0, before = 0, total = 0;
+  MPI_Exscan(&rows, &before, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, comm);
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  if (rank == 0) before = 0;
+  MPI_Allreduce(&rows, &total, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, comm);
+  const bool two_d = width > 1;
+  hsize_t dims[2] = {hsize_t(total), width};
+  Handle space(check(H5Screate_simple(two_d ? 2 : 1, dims, nullptr), "dataspace for " + name), H5Sclose);
+  Handle ds(check(H5Dcreate2(parent, name.c_str(), mem_type<T>(), space.id(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                  "create dataset " + name),
+            H5Dclose);
+  hsize_t start[2] = {hsize_t(before), 0}, count[2] = {hsize_t(rows), width};
+  Handle fspace(check(H5Dget_space(ds.id()), "space " + name), H5Sclose);
+  Handle mspace(check(H5Screate_simple(two_d ? 2 : 1, count, nullptr), "mspace " + name), H5Sclose);
+  if (rows > 0) H5Sselect_hyperslab(fspace.id(), H5S_SELECT_SET, start, nullptr, count, nullptr);
+  else { H5Sselect_none(fspace.id()); H5Sselect_none(mspace.id()); }
+  Handle xfer(check(H5Pcreate(H5P_DATASET_XFER), "transfer list"), H5Pclose);
+  if (parallel(comm)) H5Pset_dxpl_mpio(xfer.id(), H5FD_MPIO_COLLECTIVE);
+  if (H5Dwrite(ds.id(), mem_type<T>(), mspace.id(), fspace.id(), xfer.id(), local.data()) < 0)
+    throw H5Error("HDF5: collective write of " + name + " failed");
+  return hsize_t(before);
+}
+template hsize_t write_distributed<double>(hid_t, const std::string&, const std::vector<double>&, hsize_t, MPI_Comm);
+template hsize_t write_distributed<int>(hid_t, const std::string&, const std::vector<int>&, hsize_t, MPI_Comm);
+template hsize_t write_distributed<std::int64_t>(hid_t, const std::string&, const std::vector<std::int64_t>&, hsize_t,
+                                                 MPI_Comm);
+
 Handle create_group(hid_t parent, const std::string& name) {
   return Handle(check(H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "create group " + name),
                 H5Gclose);
@@ -77,7 +133,7 @@ std::vector<double> read_doubles(hid_t p, const std::string& n) { return read_an
 std::vector<int> read_ints(hid_t p, const std::string& n) { return read_any<int>(p, n); }
 std::vector<std::int64_t> read_int64s(hid_t p, const std::string& n) { return read_any<std::int64_t>(p, n); }
 
-void append_row(hid_t parent, const std::string& name, const std::vector<double>& row) {
+void append_row(hid_t parent, const std::string& name, const std::vector<double>& row, bool writer) {
   const hsize_t width = row.size();
   const bool is_1d = width == 1;
   Handle ds;
@@ -101,6 +157,7 @@ void append_row(hid_t parent, const std::string& name, const std::vector<double>
   hsize_t start[2] = {cur[0], 0}, count[2] = {1, width};
   H5Sselect_hyperslab(fspace.id(), H5S_SELECT_SET, start, nullptr, count, nullptr);
   Handle mspace(check(H5Screate_simple(is_1d ? 1 : 2, count, nullptr), "mspace"), H5Sclose);
+  if (!writer) { H5Sselect_none(fspace.id()); H5Sselect_none(mspace.id()); }
   if (H5Dwrite(ds.id(), H5T_NATIVE_DOUBLE, mspace.id(), fspace.id(), H5P_DEFAULT, row.data()) < 0)
     throw H5Error("HDF5: append to " + name + " failed");
 }

@@ -3,6 +3,7 @@
 // Every failure raises H5Error with the file and object named.
 #pragma once
 #include <hdf5.h>
+#include <mpi.h>
 
 #include <cstdint>
 #include <stdexcept>
@@ -35,6 +36,15 @@ class Handle {
 
 Handle create_file(const std::string& path);              // truncates
 Handle open_file(const std::string& path, bool writable);
+// Parallel HDF5 (MPI-IO) when comm has several ranks; collective calls.
+Handle create_file(const std::string& path, MPI_Comm comm);
+Handle open_file(const std::string& path, bool writable, MPI_Comm comm);
+
+// Each rank writes its `local` rows (width values each) into one dataset of
+// all ranks' rows in rank order; collective. Returns this rank's first row.
+template <class T>
+hsize_t write_distributed(hid_t parent, const std::string& name, const std::vector<T>& local, hsize_t width,
+                          MPI_Comm comm);
 Handle create_group(hid_t parent, const std::string& name);
 Handle open_group(hid_t parent, const std::string& name);
 bool exists(hid_t parent, const std::string& path);
@@ -48,7 +58,8 @@ std::vector<int> read_ints(hid_t parent, const std::string& name);
 std::vector<std::int64_t> read_int64s(hid_t parent, const std::string& name);
 
 // Extendible row series: each append adds one row of `width` values.
-void append_row(hid_t parent, const std::string& name, const std::vector<double>& row);
+// (collective in a parallel file: every rank calls, only `writer` writes data)
+void append_row(hid_t parent, const std::string& name, const std::vector<double>& row, bool writer = true);
 
 void set_attr(hid_t obj, const std::string& name, const std::string& value);
 void set_attr(hid_t obj, const std::string& name, double value);

@@ -8,12 +8,17 @@
 namespace tumbler {
 namespace fs = std::filesystem;
 
-RunOutput::RunOutput(const std::string& dir, bool create, const Scene& scene, long n_particles) : dir_(dir) {
-  fs::create_directories(dir);
+RunOutput::RunOutput(const std::string& dir, bool create, const Scene& scene, long n_particles, MPI_Comm comm)
+    : dir_(dir), comm_(comm) {
+  MPI_Comm_rank(comm, &rank_);
+  if (rank_ == 0) fs::create_directories(dir);
+  MPI_Barrier(comm);
   h5_path_ = (fs::path(dir) / "tumbler.h5").string();
   xdmf_path_ = (fs::path(dir) / "tumbler.xdmf").string();
-  if (create || !fs::exists(h5_path_)) {
-    file_ = h5::create_file(h5_path_);
+  int fresh = create || !fs::exists(h5_path_);
+  MPI_Bcast(&fresh, 1, MPI_INT, 0, comm);
+  if (fresh) {
+    file_ = h5::create_file(h5_path_, comm);
     h5::set_attr(file_.id(), "scene_toml", scene.resolved_toml);
     h5::set_attr(file_.id(), "scene_source", scene.source);
     std::string names;
@@ -31,7 +36,7 @@ RunOutput::RunOutput(const std::string& dir, bool create, const Scene& scene, lo
     h5::create_group(file_.id(), "series");
     h5::create_group(file_.id(), "snapshots");
   } else {
-    file_ = h5::open_file(h5_path_, true);
+    file_ = h5::open_file(h5_path_, true, comm);
     h5::Handle g = h5::open_group(file_.id(), "snapshots");
     H5G_info_t info;
     H5Gget_info(g.id(), &info);
@@ -50,7 +55,7 @@ void RunOutput::append_series(const std::map<std::string, std::vector<double>>& 
   h5::Handle g = h5::open_group(file_.id(), "series");
   for (const auto& [name, row] : values) {
     const bool is_new = !h5::exists(g.id(), name);
-    h5::append_row(g.id(), name, row);
+    h5::append_row(g.id(), name, row, rank_ == 0);
     if (is_new) {
       const auto u = units.find(name);
       h5::set_attr_on(g.id(), name, "units", u == units.end() ? std::string("1") : u->second);
@@ -64,13 +69,15 @@ void RunOutput::write_snapshot(const HostParticles& p, double time, long step, d
   h5::Handle snaps = h5::open_group(file_.id(), "snapshots");
   if (h5::exists(snaps.id(), name)) H5Ldelete(snaps.id(), name, H5P_DEFAULT);  // re-run after a restart
   h5::Handle g = h5::create_group(snaps.id(), name);
-  const hsize_t n = p.size();
-  h5::write(g.id(), "position", p.x, {n, 3});
-  h5::write(g.id(), "velocity", p.v, {n, 3});
-  h5::write(g.id(), "angular_velocity", p.w, {n, 3});
-  h5::write(g.id(), "radius", p.radius, {n});
-  h5::write(g.id(), "species", p.species, {n});
-  h5::write(g.id(), "id", p.gid, {n});
+  long n_local = long(p.size()), total = n_local;
+  MPI_Allreduce(&n_local, &total, 1, MPI_LONG, MPI_SUM, comm_);
+  const hsize_t n = hsize_t(total);
+  h5::write_distributed(g.id(), "position", p.x, 3, comm_);
+  h5::write_distributed(g.id(), "velocity", p.v, 3, comm_);
+  h5::write_distributed(g.id(), "angular_velocity", p.w, 3, comm_);
+  h5::write_distributed(g.id(), "radius", p.radius, 1, comm_);
+  h5::write_distributed(g.id(), "species", p.species, 1, comm_);
+  h5::write_distributed(g.id(), "id", p.gid, 1, comm_);
   h5::set_attr_on(g.id(), "position", "units", "m");
   h5::set_attr_on(g.id(), "velocity", "units", "m/s");
   h5::set_attr_on(g.id(), "angular_velocity", "units", "rad/s");
@@ -85,7 +92,7 @@ void RunOutput::write_snapshot(const HostParticles& p, double time, long step, d
   kept.push_back({group, time, long(n)});
   snaps_ = kept;
   flush();
-  write_xdmf();
+  if (rank_ == 0) write_xdmf();
 }
 
 void RunOutput::flush() { H5Fflush(file_.id(), H5F_SCOPE_GLOBAL); }

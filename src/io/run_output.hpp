@@ -21,11 +21,13 @@ namespace tumbler {
 class RunOutput {
  public:
   // create == true: new file (with scene); false: append to an existing one.
-  RunOutput(const std::string& dir, bool create, const Scene& scene, long n_particles);
+  // Collective over `comm` (parallel HDF5 when it has several ranks).
+  RunOutput(const std::string& dir, bool create, const Scene& scene, long n_particles, MPI_Comm comm = MPI_COMM_SELF);
 
   // One time-series row: name -> value (or row for profiles); units by name.
   void append_series(const std::map<std::string, std::vector<double>>& values,
                      const std::map<std::string, std::string>& units);
+  // Each rank passes its own particles (collective); one rank: all of them.
   void write_snapshot(const HostParticles& p, double time, long step, double wall_angle);
   void flush();
   const std::string& h5_path() const { return h5_path_; }
@@ -33,6 +35,8 @@ class RunOutput {
  private:
   void write_xdmf();
   std::string dir_, h5_path_, xdmf_path_;
+  MPI_Comm comm_ = MPI_COMM_SELF;
+  int rank_ = 0;
   h5::Handle file_;
   struct SnapInfo { std::string group; double time; long n; };
   std::vector<SnapInfo> snaps_;

@@ -14,3 +14,20 @@ $MPIRUN -np 2 "$TUMBLER" run "$SCENE" --out split --max-steps 5000 > split1.log 
 $MPIRUN -np 3 "$TUMBLER" run --restart split > split2.log 2>&1 || { cat split2.log; fail "3-rank restart"; }
 grep -q "restarted at step 5000" split2.log || fail "3-rank restart did not continue at step 5000"
 same_final_state np1 split
+# one file written by all ranks (parallel HDF5: one integrity part per rank),
+# and diagnostics from global reductions equal to the single-rank ones
+"$PY" - np1 np3 split <<'PYEOF'
+import sys, glob
+import h5py, numpy as np
+one, three, split = sys.argv[1:4]
+ck = sorted(glob.glob(three + "/checkpoint-*.h5"))[-1]
+assert len(h5py.File(ck, "r")["part_checksum"]) == 3, "checkpoint not written by 3 ranks"
+a, b = h5py.File(one + "/tumbler.h5", "r")["series"], h5py.File(three + "/tumbler.h5", "r")["series"]
+for key in ("i_seg", "f_large", "kinetic_energy", "repose_angle_deg", "contacts", "max_overlap"):
+    x, y = a[key][...], b[key][...]
+    assert x.shape == y.shape, key
+    scale = max(1e-300, float(np.nanmax(np.abs(x))))
+    err = float(np.nanmax(np.abs(x - y))) / scale
+    assert err < 1e-9, f"{key}: 1 vs 3 ranks differ by {err:.2e} (relative)"
+print("parallel HDF5 and global diagnostics OK")
+PYEOF
