@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 #include <mpi.h>
 
+#include <map>
 #include <set>
 
 #include "comm/slabs.hpp"
@@ -62,7 +63,8 @@ TEST_CASE("each rank's ghosts are exactly the brute-force set, with periodic ima
 }
 
 TEST_CASE("load balance evens an uneven bed and leaves the results unchanged", "[mpi]") {
-  const Scene s = mpi_scene({"parallel.balance_every=1", "parallel.balance_tolerance=0.05"});
+  // strong gravity: the bed packs within the test's 6000 steps (contact-rich histories)
+  const Scene s = mpi_scene({"parallel.balance_every=1", "parallel.balance_tolerance=0.05", "gravity.g=100.0"});
   int size = 1;
   MPI_Comm_size(MPI_COMM_WORLD, &size);
   // keep every particle in the first 40 % of the axis and a tenth elsewhere
@@ -76,8 +78,10 @@ TEST_CASE("load balance evens an uneven bed and leaves the results unchanged", "
   const HostParticles uneven = make_particles(s, bodies);
   Simulation<double> one(s, uneven, Slabs::single(s.length, s.periodic));
   Simulation<double> many(s, uneven, world_slabs(s));
-  one.run_steps(3000);
-  many.run_steps(3000);
+  one.run_steps(6000);
+  many.run_steps(6000);
+  one.force_rebuild();   // a rebuild (the balance check) at the same step in both runs
+  many.force_rebuild();
   long n = many.n_particles(), largest = 0, smallest = 0, total = 0;
   MPI_Allreduce(&n, &largest, 1, MPI_LONG, MPI_MAX, MPI_COMM_WORLD);
   MPI_Allreduce(&n, &smallest, 1, MPI_LONG, MPI_MIN, MPI_COMM_WORLD);
@@ -89,4 +93,16 @@ TEST_CASE("load balance evens an uneven bed and leaves the results unchanged", "
   CHECK(a.gid == b.gid);  // nobody lost or duplicated
   CHECK(a.x == b.x);      // bitwise: the decomposition does not enter the sums
   CHECK(a.w == b.w);
+  // every contact history, including those of pairs that crossed slab faces
+  // and moved with migrating particles, equals the single-rank one
+  auto histories = [](const StateSnapshot& s) {
+    std::map<std::pair<GlobalId, GlobalId>, std::vector<double>> h;
+    for (std::size_t i = 0; i < s.particles.size(); ++i)
+      for (int k = s.list_offsets[i]; k < s.list_offsets[i + 1]; ++k)
+        h[{s.particles.gid[i], s.list_gid[k]}] = {s.list_hist[3 * k], s.list_hist[3 * k + 1], s.list_hist[3 * k + 2]};
+    return h;
+  };
+  const auto ha = histories(one.global_snapshot()), hb = histories(many.global_snapshot());
+  CHECK(ha.size() > 100);
+  CHECK(ha == hb);
 }

@@ -3,8 +3,9 @@
 // periodic image shift applied at the seam. Plans are made at neighbor
 // rebuilds (with the static fields); every step only x, v, w move. Packing
 // and unpacking are device kernels; messages go through host buffers that
-// persist and grow geometrically. Ghost slots: [n_local, +from_right) then
-// the ones from the left neighbor.
+// persist and grow geometrically (or, with gpu_aware, the device buffers go
+// to MPI directly). Ghost slots: [n_local, +from_right) then the ones from
+// the left neighbor.
 #pragma once
 #include <mpi.h>
 
@@ -33,6 +34,7 @@ class HaloExchange {
   void refresh(const Slabs& slabs, Particles<Real, Space>& p) { exchange(slabs, p, false); }
 
   int n_ghosts() const { return n_from_left_ + n_from_right_; }
+  void set_gpu_aware(bool on) { gpu_aware_ = on; }
 
  private:
   void exchange(const Slabs& slabs, Particles<Real, Space>& p, bool with_static) {
@@ -69,21 +71,26 @@ class HaloExchange {
     grow(recv_, recv_host_, std::size_t(n_recv) * w);
     if (plan.n > 0) {
       pack_ghosts(space, plan, p, send_, with_static);
-      Kokkos::deep_copy(space, Kokkos::subview(send_host_, std::make_pair(std::size_t(0), std::size_t(plan.n) * w)),
-                        Kokkos::subview(send_, std::make_pair(std::size_t(0), std::size_t(plan.n) * w)));
+      if (!gpu_aware_)
+        Kokkos::deep_copy(space, Kokkos::subview(send_host_, std::make_pair(std::size_t(0), std::size_t(plan.n) * w)),
+                          Kokkos::subview(send_, std::make_pair(std::size_t(0), std::size_t(plan.n) * w)));
       space.fence();
     }
-    MPI_Sendrecv(send_host_.data(), plan.n * w, MPI_DOUBLE, to >= 0 ? to : MPI_PROC_NULL, tag, recv_host_.data(),
-                 n_recv * w, MPI_DOUBLE, from >= 0 ? from : MPI_PROC_NULL, tag, s.comm, MPI_STATUS_IGNORE);
+    double* send_ptr = gpu_aware_ ? send_.data() : send_host_.data();
+    double* recv_ptr = gpu_aware_ ? recv_.data() : recv_host_.data();
+    MPI_Sendrecv(send_ptr, plan.n * w, MPI_DOUBLE, to >= 0 ? to : MPI_PROC_NULL, tag, recv_ptr, n_recv * w,
+                 MPI_DOUBLE, from >= 0 ? from : MPI_PROC_NULL, tag, s.comm, MPI_STATUS_IGNORE);
     if (n_recv > 0) {
-      Kokkos::deep_copy(space, Kokkos::subview(recv_, std::make_pair(std::size_t(0), std::size_t(n_recv) * w)),
-                        Kokkos::subview(recv_host_, std::make_pair(std::size_t(0), std::size_t(n_recv) * w)));
+      if (!gpu_aware_)
+        Kokkos::deep_copy(space, Kokkos::subview(recv_, std::make_pair(std::size_t(0), std::size_t(n_recv) * w)),
+                          Kokkos::subview(recv_host_, std::make_pair(std::size_t(0), std::size_t(n_recv) * w)));
       unpack_ghosts(space, Kokkos::View<const double*, Mem>(recv_), first, n_recv, p, with_static);
     }
   }
 
   HaloPlan<Space> to_left_, to_right_;
   int n_from_left_ = 0, n_from_right_ = 0;
+  bool gpu_aware_ = false;
   Kokkos::View<double*, Mem> send_, recv_;
   typename Kokkos::View<double*, Mem>::HostMirror send_host_, recv_host_;
 };

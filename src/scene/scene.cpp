@@ -80,7 +80,8 @@ const std::map<std::string, std::vector<KeySpec>>& schema() {
        {{"max_overlap_fraction", Kind::real, false, 1e-6, 1, nullptr, "stop above this overlap / smaller radius"}}},
       {"parallel",
        {{"balance_every", Kind::integer, false, 0, 1e9, nullptr, "MPI load check every this many neighbor rebuilds (0: never)"},
-        {"balance_tolerance", Kind::real, false, 0, 10, nullptr, "rebalance above (1 + tol) x the mean particle count"}}},
+        {"balance_tolerance", Kind::real, false, 0, 10, nullptr, "rebalance above (1 + tol) x the mean particle count"},
+        {"gpu_aware_mpi", Kind::boolean, false, 0, 0, nullptr, "pass device buffers to MPI (needs a GPU-aware MPI)"}}},
   };
   return s;
 }
@@ -365,6 +366,7 @@ Scene build(toml::table& root, const std::string& file) {
   s.max_overlap_fraction = r.real("guards", "max_overlap_fraction", 0.2);
   s.balance_every = int(r.real("parallel", "balance_every", 10));
   s.balance_tolerance = r.real("parallel", "balance_tolerance", 0.1);
+  s.gpu_aware_mpi = r.boolean("parallel", "gpu_aware_mpi", false);
 
   // cross-key physics checks
   const double r_max = s.max_radius();

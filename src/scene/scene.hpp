@@ -62,6 +62,7 @@ struct Scene {
 
   int balance_every = 10;         // MPI: check the load every this many neighbor rebuilds (0: never)
   double balance_tolerance = 0.1; // rebalance when the largest rank holds more than (1 + tol) x the mean
+  bool gpu_aware_mpi = false;     // hand device buffers to MPI directly (no host staging)
 
   double omega() const;        // rad/s
   double cyl_radius() const { return 0.5 * diameter; }

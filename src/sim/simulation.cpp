@@ -175,6 +175,7 @@ void Simulation<Real, ExecSpace>::rebuild(bool wrap, bool reset_build_positions,
   });
   timed("rebuild::halo", [&] {
     if (slabs_.distributed()) {
+      exchange_.set_gpu_aware(scene_.gpu_aware_mpi);
       exchange_.plan(slabs_, range, p_);
     } else if (scene_.periodic) {
       plan_periodic_halo(space, length, range, p_, halo_);

@@ -10,6 +10,9 @@ for np in 2 3; do
   grep -q "MPI: $np ranks" np$np.log || fail "np $np did not run distributed"
   same_final_state np1 np$np
 done
+# GPU-aware path (device buffers straight to MPI; here device memory is host memory)
+$MPIRUN -np 2 "$TUMBLER" run "$SCENE" --out aware --set parallel.gpu_aware_mpi=true > aware.log 2>&1 || { cat aware.log; fail "gpu-aware run"; }
+same_final_state np1 aware
 $MPIRUN -np 2 "$TUMBLER" run "$SCENE" --out split --max-steps 5000 > split1.log 2>&1 || { cat split1.log; fail "2-rank part"; }
 $MPIRUN -np 3 "$TUMBLER" run --restart split > split2.log 2>&1 || { cat split2.log; fail "3-rank restart"; }
 grep -q "restarted at step 5000" split2.log || fail "3-rank restart did not continue at step 5000"
