@@ -15,6 +15,13 @@ struct HaloPlan {
   Kokkos::View<int*, typename Space::memory_space> src;    // owned index copied
   Kokkos::View<int*, typename Space::memory_space> shift;  // image of the copy
   int n = 0;
+
+  void reserve(int count) {  // grows geometrically, contents not kept
+    if (int(src.extent(0)) >= count) return;
+    using V = Kokkos::View<int*, typename Space::memory_space>;
+    src = V(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::halo::src"), count + count / 4 + 16);
+    shift = V(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::halo::shift"), src.extent(0));
+  }
 };
 
 // Plan the self-halo: every owned particle within `range` of a face gets a
@@ -37,12 +44,7 @@ void plan_periodic_halo(const Space& space, Real length, Real range,
         acc += lo + hi;
       },
       n_ghost);
-  if (int(plan.src.extent(0)) < n_ghost) {
-    plan.src = Kokkos::View<int*, typename Space::memory_space>(
-        Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::halo::src"), n_ghost + n_ghost / 4 + 16);
-    plan.shift = Kokkos::View<int*, typename Space::memory_space>(
-        Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::halo::shift"), plan.src.extent(0));
-  }
+  plan.reserve(n_ghost);
   auto src = plan.src;
   auto shift = plan.shift;
   Kokkos::parallel_scan(
@@ -102,12 +104,7 @@ void plan_slab_face(const Space& space, Real edge, Real range, bool lower_face, 
   int n = 0;
   Kokkos::parallel_reduce("tumbler::halo::face_count", Kokkos::RangePolicy<Space>(space, 0, p.n_local),
                           KOKKOS_LAMBDA(int i, int& acc) { acc += pick(i); }, n);
-  if (int(plan.src.extent(0)) < n) {
-    plan.src = Kokkos::View<int*, typename Space::memory_space>(
-        Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::halo::src"), n + n / 4 + 16);
-    plan.shift = Kokkos::View<int*, typename Space::memory_space>(
-        Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::halo::shift"), plan.src.extent(0));
-  }
+  plan.reserve(n);
   auto src = plan.src;
   auto sh = plan.shift;
   Kokkos::parallel_scan("tumbler::halo::face_fill", Kokkos::RangePolicy<Space>(space, 0, p.n_local),

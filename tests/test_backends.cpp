@@ -28,34 +28,9 @@ TEMPLATE_LIST_TEST_CASE("a Kokkos kernel runs on every backend", "[backend]", En
 
 namespace {
 Scene small_tumbler() {
-  return load_scene_from_string(
-      R"(
-seed = 3
-[tumbler]
-diameter = 0.04
-length = 0.03
-rpm = 30.0
-fill = 0.3
-fill_packing = 0.6
-[species.small]
-diameter = 0.002
-density = 1308.0
-volume_fraction = 0.5
-[species.large]
-diameter = 0.004
-density = 1308.0
-volume_fraction = 0.5
-[material]
-youngs_modulus = 1.0e7
-poisson_ratio = 0.3
-restitution = 0.87
-friction = 0.7
-characteristic_velocity = 1.0
-[time]
-dt = 5.0e-6
-duration = 1.0
-)",
-      "small-tumbler.toml");
+  return make_scene({"seed=3", "tumbler.diameter=0.04", "tumbler.length=0.03", "tumbler.rpm=30.0", "tumbler.fill=0.3",
+                     "species.large.diameter=0.004", "species.large.spread=0.05", "species.small.spread=0.05",
+                     "gravity.g=9.81"});
 }
 }  // namespace
 

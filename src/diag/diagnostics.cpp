@@ -147,7 +147,7 @@ void Diagnostics::append(const Sim& sim, std::map<std::string, std::vector<doubl
   row["surface_height"] = {surface};
   units["surface_height"] = "m";
 
-  const double band_depth = 10 * scene_.min_radius();
+  const double band_depth = 4 * scene_.min_radius();  // the top two small diameters
   const double deep = surface - 0.5 * big_r;
   const double half_chord = 0.5 * std::sqrt(std::max(0.0, big_r * big_r - surface * surface));
   double n_surf = 0, v_surf = 0, n_deep = 0, v_deep = 0;

@@ -13,7 +13,7 @@
 //   surface_height    distance of the free surface from the axis along that
 //                     normal: the highest slab (parallel to the surface,
 //                     1 small diameter thick) whose solid fraction reaches 0.3
-//   surface_speed     mean speed of particles within 5 small diameters below
+//   surface_speed     mean speed of particles within 2 small diameters below
 //                     the free surface, in the middle half of the chord
 //   bed_speed         mean speed of particles deeper than R/2 below it
 #pragma once
