@@ -203,9 +203,12 @@ template <class Real>
 int run_with(const Scene& scene, const RunOptions& opt, const std::string& out_dir, const Checkpoint* restart) {
   int size = 1;
   MPI_Comm_size(MPI_COMM_WORLD, &size);
-  const Slabs slabs = size > 1 ? Slabs::uniform(MPI_COMM_WORLD, scene.length, scene.periodic,
-                                                2 * scene.max_radius() + 2 * scene.skin)
-                               : Slabs::single(scene.length, scene.periodic);
+  Slabs slabs = Slabs::single(scene.length, scene.periodic);
+  try {
+    if (size > 1) slabs = Slabs::uniform(MPI_COMM_WORLD, scene.length, scene.periodic, 2 * scene.max_radius() + 2 * scene.skin);
+  } catch (const SceneError& e) {
+    throw SceneError(scene.source + ": " + e.what());
+  }
   if (size > 1 && is_root()) std::printf("MPI: %d ranks, slabs of %.4g m along the axis\n", size, scene.length / size);
   if (restart) {
     Simulation<Real> sim(scene, restart->state, slabs);

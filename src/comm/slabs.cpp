@@ -1,5 +1,7 @@
 #include "slabs.hpp"
 
+#include "../scene/scene.hpp"
+
 #include <algorithm>
 #include <sstream>
 
@@ -17,9 +19,9 @@ Slabs Slabs::uniform(MPI_Comm comm, double length, bool periodic, double min_wid
   const double width = length / s.size;
   if (s.size > 1 && width < min_width) {
     std::ostringstream o;
-    o << "too many MPI ranks: " << s.size << " slabs of " << width << " m are narrower than the interaction range "
+    o << "key 'tumbler.length': too many MPI ranks: " << s.size << " slabs of " << width << " m are narrower than the interaction range "
       << min_width << " m (2 x largest radius + 2 x skin); use at most " << int(length / min_width) << " ranks";
-    throw std::runtime_error(o.str());
+    throw SceneError(o.str());  // the same on every rank: reported once
   }
   return s;
 }
