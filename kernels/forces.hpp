@@ -28,21 +28,26 @@ struct ForceParams {
   Vec3<Real> gravity; // body acceleration now (m/s^2)
 };
 
-// kn and gamma_n of every listed pair: they depend only on the two radii and
-// masses, so they are computed once per neighbor build instead of one pow()
-// per contact per step. Same formula, same pair orientation as the forces.
+// Per-slot constants of a new neighbor list: kn and gamma_n (they depend
+// only on the two radii and masses, so one pow() per pair per build instead
+// of per contact per step; same formula, same pair orientation as the
+// forces), and for an owned neighbor the slot of the reverse pair in its row
+// (-1 for a ghost), so each owned pair can be evaluated once.
 template <class Space, class Real>
-void compute_pair_stiffness(const Space& space, const ContactTable<Real>& table, const Particles<Real, Space>& p,
-                            const NeighborList<Real, Space>& list) {
+void prepare_pairs(const Space& space, const ContactTable<Real>& table, const Particles<Real, Space>& p,
+                   const NeighborList<Real, Space>& list) {
   const auto offsets = list.offsets;
   const auto nbr = list.nbr;
   const auto nbr_gid = list.nbr_gid;
   const auto stiffness = list.stiffness;
+  const auto mirror = list.mirror;
+  const int n_local = p.n_local;
   Kokkos::parallel_for(
-      "tumbler::forces::pair_stiffness", Kokkos::RangePolicy<Space>(space, 0, list.n_rows), KOKKOS_LAMBDA(int i) {
+      "tumbler::forces::prepare_pairs", Kokkos::RangePolicy<Space>(space, 0, list.n_rows), KOKKOS_LAMBDA(int i) {
+        const GlobalId gi = p.gid(i);
         for (int k = offsets(i); k < offsets(i + 1); ++k) {
           const int j = nbr(k);
-          const bool i_is_a = p.gid(i) < nbr_gid(k);
+          const bool i_is_a = gi < nbr_gid(k);
           const int a = i_is_a ? i : j, b = i_is_a ? j : i;
           const Real ra = p.radius(a), rb = p.radius(b), ma = p.mass(a), mb = p.mass(b);
           const Real r_eff = ra * rb / (ra + rb);
@@ -51,93 +56,193 @@ void compute_pair_stiffness(const Space& space, const ContactTable<Real>& table,
           const Real kn = hooke_kn(c, r_eff, m_eff);
           stiffness(k, 0) = kn;
           stiffness(k, 1) = hooke_gamma_n(c, m_eff, kn);
+          int m = -1;
+          if (j < n_local) {  // binary search for gid i in j's gid-sorted row
+            int lo = offsets(j), hi = offsets(j + 1) - 1;
+            while (lo <= hi) {
+              const int mid = (lo + hi) / 2;
+              if (nbr_gid(mid) < gi) lo = mid + 1;
+              else if (nbr_gid(mid) > gi) hi = mid - 1;
+              else { m = mid; break; }
+            }
+          }
+          mirror(k) = m;
         }
+      });
+}
+
+// One listed pair (i, j) evaluated in canonical orientation. Returns false
+// if not touching (and drops the history). On contact: force and torque on
+// i and on j, and the overlap and smaller radius for the overlap guard.
+template <class Real>
+struct PairOutcome {
+  Vec3<Real> f_i, t_i, f_j, t_j;
+  Real delta, r_min;
+};
+
+template <class Model, class Space, class Real>
+KOKKOS_FORCEINLINE_FUNCTION bool evaluate_pair(const ForceParams<Real>& prm, const Particles<Real, Space>& p,
+                                               const NeighborList<Real, Space>& list, int i, int k,
+                                               PairOutcome<Real>& out) {
+  const int j = list.nbr(k);
+  const bool i_is_a = p.gid(i) < list.nbr_gid(k);
+  const int a = i_is_a ? i : j, b = i_is_a ? j : i;
+  const Real ra = p.radius(a), rb = p.radius(b);
+  const Real dx = (p.x(a, 0) - p.x(b, 0)) + Real(p.image(a) - p.image(b)) * prm.length;
+  const Real dy = p.x(a, 1) - p.x(b, 1), dz = p.x(a, 2) - p.x(b, 2);
+  const Real dist_sq = dx * dx + dy * dy + dz * dz;
+  const Real sum_r = ra + rb;
+  const auto& hist = list.hist;
+  if (dist_sq >= sum_r * sum_r) {
+    if constexpr (Model::has_tangential) {  // the contact ended (or never was): drop its history
+      if (hist(k, 0) != Real(0) || hist(k, 1) != Real(0) || hist(k, 2) != Real(0)) {
+        hist(k, 0) = 0; hist(k, 1) = 0; hist(k, 2) = 0;
+      }
+    }
+    return false;
+  }
+  const Real dist = tsqrt(dist_sq);
+  const Real delta = sum_r - dist;
+  const Real inv_dist = Real(1) / dist;
+  const Vec3<Real> n{dx * inv_dist, dy * inv_dist, dz * inv_dist};
+  Vec3<Real> s{0, 0, 0};
+  if constexpr (Model::has_tangential) s = load3(hist, k);
+  const ContactResult<Real> res = hooke_history_k<Real, Model::has_tangential>(
+      prm.table.pair[p.species(a)][p.species(b)], list.stiffness(k, 0), list.stiffness(k, 1), delta, n,
+      load3(p.v, a) - load3(p.v, b), ra - Real(0.5) * delta, load3(p.w, a), rb - Real(0.5) * delta, load3(p.w, b),
+      prm.dt, s);
+  if constexpr (Model::has_tangential) store3(hist, k, s);
+  const Vec3<Real> minus_f = -res.force_i;
+  out.f_i = i_is_a ? res.force_i : minus_f;
+  out.t_i = i_is_a ? res.torque_i : res.torque_j;
+  out.f_j = i_is_a ? minus_f : res.force_i;
+  out.t_j = i_is_a ? res.torque_j : res.torque_i;
+  out.delta = delta;
+  out.r_min = ra < rb ? ra : rb;
+  return true;
+}
+
+// Walls and gravity for owned particle i, added to its pair sums; stores
+// f, t, the overlap ratio and the wall torque.
+template <class Model, class Space, class Real>
+KOKKOS_FORCEINLINE_FUNCTION void finish_particle(const ForceParams<Real>& prm, const Particles<Real, Space>& p, int i,
+                                                 Vec3<Real> f, Vec3<Real> t, Real max_ratio) {
+  const Real ri = p.radius(i), mi = p.mass(i);
+  const int si = p.species(i);
+  const Vec3<Real> xi = load3(p.x, i), vi = load3(p.v, i), wi = load3(p.w, i);
+  Vec3<Real> s_cyl{0, 0, 0};
+  if constexpr (Model::has_tangential) s_cyl = load3(p.hist_cyl, i);
+  const WallContact<Real> cyl = cylinder_contact<Real, Model::has_tangential>(prm.table.wall[si], prm.cyl_radius,
+                                                                             prm.omega, prm.dt, xi, vi, wi, ri, mi, s_cyl);
+  // write the history only when it changed (touching, or just separated)
+  if constexpr (Model::has_tangential)
+    if (cyl.touching || p.hist_cyl(i, 0) != Real(0) || p.hist_cyl(i, 1) != Real(0) || p.hist_cyl(i, 2) != Real(0))
+      store3(p.hist_cyl, i, s_cyl);
+  f = f + cyl.force;
+  t = t + cyl.torque;
+  if (cyl.overlap_ratio > max_ratio) max_ratio = cyl.overlap_ratio;
+  p.wall_torque_x(i) = cyl.axial_torque_on_wall;
+  if constexpr (Model::has_end_walls) {
+    Vec3<Real> s_lo{0, 0, 0}, s_hi{0, 0, 0};
+    if constexpr (Model::has_tangential) { s_lo = load3(p.hist_end_lo, i); s_hi = load3(p.hist_end_hi, i); }
+    const WallContact<Real> lo = plate_contact<Real, Model::has_tangential>(prm.table.wall[si], Vec3<Real>{1, 0, 0},
+                                                                           xi.x, prm.dt, vi, wi, ri, mi, s_lo);
+    const WallContact<Real> hi = plate_contact<Real, Model::has_tangential>(prm.table.wall[si], Vec3<Real>{-1, 0, 0},
+                                                                           prm.length - xi.x, prm.dt, vi, wi, ri, mi, s_hi);
+    if constexpr (Model::has_tangential) { store3(p.hist_end_lo, i, s_lo); store3(p.hist_end_hi, i, s_hi); }
+    f = f + lo.force + hi.force;
+    t = t + lo.torque + hi.torque;
+    if (lo.overlap_ratio > max_ratio) max_ratio = lo.overlap_ratio;
+    if (hi.overlap_ratio > max_ratio) max_ratio = hi.overlap_ratio;
+  }
+  store3(p.f, i, f);
+  store3(p.t, i, t);
+  p.overlap_ratio(i) = max_ratio;
+}
+
+// Strategy "both": thread i evaluates every pair in its row (each owned pair
+// twice, once from each side), one kernel, nothing stored per slot. Suits GPUs.
+template <class Model, class Space, class Real>
+void compute_forces_per_particle(const Space& space, const ForceParams<Real>& prm, const Particles<Real, Space>& p,
+                                 const NeighborList<Real, Space>& list) {
+  Kokkos::parallel_for(
+      "tumbler::forces", Kokkos::RangePolicy<Space>(space, 0, p.n_local), KOKKOS_LAMBDA(int i) {
+        Vec3<Real> f = p.mass(i) * prm.gravity;
+        Vec3<Real> t{0, 0, 0};
+        Real worst_delta = 0, worst_radius = 1;  // largest delta / smaller radius, compared without dividing
+        for (int k = list.offsets(i); k < list.offsets(i + 1); ++k) {
+          PairOutcome<Real> o;
+          if (!evaluate_pair<Model>(prm, p, list, i, k, o)) continue;
+          f = f + o.f_i;
+          t = t + o.t_i;
+          if (o.delta * worst_radius > worst_delta * o.r_min) { worst_delta = o.delta; worst_radius = o.r_min; }
+        }
+        finish_particle<Model>(prm, p, i, f, t, worst_delta / worst_radius);
+      });
+}
+
+// Strategy "once": a pair of owned particles is evaluated by its canonical
+// side only, which writes both slots' results (and keeps the mirror slot's
+// history copy equal); ghost pairs are evaluated from the owned side. A
+// second kernel sums each row in the same gid order as "both": bitwise the
+// same forces with half the contact evaluations.
+template <class Model, class Space, class Real>
+void compute_forces_per_pair(const Space& space, const ForceParams<Real>& prm, const Particles<Real, Space>& p,
+                             const NeighborList<Real, Space>& list) {
+  const auto out = list.pair_out;
+  Kokkos::parallel_for(
+      "tumbler::forces::pairs", Kokkos::RangePolicy<Space>(space, 0, p.n_local), KOKKOS_LAMBDA(int i) {
+        const GlobalId gi = p.gid(i);
+        for (int k = list.offsets(i); k < list.offsets(i + 1); ++k) {
+          const int m = list.mirror(k);
+          if (m >= 0 && gi > list.nbr_gid(k)) continue;  // the partner's thread does this pair
+          PairOutcome<Real> o;
+          if (!evaluate_pair<Model>(prm, p, list, i, k, o)) {
+            out(k, 6) = 0;
+            if (m >= 0) {
+              out(m, 6) = 0;
+              if constexpr (Model::has_tangential)
+                if (list.hist(m, 0) != Real(0) || list.hist(m, 1) != Real(0) || list.hist(m, 2) != Real(0)) {
+                  list.hist(m, 0) = 0; list.hist(m, 1) = 0; list.hist(m, 2) = 0;
+                }
+            }
+            continue;
+          }
+          auto put = [&](int slot, Vec3<Real> force, Vec3<Real> torque) {
+            out(slot, 0) = force.x; out(slot, 1) = force.y; out(slot, 2) = force.z;
+            out(slot, 3) = torque.x; out(slot, 4) = torque.y; out(slot, 5) = torque.z;
+            out(slot, 6) = o.delta; out(slot, 7) = o.r_min;
+          };
+          put(k, o.f_i, o.t_i);
+          if (m >= 0) {
+            put(m, o.f_j, o.t_j);
+            if constexpr (Model::has_tangential)
+              for (int d = 0; d < 3; ++d) list.hist(m, d) = list.hist(k, d);
+          }
+        }
+      });
+  Kokkos::parallel_for(
+      "tumbler::forces::sum", Kokkos::RangePolicy<Space>(space, 0, p.n_local), KOKKOS_LAMBDA(int i) {
+        Vec3<Real> f = p.mass(i) * prm.gravity;
+        Vec3<Real> t{0, 0, 0};
+        Real worst_delta = 0, worst_radius = 1;
+        for (int k = list.offsets(i); k < list.offsets(i + 1); ++k) {
+          const Real delta = out(k, 6);
+          if (!(delta > Real(0))) continue;
+          f = f + Vec3<Real>{out(k, 0), out(k, 1), out(k, 2)};
+          t = t + Vec3<Real>{out(k, 3), out(k, 4), out(k, 5)};
+          const Real r_min = out(k, 7);
+          if (delta * worst_radius > worst_delta * r_min) { worst_delta = delta; worst_radius = r_min; }
+        }
+        finish_particle<Model>(prm, p, i, f, t, worst_delta / worst_radius);
       });
 }
 
 template <class Model, class Space, class Real>
 void compute_forces(const Space& space, const ForceParams<Real>& prm, const Particles<Real, Space>& p,
-                    const NeighborList<Real, Space>& list) {
-  const auto offsets = list.offsets;
-  const auto nbr = list.nbr;
-  const auto nbr_gid = list.nbr_gid;
-  const auto hist = list.hist;
-  const auto stiffness = list.stiffness;
-  Kokkos::parallel_for(
-      "tumbler::forces", Kokkos::RangePolicy<Space>(space, 0, p.n_local), KOKKOS_LAMBDA(int i) {
-        (void)hist;  // nvcc: a lambda may not first-capture inside if constexpr
-        const GlobalId gi = p.gid(i);
-        const Real ri = p.radius(i), mi = p.mass(i);
-        const int si = p.species(i);
-        const Vec3<Real> xi = load3(p.x, i), vi = load3(p.v, i), wi = load3(p.w, i);
-        const Real xi_axial = xi.x;
-        Vec3<Real> f = mi * prm.gravity;
-        Vec3<Real> t{0, 0, 0};
-        Real worst_delta = 0, worst_radius = 1;  // largest delta / smaller radius, compared without dividing
-        for (int k = offsets(i); k < offsets(i + 1); ++k) {
-          const int j = nbr(k);
-          const bool i_is_a = gi < nbr_gid(k);
-          const int a = i_is_a ? i : j, b = i_is_a ? j : i;
-          const Real ra = p.radius(a), rb = p.radius(b);
-          const Real dx = (p.x(a, 0) - p.x(b, 0)) + Real(p.image(a) - p.image(b)) * prm.length;
-          const Real dy = p.x(a, 1) - p.x(b, 1), dz = p.x(a, 2) - p.x(b, 2);
-          const Real dist_sq = dx * dx + dy * dy + dz * dz;
-          const Real sum_r = ra + rb;
-          if (dist_sq >= sum_r * sum_r) {
-            if constexpr (Model::has_tangential) {  // the contact ended (or never was): drop its history
-              if (hist(k, 0) != Real(0) || hist(k, 1) != Real(0) || hist(k, 2) != Real(0)) {
-                hist(k, 0) = 0; hist(k, 1) = 0; hist(k, 2) = 0;
-              }
-            }
-            continue;
-          }
-          const Real dist = tsqrt(dist_sq);
-          const Real delta = sum_r - dist;
-          const Real inv_dist = Real(1) / dist;
-          const Vec3<Real> n{dx * inv_dist, dy * inv_dist, dz * inv_dist};
-          Vec3<Real> s{0, 0, 0};
-          if constexpr (Model::has_tangential) s = load3(hist, k);
-          const ContactResult<Real> res = hooke_history_k<Real, Model::has_tangential>(
-              prm.table.pair[p.species(a)][p.species(b)], stiffness(k, 0), stiffness(k, 1), delta, n,
-              load3(p.v, a) - load3(p.v, b), ra - Real(0.5) * delta, load3(p.w, a),
-              rb - Real(0.5) * delta, load3(p.w, b), prm.dt, s);
-          if constexpr (Model::has_tangential) store3(hist, k, s);
-          if (i_is_a) { f = f + res.force_i; t = t + res.torque_i; }
-          else        { f = f - res.force_i; t = t + res.torque_j; }
-          const Real r_min = ra < rb ? ra : rb;
-          if (delta * worst_radius > worst_delta * r_min) { worst_delta = delta; worst_radius = r_min; }
-        }
-        Real max_ratio = worst_delta / worst_radius;
-        // rotating cylinder
-        Vec3<Real> s_cyl{0, 0, 0};
-        if constexpr (Model::has_tangential) s_cyl = load3(p.hist_cyl, i);
-        const WallContact<Real> cyl = cylinder_contact<Real, Model::has_tangential>(prm.table.wall[si], prm.cyl_radius,
-                                                                   prm.omega, prm.dt, xi, vi, wi, ri, mi, s_cyl);
-        // write the history only when it changed (touching, or just separated)
-        if constexpr (Model::has_tangential)
-          if (cyl.touching || p.hist_cyl(i, 0) != Real(0) || p.hist_cyl(i, 1) != Real(0) || p.hist_cyl(i, 2) != Real(0))
-            store3(p.hist_cyl, i, s_cyl);
-        f = f + cyl.force;
-        t = t + cyl.torque;
-        if (cyl.overlap_ratio > max_ratio) max_ratio = cyl.overlap_ratio;
-        p.wall_torque_x(i) = cyl.axial_torque_on_wall;
-        if constexpr (Model::has_end_walls) {
-          Vec3<Real> s_lo{0, 0, 0}, s_hi{0, 0, 0};
-          if constexpr (Model::has_tangential) { s_lo = load3(p.hist_end_lo, i); s_hi = load3(p.hist_end_hi, i); }
-          const WallContact<Real> lo = plate_contact<Real, Model::has_tangential>(prm.table.wall[si], Vec3<Real>{1, 0, 0},
-                                                                 xi_axial, prm.dt, vi, wi, ri, mi, s_lo);
-          const WallContact<Real> hi = plate_contact<Real, Model::has_tangential>(prm.table.wall[si], Vec3<Real>{-1, 0, 0},
-                                                                 prm.length - xi_axial, prm.dt, vi, wi, ri, mi, s_hi);
-          if constexpr (Model::has_tangential) { store3(p.hist_end_lo, i, s_lo); store3(p.hist_end_hi, i, s_hi); }
-          f = f + lo.force + hi.force;
-          t = t + lo.torque + hi.torque;
-          if (lo.overlap_ratio > max_ratio) max_ratio = lo.overlap_ratio;
-          if (hi.overlap_ratio > max_ratio) max_ratio = hi.overlap_ratio;
-        }
-        store3(p.f, i, f);
-        store3(p.t, i, t);
-        p.overlap_ratio(i) = max_ratio;
-      });
+                    const NeighborList<Real, Space>& list, bool pairs_once) {
+  if (pairs_once) compute_forces_per_pair<Model>(space, prm, p, list);
+  else compute_forces_per_particle<Model>(space, prm, p, list);
 }
 
 }  // namespace tumbler

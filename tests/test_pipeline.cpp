@@ -115,3 +115,23 @@ TEST_CASE("a float build of the pipeline runs", "[pipeline][float]") {
   INFO("largest float-double position difference after 2000 steps: " << worst << " m");
   CHECK(worst < 1e-3);  // same physics, differences from chaos and rounding only
 }
+
+TEMPLATE_LIST_TEST_CASE("evaluating each pair once gives bitwise the forces of evaluating it from both sides",
+                        "[pipeline][strategy]", EnabledBackends) {
+  for (const char* ends : {"walls", "periodic"}) {
+    const Scene once = walled_bed({std::string("tumbler.ends=") + ends, "tumbler.length=0.024"});
+    const Scene both = walled_bed({std::string("tumbler.ends=") + ends, "tumbler.length=0.024",
+                                   "neighbor.evaluate_pairs=both"});
+    const HostParticles initial = insert_particles(once);
+    Simulation<double, TestType> a(once, initial), b(both, initial);
+    a.run_steps(3000);
+    b.run_steps(3000);
+    const auto pa = a.particles_by_gid(), pb = b.particles_by_gid();
+    INFO(ends);
+    CHECK(a.measure().n_contacts > 50);
+    CHECK(pa.x == pb.x);
+    CHECK(pa.v == pb.v);
+    CHECK(pa.w == pb.w);
+    CHECK(histories(a.snapshot()) == histories(b.snapshot()));
+  }
+}

@@ -68,7 +68,8 @@ const std::map<std::string, std::vector<KeySpec>>& schema() {
         {"turns", Kind::real, false, 0, kInf, nullptr, "run until this many turns after rotation_start"}}},
       {"neighbor",
        {{"skin", Kind::real, false, 0, 1, nullptr, "Verlet skin (m), default 0.25 x smallest diameter"},
-        {"reorder", Kind::boolean, false, 0, 0, nullptr, "sort particles by cell at rebuilds"}}},
+        {"reorder", Kind::boolean, false, 0, 0, nullptr, "sort particles by cell at rebuilds"},
+        {"evaluate_pairs", Kind::text, false, 0, 0, "once|both", "contact evaluation strategy (same results)"}}},
       {"output",
        {{"dir", Kind::text, false, 0, 0, nullptr, "output directory"},
         {"series_every", Kind::real, false, 0, kInf, nullptr, "time-series interval (s)"},
@@ -356,6 +357,7 @@ Scene build(toml::table& root, const std::string& file) {
   for (const auto& spc : s.species) d_min = std::min(d_min, spc.diameter * (1 - spc.spread));
   s.skin = r.real("neighbor", "skin", 0.25 * d_min);
   s.reorder = r.boolean("neighbor", "reorder", true);
+  s.pairs_once = r.text("neighbor", "evaluate_pairs", "once") == "once";
 
   s.out_dir = r.text("output", "dir", "");
   s.series_every = r.real("output", "series_every", 0.01);

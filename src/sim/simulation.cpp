@@ -191,7 +191,7 @@ void Simulation<Real, ExecSpace>::rebuild(bool wrap, bool reset_build_positions,
     build_neighbor_list(space, grid, bins_, p_, length, build_skin, list_,
                         Kokkos::View<const int*, Mem>(old_row_), scene_.tangential, spare_);
     std::swap(list_, spare_);
-    compute_pair_stiffness(space, params_.table, p_, list_);
+    prepare_pairs(space, params_.table, p_, list_);
   });
   if (reset_build_positions) save_build_positions(space, p_);
   ++n_rebuilds_;
@@ -205,11 +205,11 @@ void Simulation<Real, ExecSpace>::compute_forces_now() {
   const Space space;
   timed("forces", [&] {
     if (scene_.tangential) {
-      if (scene_.periodic) compute_forces<ContactModel<true, false>>(space, params_, p_, list_);
-      else compute_forces<ContactModel<true, true>>(space, params_, p_, list_);
+      if (scene_.periodic) compute_forces<ContactModel<true, false>>(space, params_, p_, list_, scene_.pairs_once);
+      else compute_forces<ContactModel<true, true>>(space, params_, p_, list_, scene_.pairs_once);
     } else {
-      if (scene_.periodic) compute_forces<ContactModel<false, false>>(space, params_, p_, list_);
-      else compute_forces<ContactModel<false, true>>(space, params_, p_, list_);
+      if (scene_.periodic) compute_forces<ContactModel<false, false>>(space, params_, p_, list_, scene_.pairs_once);
+      else compute_forces<ContactModel<false, true>>(space, params_, p_, list_, scene_.pairs_once);
     }
   });
 }
