@@ -119,7 +119,8 @@ TEST_CASE("a float build of the pipeline runs", "[pipeline][float]") {
 TEMPLATE_LIST_TEST_CASE("evaluating each pair once gives bitwise the forces of evaluating it from both sides",
                         "[pipeline][strategy]", EnabledBackends) {
   for (const char* ends : {"walls", "periodic"}) {
-    const Scene once = walled_bed({std::string("tumbler.ends=") + ends, "tumbler.length=0.024"});
+    const Scene once = walled_bed({std::string("tumbler.ends=") + ends, "tumbler.length=0.024",
+                                   "neighbor.evaluate_pairs=once"});
     const Scene both = walled_bed({std::string("tumbler.ends=") + ends, "tumbler.length=0.024",
                                    "neighbor.evaluate_pairs=both"});
     const HostParticles initial = insert_particles(once);

@@ -357,7 +357,7 @@ Scene build(toml::table& root, const std::string& file) {
   for (const auto& spc : s.species) d_min = std::min(d_min, spc.diameter * (1 - spc.spread));
   s.skin = r.real("neighbor", "skin", 0.25 * d_min);
   s.reorder = r.boolean("neighbor", "reorder", true);
-  s.pairs_once = r.text("neighbor", "evaluate_pairs", "once") == "once";
+  s.pairs_once = r.text("neighbor", "evaluate_pairs", "both") == "once";
 
   s.out_dir = r.text("output", "dir", "");
   s.series_every = r.real("output", "series_every", 0.01);

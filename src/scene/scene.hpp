@@ -52,7 +52,7 @@ struct Scene {
 
   double skin = 0;
   bool reorder = true;
-  bool pairs_once = true;      // neighbor.evaluate_pairs = "once" | "both" (bitwise the same forces)
+  bool pairs_once = false;     // neighbor.evaluate_pairs = "once" | "both" (bitwise the same forces)
 
   std::string out_dir;
   double series_every = 0, snapshot_every = 0, checkpoint_every = 0;
