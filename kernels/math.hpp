@@ -18,6 +18,8 @@ KOKKOS_INLINE_FUNCTION Real tsqrt(Real a) { using std::sqrt; return sqrt(a); }
 template <class Real>
 KOKKOS_INLINE_FUNCTION Real tfabs(Real a) { using std::fabs; return fabs(a); }
 template <class Real>
+KOKKOS_INLINE_FUNCTION Real tfloor(Real a) { using std::floor; return floor(a); }
+template <class Real>
 KOKKOS_INLINE_FUNCTION Real tpow(Real a, Real b) { using std::pow; return pow(a, b); }
 template <class Real>
 KOKKOS_INLINE_FUNCTION bool tisfinite(Real a) { using std::isfinite; return isfinite(a); }

@@ -76,10 +76,10 @@ void Diagnostics::append(const Sim& sim, std::map<std::string, std::vector<doubl
   Kokkos::parallel_for("tumbler::diag::axial_profile", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(int i) {
     const double r = p.radius(i);
     double c = p.x(i, 0);
-    c -= length * Kokkos::Experimental::floor(c / length);
+    c -= length * tfloor(c / length);
     const int col = p.species(i) == large ? 1 : 0;
-    const int first = int(Kokkos::Experimental::floor((c - r) / width));
-    const int last = int(Kokkos::Experimental::floor((c + r) / width));
+    const int first = int(tfloor((c - r) / width));
+    const int last = int(tfloor((c + r) / width));
     for (int s = first; s <= last; ++s) {
       const double v = sphere_slab_volume(c, r, s * width, (s + 1) * width);
       const int slot = ((s % n_slices) + n_slices) % n_slices;
@@ -129,8 +129,8 @@ void Diagnostics::append(const Sim& sim, std::map<std::string, std::vector<doubl
   Kokkos::parallel_for("tumbler::diag::surface_slabs", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(int i) {
     const double h = uy * p.x(i, 1) + uz * p.x(i, 2);
     const double r = p.radius(i);
-    const int first = int(Kokkos::Experimental::floor((h - r + big_r) / dz));
-    const int last = int(Kokkos::Experimental::floor((h + r + big_r) / dz));
+    const int first = int(tfloor((h - r + big_r) / dz));
+    const int last = int(tfloor((h + r + big_r) / dz));
     for (int s = first; s <= last; ++s) {
       if (s < 0 || s >= n_slabs) continue;
       Kokkos::atomic_add(&slab(s), sphere_slab_volume(h, r, s * dz - big_r, (s + 1) * dz - big_r));
@@ -157,7 +157,7 @@ void Diagnostics::append(const Sim& sim, std::map<std::string, std::vector<doubl
         const double h = uy * p.x(i, 1) + uz * p.x(i, 2);
         const double along = uz * p.x(i, 1) - uy * p.x(i, 2);  // position along the chord
         const double vx = p.v(i, 0), vy = p.v(i, 1), vz = p.v(i, 2);
-        const double speed = Kokkos::Experimental::sqrt(vx * vx + vy * vy + vz * vz);
+        const double speed = tsqrt(vx * vx + vy * vy + vz * vz);
         if (h <= surface && h > surface - band_depth && (along < 0 ? -along : along) < half_chord) { a += 1; b += speed; }
         else if (h < deep) { c += 1; d += speed; }
       },
