@@ -11,10 +11,10 @@ namespace tumbler {
 class Progress {
  public:
   explicit Progress(double log_every = 10.0) : tty_(isatty(fileno(stdout))), log_every_(log_every) {}
-  // Print if due; `now` in wall seconds since start.
-  void update(double now, const std::string& line, bool force = false) {
-    const double every = tty_ ? 0.5 : log_every_;
-    if (!force && now - last_ < every) return;
+  // Whether a line is due at wall time `now` (so callers format only then).
+  bool due(double now) const { return now - last_ >= (tty_ ? 0.5 : log_every_); }
+  // Print; `now` in wall seconds since start.
+  void update(double now, const std::string& line) {
     last_ = now;
     if (tty_) std::printf("\r%-110s", line.c_str());
     else std::printf("%s\n", line.c_str());

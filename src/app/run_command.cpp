@@ -161,14 +161,17 @@ int run_loop(const Scene& scene, const RunOptions& opt, const std::string& out_d
           std::printf("stopped by signal at step %ld; continue with: tumbler run --restart %s\n", s, out_dir.c_str());
         return 128 + sig;
       }
-      const double rate = steps_done * double(n_total) / std::max(1e-9, now);
-      const double sps = steps_done / std::max(1e-9, now);
-      const double eta = (total_steps - s) / std::max(1e-9, sps);
-      char line[256];
-      const double turns = sim.wall_angle() / (2 * M_PI);
-      std::snprintf(line, sizeof line, "t = %.4f / %.4g s  turns %.2f  %.0f steps/s  %.3g particle-steps/s  ETA %.0f s  %s",
-                    sim.time(), scene.duration, turns, sps, rate, eta, headline.c_str());
-      if (root) progress.update(now, line);
+      if (root && progress.due(now)) {
+        const double rate = steps_done * double(n_total) / std::max(1e-9, now);
+        const double sps = steps_done / std::max(1e-9, now);
+        const double eta = (total_steps - s) / std::max(1e-9, sps);
+        char line[256];
+        const double turns = sim.wall_angle() / (2 * M_PI);
+        std::snprintf(line, sizeof line,
+                      "t = %.4f / %.4g s  turns %.2f  %.0f steps/s  %.3g particle-steps/s  ETA %.0f s  %s", sim.time(),
+                      scene.duration, turns, sps, rate, eta, headline.c_str());
+        progress.update(now, line);
+      }
       if (opt.max_steps >= 0 && steps_done >= opt.max_steps) break;
     }
     if (series_every && sim.step_count() % series_every != 0) write_series();
