@@ -102,9 +102,14 @@ TEST_CASE("I_seg: random mixture near 0, pure bands 1, radial core 0", "[diagnos
     if (std::hypot(y, z) < r_c) return kSmall;
     return u01(rng) < keep ? kLarge : -1;
   });
-  const double core_iseg = diagnose(s, core).at("i_seg")[0];
+  const Row core_row = diagnose(s, core);
+  const double core_iseg = core_row.at("i_seg")[0];
   INFO("radial core: I_seg = " << core_iseg);
   CHECK(core_iseg < 0.2);  // same finite-size floor as the mixture, far from 1
+  // the radial measure sees the core: small particles sit nearer the axis
+  CHECK(core_row.at("radial_small")[0] < 0.75 * core_row.at("radial_large")[0]);
+  const Row mixed_row = diagnose(s, mixed);
+  CHECK(mixed_row.at("radial_small")[0] == Approx(mixed_row.at("radial_large")[0]).epsilon(0.05));
 }
 
 TEST_CASE("the wavelength of sinusoidal bands is recovered", "[diagnostics]") {

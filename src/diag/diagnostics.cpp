@@ -165,6 +165,30 @@ void Diagnostics::append(const Sim& sim, std::map<std::string, std::vector<doubl
   double speeds[4] = {n_surf, v_surf, n_deep, v_deep};
   sum_over_ranks(sim.slabs(), speeds, 4);
   n_surf = speeds[0]; v_surf = speeds[1]; n_deep = speeds[2]; v_deep = speeds[3];
+  // radial segregation: volume-weighted mean distance from the axis per
+  // species class, and the large fraction within 2 large diameters of the surface
+  const double top_band = 4 * scene_.max_radius();
+  double radial[6] = {0, 0, 0, 0, 0, 0};  // vol_large, vol*r_large, vol_small, vol*r_small, surf_large, surf_all
+  Kokkos::parallel_reduce(
+      "tumbler::diag::radial", Kokkos::RangePolicy<Space>(0, n),
+      KOKKOS_LAMBDA(int i, double& vl, double& rl, double& vs, double& rs, double& sl, double& sa) {
+        const double r = p.radius(i), vol = 4.18879020478639 * r * r * r;
+        const double y = p.x(i, 1), z = p.x(i, 2);
+        const double rho = tsqrt(y * y + z * z);
+        const bool is_large = p.species(i) == large;
+        if (is_large) { vl += vol; rl += vol * rho; } else { vs += vol; rs += vol * rho; }
+        const double h = uy * y + uz * z;
+        if (h <= surface && h > surface - top_band) { sa += vol; if (is_large) sl += vol; }
+      },
+      radial[0], radial[1], radial[2], radial[3], radial[4], radial[5]);
+  sum_over_ranks(sim.slabs(), radial, 6);
+  row["radial_large"] = {radial[0] > 0 ? radial[1] / radial[0] : 0.0};
+  row["radial_small"] = {radial[2] > 0 ? radial[3] / radial[2] : 0.0};
+  row["surface_f_large"] = {radial[5] > 0 ? radial[4] / radial[5] : 0.0};
+  units["radial_large"] = "m";
+  units["radial_small"] = "m";
+  units["surface_f_large"] = "1";
+
   row["surface_speed"] = {n_surf > 0 ? v_surf / n_surf : 0.0};
   row["bed_speed"] = {n_deep > 0 ? v_deep / n_deep : 0.0};
   units["surface_speed"] = "m/s";

@@ -16,6 +16,11 @@
 //   surface_speed     mean speed of particles within 2 small diameters below
 //                     the free surface, in the middle half of the chord
 //   bed_speed         mean speed of particles deeper than R/2 below it
+//   radial_large, radial_small
+//                     volume-weighted mean distance from the axis of the
+//                     largest species and of the others (radial segregation)
+//   surface_f_large   large-species volume fraction within 2 large diameters
+//                     below the free surface
 #pragma once
 #include <map>
 #include <string>
