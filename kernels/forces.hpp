@@ -77,6 +77,7 @@ void prepare_pairs(const Space& space, const ContactTable<Real>& table, const Pa
 template <class Real>
 struct PairOutcome {
   Vec3<Real> f_i, t_i, f_j, t_j;
+  Vec3<Real> n_cross_ft;  // torque on either side = -(its radius - delta / 2) * n_cross_ft
   Real delta, r_min;
 };
 
@@ -117,6 +118,7 @@ KOKKOS_FORCEINLINE_FUNCTION bool evaluate_pair(const ForceParams<Real>& prm, con
   out.t_i = i_is_a ? res.torque_i : res.torque_j;
   out.f_j = i_is_a ? minus_f : res.force_i;
   out.t_j = i_is_a ? res.torque_j : res.torque_i;
+  out.n_cross_ft = res.n_cross_ft;
   out.delta = delta;
   out.r_min = ra < rb ? ra : rb;
   return true;
@@ -181,11 +183,15 @@ void compute_forces_per_particle(const Space& space, const ForceParams<Real>& pr
       });
 }
 
-// Strategy "once": a pair of owned particles is evaluated by its canonical
-// side only, which writes both slots' results (and keeps the mirror slot's
-// history copy equal); ghost pairs are evaluated from the owned side. A
-// second kernel sums each row in the same gid order as "both": bitwise the
-// same forces with half the contact evaluations.
+// Strategy "once": a pair of owned particles is evaluated only by its
+// canonical side (lower gid), which stores the force on itself, n x F_t, the
+// overlap and the smaller radius in its own slot; ghost pairs are evaluated
+// from the owned side. A second kernel sums each row in the same gid order
+// as "both", taking a partner's slot (force negated, torque from this side's
+// arm) where the partner did the work: bitwise the same forces with half the
+// contact evaluations and no writes into another particle's row. Only the
+// canonical slot's history is kept current; sync_mirror_history copies it to
+// the partner's slot before anything reads the list's histories.
 template <class Model, class Space, class Real>
 void compute_forces_per_pair(const Space& space, const ForceParams<Real>& prm, const Particles<Real, Space>& p,
                              const NeighborList<Real, Space>& list) {
@@ -194,47 +200,55 @@ void compute_forces_per_pair(const Space& space, const ForceParams<Real>& prm, c
       "tumbler::forces::pairs", Kokkos::RangePolicy<Space>(space, 0, p.n_local), KOKKOS_LAMBDA(int i) {
         const GlobalId gi = p.gid(i);
         for (int k = list.offsets(i); k < list.offsets(i + 1); ++k) {
-          const int m = list.mirror(k);
-          if (m >= 0 && gi > list.nbr_gid(k)) continue;  // the partner's thread does this pair
+          if (list.mirror(k) >= 0 && gi > list.nbr_gid(k)) continue;  // the partner's thread does this pair
           PairOutcome<Real> o;
           if (!evaluate_pair<Model>(prm, p, list, i, k, o)) {
             out(k, 6) = 0;
-            if (m >= 0) {
-              out(m, 6) = 0;
-              if constexpr (Model::has_tangential)
-                if (list.hist(m, 0) != Real(0) || list.hist(m, 1) != Real(0) || list.hist(m, 2) != Real(0)) {
-                  list.hist(m, 0) = 0; list.hist(m, 1) = 0; list.hist(m, 2) = 0;
-                }
-            }
             continue;
           }
-          auto put = [&](int slot, Vec3<Real> force, Vec3<Real> torque) {
-            out(slot, 0) = force.x; out(slot, 1) = force.y; out(slot, 2) = force.z;
-            out(slot, 3) = torque.x; out(slot, 4) = torque.y; out(slot, 5) = torque.z;
-            out(slot, 6) = o.delta; out(slot, 7) = o.r_min;
-          };
-          put(k, o.f_i, o.t_i);
-          if (m >= 0) {
-            put(m, o.f_j, o.t_j);
-            if constexpr (Model::has_tangential)
-              for (int d = 0; d < 3; ++d) list.hist(m, d) = list.hist(k, d);
-          }
+          out(k, 0) = o.f_i.x; out(k, 1) = o.f_i.y; out(k, 2) = o.f_i.z;
+          out(k, 3) = o.n_cross_ft.x; out(k, 4) = o.n_cross_ft.y; out(k, 5) = o.n_cross_ft.z;
+          out(k, 6) = o.delta; out(k, 7) = o.r_min;
         }
       });
   Kokkos::parallel_for(
       "tumbler::forces::sum", Kokkos::RangePolicy<Space>(space, 0, p.n_local), KOKKOS_LAMBDA(int i) {
+        const GlobalId gi = p.gid(i);
+        const Real ri = p.radius(i);
         Vec3<Real> f = p.mass(i) * prm.gravity;
         Vec3<Real> t{0, 0, 0};
         Real worst_delta = 0, worst_radius = 1;
         for (int k = list.offsets(i); k < list.offsets(i + 1); ++k) {
-          const Real delta = out(k, 6);
+          const int m = list.mirror(k);
+          const bool from_partner = m >= 0 && gi > list.nbr_gid(k);
+          const int src = from_partner ? m : k;
+          const Real delta = out(src, 6);
           if (!(delta > Real(0))) continue;
-          f = f + Vec3<Real>{out(k, 0), out(k, 1), out(k, 2)};
-          t = t + Vec3<Real>{out(k, 3), out(k, 4), out(k, 5)};
-          const Real r_min = out(k, 7);
+          const Vec3<Real> force{out(src, 0), out(src, 1), out(src, 2)};
+          f = f + (from_partner ? -force : force);
+          const Vec3<Real> nxft{out(src, 3), out(src, 4), out(src, 5)};
+          t = t + (-(ri - Real(0.5) * delta)) * nxft;
+          const Real r_min = out(src, 7);
           if (delta * worst_radius > worst_delta * r_min) { worst_delta = delta; worst_radius = r_min; }
         }
         finish_particle<Model>(prm, p, i, f, t, worst_delta / worst_radius);
+      });
+}
+
+// After "once" steps, the non-canonical slot of an owned pair holds a stale
+// history: copy the canonical one over (before a rebuild carries histories,
+// or a snapshot saves them).
+template <class Space, class Real>
+void sync_mirror_history(const Space& space, const Particles<Real, Space>& p, const NeighborList<Real, Space>& list) {
+  if (list.n_rows == 0 || list.hist.extent(0) == 0 || list.mirror.extent(0) == 0) return;
+  Kokkos::parallel_for(
+      "tumbler::forces::sync_mirror_history", Kokkos::RangePolicy<Space>(space, 0, list.n_rows), KOKKOS_LAMBDA(int i) {
+        const GlobalId gi = p.gid(i);
+        for (int k = list.offsets(i); k < list.offsets(i + 1); ++k) {
+          const int m = list.mirror(k);
+          if (m >= 0 && gi > list.nbr_gid(k))
+            for (int d = 0; d < 3; ++d) list.hist(k, d) = list.hist(m, d);
+        }
       });
 }
 
