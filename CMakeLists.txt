@@ -46,6 +46,8 @@ add_library(tumbler_core
   src/comm/migrate.cpp
   src/sim/simulation.cpp
   src/diag/diagnostics.cpp
+  src/diag/layer_fields.cpp
+  src/diag/displacement.cpp
   src/io/h5.cpp
   src/io/checkpoint.cpp
   src/io/run_output.cpp

@@ -11,6 +11,7 @@ add_executable(tumbler_tests
   test_scene.cpp
   test_io.cpp
   test_diagnostics.cpp
+  test_fields.cpp
   test_mpi.cpp)
 target_link_libraries(tumbler_tests PRIVATE tumbler_core Catch2::Catch2)
 target_compile_options(tumbler_tests PRIVATE ${TUMBLER_WARNINGS})
@@ -33,7 +34,7 @@ endforeach()
 # Whole-program tests driven by shell/python (tests/cli/*.sh)
 set(TUMBLER_PY /usr/bin/python3)
 string(REPLACE ";" " " TUMBLER_MPIRUN "${TUMBLER_MPIEXEC};${TUMBLER_MPI_FLAGS}")
-foreach(t threads_bitwise restart_bitwise sigterm_restart corrupt_checkpoint cli_errors float_build hdf5_xdmf mpi_ranks)
+foreach(t threads_bitwise restart_bitwise fields_restart sigterm_restart corrupt_checkpoint cli_errors float_build hdf5_xdmf mpi_ranks)
   add_test(NAME cli_${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/${t}.sh $<TARGET_FILE:tumbler>
                                  ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_${t})
   set_tests_properties(cli_${t} PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false;TUMBLER_PY=${TUMBLER_PY};MPIRUN=${TUMBLER_MPIRUN}")

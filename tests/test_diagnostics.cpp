@@ -151,3 +151,22 @@ TEST_CASE("the free-surface angle of a tilted bed is recovered", "[diagnostics]"
     CHECK(row.at("surface_height")[0] == Approx(0.0).margin(0.003));  // chord through the axis
   }
 }
+
+TEST_CASE("the large fraction at the free surface sees a large layer on top", "[diagnostics]") {
+  const Scene s = diag_scene();
+  // flat bed below z = 0: the top 12 mm (more than the 2 large diameters
+  // the measure looks at) of one species, the rest of the other, equal volumes
+  // kept by thinning the small spheres' layer
+  for (const int top : {kLarge, kSmall}) {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u01(0, 1);
+    const HostParticles bed = synthetic_bed(s, 12000, 6, [&](double, double, double z) {
+      const int sp = z > -0.012 ? top : (top == kLarge ? kSmall : kLarge);
+      return sp == kSmall || u01(rng) < 1 / std::pow(2.5, 3) ? sp : -1;
+    });
+    const Row row = diagnose(s, bed);
+    INFO("top layer: " << (top == kLarge ? "large" : "small") << ", surface_f_large " << row.at("surface_f_large")[0]);
+    if (top == kLarge) CHECK(row.at("surface_f_large")[0] > 0.95);
+    else CHECK(row.at("surface_f_large")[0] < 0.05);
+  }
+}

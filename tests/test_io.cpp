@@ -57,9 +57,9 @@ TEST_CASE("a checkpoint round-trips and a corrupt one is refused, the previous u
   Simulation<double> sim(s, insert_particles(s));
   const fs::path dir = fresh_dir("ckpt");
   sim.run_steps(500);
-  const std::string first = write_checkpoint(dir.string(), {s.resolved_toml, s.source, s.seed, sim.snapshot()});
+  const std::string first = write_checkpoint(dir.string(), {s.resolved_toml, s.source, s.seed, sim.snapshot(), {}, 0});
   sim.run_steps(500);
-  const std::string second = write_checkpoint(dir.string(), {s.resolved_toml, s.source, s.seed, sim.snapshot()});
+  const std::string second = write_checkpoint(dir.string(), {s.resolved_toml, s.source, s.seed, sim.snapshot(), {}, 0});
   const Checkpoint back = read_checkpoint(second);
   const StateSnapshot now = sim.snapshot();
   CHECK(back.state.particles.x == now.particles.x);
@@ -89,7 +89,7 @@ TEST_CASE("a checkpoint round-trips and a corrupt one is refused, the previous u
   // keeping the newest two
   for (int k = 0; k < 3; ++k) {
     sim.run_steps(10);
-    write_checkpoint(dir.string(), {s.resolved_toml, s.source, s.seed, sim.snapshot()});
+    write_checkpoint(dir.string(), {s.resolved_toml, s.source, s.seed, sim.snapshot(), {}, 0});
   }
   int n = 0;
   for (const auto& e : fs::directory_iterator(dir)) n += e.path().extension() == ".h5" ? 1 : 0;
@@ -106,7 +106,7 @@ TEST_CASE("restart from a snapshot continues bitwise (in process)", "[io][restar
   Simulation<double> first(s, initial);
   first.run_steps(3000);
   const Checkpoint c = read_checkpoint(write_checkpoint(fresh_dir("restart").string(),
-                                                        {s.resolved_toml, s.source, s.seed, first.snapshot()}));
+                                                        {s.resolved_toml, s.source, s.seed, first.snapshot(), {}, 0}));
   Simulation<double> second(s, c.state);
   second.run_steps(3000);
   const auto a = straight.particles_by_gid(), b = second.particles_by_gid();

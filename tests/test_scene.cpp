@@ -87,3 +87,14 @@ TEST_CASE("overrides change values and go through validation", "[scene]") {
 TEST_CASE("a missing scene file is reported by name", "[scene][errors]") {
   CHECK_THROWS_WITH(load_scene("/nonexistent/scene.toml"), Catch::Contains("/nonexistent/scene.toml"));
 }
+
+TEST_CASE("the fields window is checked", "[scene][errors]") {
+  CHECK_THAT(error_of({"fields.start=0.8", "fields.end=0.5"}), Catch::Contains("fields.end"));
+  CHECK_THAT(error_of({"fields.start=0.8", "fields.end=0.5"}), Catch::Contains("must be after fields.start"));
+  CHECK_THAT(error_of({"fields.dz=0.001"}), Catch::Contains("needs a start time"));
+  CHECK_THAT(error_of({"fields.start=0.1", "fields.dz=0"}), Catch::Contains("fields.dz"));
+  const Scene s = make_scene({"fields.start=0.25"});
+  CHECK(s.fields);
+  CHECK(s.fields_end == s.duration);
+  CHECK_FALSE(make_scene().fields);
+}

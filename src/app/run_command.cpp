@@ -17,6 +17,7 @@
 #include <sstream>
 
 #include "../diag/diagnostics.hpp"
+#include "../diag/layer_fields.hpp"
 #include "../io/checkpoint.hpp"
 #include "../io/run_output.hpp"
 #include "../scene/contact_params.hpp"
@@ -68,7 +69,8 @@ void print_header(const Scene& s, const DerivedConstants& c, double n) {
 
 template <class Real>
 int run_loop(const Scene& scene, const RunOptions& opt, const std::string& out_dir, Simulation<Real>& sim,
-             bool appending) {
+             const Checkpoint* restart) {
+  const bool appending = restart != nullptr;
   const bool root = is_root();
   const bool distributed = sim.slabs().distributed();
   const long n_total = sim.n_particles_total();
@@ -81,9 +83,26 @@ int run_loop(const Scene& scene, const RunOptions& opt, const std::string& out_d
   const long snapshot_every = steps_for(scene.snapshot_every, dt);
   const long checkpoint_every = steps_for(scene.checkpoint_every, dt);
   Diagnostics diag(scene);
+  LayerFields fields(scene);
+  if (restart && fields.enabled())  // the saved sums are global: one rank carries them on
+    fields.restore(is_root() ? restart->field_sums : std::vector<double>(), restart->field_samples);
+  auto global_field_sums = [&]() {
+    std::vector<double> sums = fields.local_sums();
+    if (distributed) MPI_Allreduce(MPI_IN_PLACE, sums.data(), int(sums.size()), MPI_DOUBLE, MPI_SUM, comm);
+    return sums;
+  };
+  auto write_fields = [&]() {  // collective
+    if (!fields.enabled() || fields.n_samples() == 0) return;
+    out.write_fields(fields.result(global_field_sums(), fields.n_samples()));
+    out.flush();
+  };
 
   auto checkpoint = [&](const char* why) {  // collective: every rank writes its part
-    Checkpoint c{scene.resolved_toml, scene.source, scene.seed, sim.snapshot()};
+    Checkpoint c{scene.resolved_toml, scene.source, scene.seed, sim.snapshot(), {}, 0};
+    if (fields.enabled() && fields.n_samples() > 0) {
+      c.field_sums = global_field_sums();
+      c.field_samples = fields.n_samples();
+    }
     const std::string path = write_checkpoint(out_dir, c, 2, comm);
     if (root) std::printf("checkpoint (%s): %s\n", why, path.c_str());
   };
@@ -124,6 +143,14 @@ int run_loop(const Scene& scene, const RunOptions& opt, const std::string& out_d
     out.append_series(row, units);
     out.flush();
     headline = diag.headline(row);
+    if (fields.in_window(sim.time())) {
+      fields.sample(sim, row.at("repose_angle_deg")[0], row.at("surface_height")[0]);
+      if (!fields.in_window(sim.time() + scene.series_every)) {  // the window's last sample
+        write_fields();
+        if (root) std::printf("fields: %ld samples averaged over t = %.4g to %.4g s written to %s/fields\n",
+                              fields.n_samples(), scene.fields_start, scene.fields_end, out.h5_path().c_str());
+      }
+    }
   };
 
   if (!appending) {
@@ -177,13 +204,14 @@ int run_loop(const Scene& scene, const RunOptions& opt, const std::string& out_d
     if (series_every && sim.step_count() % series_every != 0) write_series();
   } catch (const RunFault& e) {  // every rank throws at the same step (check_state agrees)
     if (root) progress.finish();
-    Checkpoint c{scene.resolved_toml, scene.source, scene.seed, sim.snapshot()};
+    Checkpoint c{scene.resolved_toml, scene.source, scene.seed, sim.snapshot(), {}, 0};
     std::fprintf(stderr, "tumbler: run stopped: %s\n", e.what());
     const std::string path = write_checkpoint((fs::path(out_dir) / "fault").string(), c, 2, comm);
     if (root) std::fprintf(stderr, "state at the fault written to %s\n", path.c_str());
     return 3;
   }
   if (root) progress.finish();
+  write_fields();  // what the window holds so far (the same again if it closed)
   checkpoint("end");
   if (snapshot_every && sim.step_count() % snapshot_every != 0) snapshot(sim.step_count());
   const double secs = wall.seconds();
@@ -216,13 +244,13 @@ int run_with(const Scene& scene, const RunOptions& opt, const std::string& out_d
   if (restart) {
     Simulation<Real> sim(scene, restart->state, slabs);
     if (is_root()) std::printf("restarted at step %ld (t = %.6g s)\n", sim.step_count(), sim.time());
-    return run_loop(scene, opt, out_dir, sim, true);
+    return run_loop(scene, opt, out_dir, sim, restart);
   }
   Kokkos::Timer t;
   const HostParticles initial = insert_particles(scene);  // every rank draws the same particles
   if (is_root()) std::printf("inserted %zu particles in %.2f s\n", initial.size(), t.seconds());
   Simulation<Real> sim(scene, initial, slabs);
-  return run_loop(scene, opt, out_dir, sim, false);
+  return run_loop(scene, opt, out_dir, sim, nullptr);
 }
 
 }  // namespace

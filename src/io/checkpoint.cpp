@@ -95,6 +95,13 @@ std::string write_checkpoint(const std::string& dir, const Checkpoint& c, int ke
     h5::write_distributed(f, "part_particles", std::vector<std::int64_t>{std::int64_t(n)}, 1, comm);
     h5::write_distributed(f, "part_slots", std::vector<std::int64_t>{std::int64_t(s.list_gid.size())}, 1, comm);
     h5::write_distributed(f, "part_checksum", std::vector<std::int64_t>{std::int64_t(checksum(s))}, 1, comm);
+    if (c.field_samples > 0) {  // the same on every rank: the condition is collective
+      h5::write_distributed(f, "field_sums", rank == 0 ? c.field_sums : std::vector<double>(), 1, comm);
+      Fnv fs;
+      fs.add(c.field_sums);
+      h5::set_attr(f, "field_samples", std::int64_t(c.field_samples));
+      h5::set_attr(f, "field_checksum", std::int64_t(fs.h));
+    }
     h5::set_attr(f, "scene_toml", c.scene_toml);
     h5::set_attr(f, "scene_source", c.scene_source);
     h5::set_attr(f, "rng_seed", std::int64_t(c.rng_seed));
@@ -141,6 +148,14 @@ Checkpoint read_checkpoint(const std::string& path) {
     c.scene_toml = h5::get_attr_string(f, "scene_toml");
     c.scene_source = h5::get_attr_string(f, "scene_source");
     c.rng_seed = std::uint64_t(h5::get_attr_int(f, "rng_seed"));
+    if (H5Aexists(f, "field_samples") > 0) {
+      c.field_samples = long(h5::get_attr_int(f, "field_samples"));
+      c.field_sums = h5::read_doubles(f, "field_sums");
+      Fnv fs;
+      fs.add(c.field_sums);
+      if (std::int64_t(fs.h) != h5::get_attr_int(f, "field_checksum"))
+        throw CheckpointError(path + ": checksum mismatch in the field sums (the file is corrupt)");
+    }
     const std::size_t n = p.radius.size();
     if (p.x.size() != 3 * n || counts.size() != n || s.list_hist.size() != 3 * s.list_gid.size())
       throw CheckpointError(path + ": inconsistent array sizes (the file is corrupt)");

@@ -22,6 +22,10 @@ struct Checkpoint {
   std::string scene_source;
   std::uint64_t rng_seed = 0;
   StateSnapshot state;
+  // time-averaged field sums (diag/layer_fields.hpp), summed over ranks;
+  // every rank passes the same values, rank 0 writes them
+  std::vector<double> field_sums;
+  long field_samples = 0;
 };
 
 // Write atomically; returns the path written. Removes all but the newest `keep`.

@@ -30,12 +30,19 @@ template <> hid_t mem_type<int>() { return H5T_NATIVE_INT; }
 template <> hid_t mem_type<std::int64_t>() { return H5T_NATIVE_INT64; }
 
 template <class T>
-void write_any(hid_t parent, const std::string& name, const std::vector<T>& data, std::vector<hsize_t> dims) {
+void write_any(hid_t parent, const std::string& name, const std::vector<T>& data, std::vector<hsize_t> dims,
+               bool writer = true) {
   Handle space(check(H5Screate_simple(int(dims.size()), dims.data(), nullptr), "dataspace for " + name), H5Sclose);
   if (H5Lexists(parent, name.c_str(), H5P_DEFAULT) > 0) H5Ldelete(parent, name.c_str(), H5P_DEFAULT);
   Handle ds(check(H5Dcreate2(parent, name.c_str(), mem_type<T>(), space.id(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
                   "create dataset " + object_name(parent) + "/" + name),
             H5Dclose);
+  if (!writer) {  // a parallel file: the dataset is created by all, written by one
+    H5Sselect_none(space.id());
+    if (H5Dwrite(ds.id(), mem_type<T>(), space.id(), space.id(), H5P_DEFAULT, nullptr) < 0)
+      throw H5Error("HDF5: write " + name + " failed");
+    return;
+  }
   if (!data.empty() && H5Dwrite(ds.id(), mem_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0)
     throw H5Error("HDF5: write " + name + " failed");
 }
@@ -126,7 +133,9 @@ Handle open_group(hid_t parent, const std::string& name) {
 }
 bool exists(hid_t parent, const std::string& path) { return H5Lexists(parent, path.c_str(), H5P_DEFAULT) > 0; }
 
-void write(hid_t p, const std::string& n, const std::vector<double>& d, std::vector<hsize_t> dims) { write_any(p, n, d, dims); }
+void write(hid_t p, const std::string& n, const std::vector<double>& d, std::vector<hsize_t> dims, bool writer) {
+  write_any(p, n, d, dims, writer);
+}
 void write(hid_t p, const std::string& n, const std::vector<int>& d, std::vector<hsize_t> dims) { write_any(p, n, d, dims); }
 void write(hid_t p, const std::string& n, const std::vector<std::int64_t>& d, std::vector<hsize_t> dims) { write_any(p, n, d, dims); }
 std::vector<double> read_doubles(hid_t p, const std::string& n) { return read_any<double>(p, n); }

@@ -50,7 +50,9 @@ Handle open_group(hid_t parent, const std::string& name);
 bool exists(hid_t parent, const std::string& path);
 
 // Whole datasets; dims = {n} or {n, 3}.
-void write(hid_t parent, const std::string& name, const std::vector<double>& data, std::vector<hsize_t> dims);
+// (in a parallel file every rank calls; only `writer` writes the data)
+void write(hid_t parent, const std::string& name, const std::vector<double>& data, std::vector<hsize_t> dims,
+           bool writer = true);
 void write(hid_t parent, const std::string& name, const std::vector<int>& data, std::vector<hsize_t> dims);
 void write(hid_t parent, const std::string& name, const std::vector<std::int64_t>& data, std::vector<hsize_t> dims);
 std::vector<double> read_doubles(hid_t parent, const std::string& name);

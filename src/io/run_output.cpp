@@ -50,6 +50,22 @@ RunOutput::RunOutput(const std::string& dir, bool create, const Scene& scene, lo
   }
 }
 
+void RunOutput::write_fields(const FieldsResult& fields) {
+  if (h5::exists(file_.id(), "fields")) H5Ldelete(file_.id(), "fields", H5P_DEFAULT);
+  h5::Handle g = h5::create_group(file_.id(), "fields");
+  for (const auto& [name, a] : fields.arrays) {
+    std::vector<hsize_t> dims(a.dims.begin(), a.dims.end());
+    std::size_t count = 1;
+    for (hsize_t d : dims) count *= d;
+    if (count == 0) dims.assign(1, 0);
+    h5::write(g.id(), name, a.data, dims, rank_ == 0);
+    h5::set_attr_on(g.id(), name, "units", a.units);
+  }
+  for (const auto& [name, v] : fields.attrs) h5::set_attr(g.id(), name, v);
+  h5::set_attr(g.id(), "frame", std::string("x axial; y_down downhill along the free surface, 0 at the chord middle; "
+                                            "z_normal along the surface normal, 0 at the free surface (phi = 0.3)"));
+}
+
 void RunOutput::append_series(const std::map<std::string, std::vector<double>>& values,
                               const std::map<std::string, std::string>& units) {
   h5::Handle g = h5::open_group(file_.id(), "series");

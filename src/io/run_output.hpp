@@ -4,6 +4,8 @@
 //   /                 attrs: scene_toml, scene_source, tumbler_version, n_particles,
 //                     species_names (by index, ","-joined), large_species, axis, gravity_direction
 //   /series/<name>    one value (or row) per series time, attr "units"
+//   /fields           time-averaged fields in the flowing-layer frame
+//                     (diag/layer_fields.hpp), each dataset with attr "units"
 //   /snapshots/NNNNNN position, velocity, angular_velocity (N x 3), radius,
 //                     species, id (N); attrs time, step, wall_angle
 // A restarted run appends to the same file.
@@ -14,6 +16,7 @@
 
 #include "../scene/scene.hpp"
 #include "../state/insertion.hpp"
+#include "../diag/layer_fields.hpp"
 #include "h5.hpp"
 
 namespace tumbler {
@@ -29,6 +32,8 @@ class RunOutput {
                      const std::map<std::string, std::string>& units);
   // Each rank passes its own particles (collective); one rank: all of them.
   void write_snapshot(const HostParticles& p, double time, long step, double wall_angle);
+  // The time-averaged fields (replaces an earlier /fields group). Collective.
+  void write_fields(const FieldsResult& fields);
   void flush();
   const std::string& h5_path() const { return h5_path_; }
 

@@ -77,6 +77,12 @@ const std::map<std::string, std::vector<KeySpec>>& schema() {
         {"checkpoint_every", Kind::real, false, 0, kInf, nullptr, "checkpoint interval in simulated s, 0: end only"},
         {"checkpoint_wall_seconds", Kind::real, false, 0, kInf, nullptr, "also checkpoint after this wall time (s)"},
         {"axial_slices", Kind::integer, false, 0, 1e7, nullptr, "slices of the axial profiles (0: auto)"}}},
+      {"fields",
+       {{"start", Kind::real, false, 0, kInf, nullptr, "time-averaged fields: window start (s); absent: no fields"},
+        {"end", Kind::real, false, 0, kInf, nullptr, "window end (s), default: the run's end"},
+        {"dx", Kind::real, false, 1e-6, 1000, nullptr, "axial cell width (m), default 0.01"},
+        {"dy", Kind::real, false, 1e-6, 100, nullptr, "downhill (y') cell width (m), default 0.01"},
+        {"dz", Kind::real, false, 1e-7, 100, nullptr, "depth (z') cell height (m), default: smallest diameter / 4"}}},
       {"guards",
        {{"max_overlap_fraction", Kind::real, false, 1e-6, 1, nullptr, "stop above this overlap / smaller radius"}}},
       {"parallel",
@@ -366,6 +372,20 @@ Scene build(toml::table& root, const std::string& file) {
   s.checkpoint_wall_seconds = r.real("output", "checkpoint_wall_seconds", 600);
   s.axial_slices = int(r.real("output", "axial_slices", 0));
   s.max_overlap_fraction = r.real("guards", "max_overlap_fraction", 0.2);
+  s.fields = r.has("fields.start");
+  if (s.fields) {
+    s.fields_start = r.real("fields", "start", 0);
+    s.fields_end = r.real("fields", "end", s.duration);
+    if (s.fields_end <= s.fields_start)
+      r.fail("fields.end", "must be after fields.start (" + fmt(s.fields_start) + " s); got " + fmt(s.fields_end) + " s");
+    if (s.series_every <= 0)
+      r.fail("fields.start", "fields are sampled at every series row: set output.series_every > 0");
+  } else if (r.has("fields.end") || r.has("fields.dx") || r.has("fields.dy") || r.has("fields.dz")) {
+    r.fail("fields.start", "the [fields] window needs a start time (s); add fields.start");
+  }
+  s.fields_dx = r.real("fields", "dx", 0.01);
+  s.fields_dy = r.real("fields", "dy", 0.01);
+  s.fields_dz = r.real("fields", "dz", 0.5 * s.min_radius());
   s.balance_every = int(r.real("parallel", "balance_every", 10));
   s.balance_tolerance = r.real("parallel", "balance_tolerance", 0.1);
   s.gpu_aware_mpi = r.boolean("parallel", "gpu_aware_mpi", false);

@@ -59,6 +59,11 @@ struct Scene {
   double checkpoint_wall_seconds = 600;
   int axial_slices = 0;        // 0: one slice per large diameter
 
+  // time-averaged fields in the flowing-layer frame (diag/layer_fields.hpp)
+  bool fields = false;            // on when [fields] start is given
+  double fields_start = 0, fields_end = 0;
+  double fields_dx = 0.01, fields_dy = 0.01, fields_dz = 0;
+
   double max_overlap_fraction = 0.2;  // stop above this overlap / smaller radius
 
   int balance_every = 10;         // MPI: check the load every this many neighbor rebuilds (0: never)

@@ -1,0 +1,215 @@
+// Flowing-layer fields (see layer_fields.hpp).
+#include "layer_fields.hpp"
+
+#include <cmath>
+
+#include "diagnostics.hpp"
+#include "displacement.hpp"
+
+namespace tumbler {
+
+LayerFields::LayerFields(const Scene& scene) : scene_(scene) {
+  for (std::size_t s = 0; s < scene.species.size(); ++s)
+    if (scene.species[s].diameter > scene.species[large_].diameter) large_ = int(s);
+  const double big_r = scene.cyl_radius();
+  nx_ = std::max(1, int(std::lround(scene.length / scene.fields_dx)));
+  hx_ = scene.length / nx_;
+  hy_ = scene.fields_dy;
+  ny_ = 2 * int(std::ceil((big_r - 0.5 * hy_) / hy_)) + 1;  // odd: one cell centred on y' = 0
+  y_lo_ = -0.5 * ny_ * hy_;
+  hz_ = scene.fields_dz;
+  z_lo_ = -2 * big_r;
+  nz_ = int(std::ceil((2 * big_r + 8 * scene.max_radius()) / hz_));
+  if (scene.fields) sums_.assign(std::size_t(nx_) * ny_ * nz_ * kValues, 0.0);
+}
+
+bool LayerFields::in_window(double t) const {
+  const double eps = 1e-9 * std::max(1.0, std::fabs(t));
+  return scene_.fields && t >= scene_.fields_start - eps && t <= scene_.fields_end + eps;
+}
+
+template <class Sim>
+void LayerFields::sample(const Sim& sim, double repose_angle_deg, double surface_height) {
+  using Space = typename Sim::Space;
+  using Mem = typename Space::memory_space;
+  const auto& p = sim.particles();
+  const int n = p.n_local;
+  const double theta = repose_angle_deg * M_PI / 180.0;
+  const double uy = -std::sin(theta), uz = std::cos(theta);  // surface normal, out of the bed
+  // downhill: against the direction the wall carries the bed up
+  const double sense = scene_.rpm < 0 ? -1.0 : 1.0;
+  const double dy = -sense * uz, dz = sense * uy;
+  const double h_s = surface_height, length = scene_.length;
+  const int nx = nx_, ny = ny_, nz = nz_, large = large_;
+  const double hx = hx_, hy = hy_, hz = hz_, y_lo = y_lo_, z_lo = z_lo_;
+  Kokkos::View<double*, Mem> acc("tumbler::fields::sample", sums_.size());
+  Kokkos::parallel_for("tumbler::fields::sample", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(int i) {
+    const double r = p.radius(i), vol = 4.18879020478639 * r * r * r;
+    double cx = p.x(i, 0);
+    cx -= length * tfloor(cx / length);
+    const double y = p.x(i, 1), z = p.x(i, 2);
+    const double yp = dy * y + dz * z, zp = uy * y + uz * z - h_s;
+    const double v[3] = {double(p.v(i, 0)), dy * p.v(i, 1) + dz * p.v(i, 2), uy * p.v(i, 1) + uz * p.v(i, 2)};
+    const int cls = p.species(i) == large ? 1 : 0;
+    const int x_first = int(tfloor((cx - r) / hx)), x_last = int(tfloor((cx + r) / hx));
+    int y_first = int(tfloor((yp - r - y_lo) / hy)), y_last = int(tfloor((yp + r - y_lo) / hy));
+    int z_first = int(tfloor((zp - r - z_lo) / hz)), z_last = int(tfloor((zp + r - z_lo) / hz));
+    y_first = y_first < 0 ? 0 : y_first; y_last = y_last >= ny ? ny - 1 : y_last;
+    z_first = z_first < 0 ? 0 : z_first; z_last = z_last >= nz ? nz - 1 : z_last;
+    for (int a = x_first; a <= x_last; ++a) {
+      const double wx = sphere_slab_volume(cx, r, a * hx, (a + 1) * hx) / vol;
+      const int ix = ((a % nx) + nx) % nx;
+      for (int iy = y_first; iy <= y_last; ++iy) {
+        const double wy = sphere_slab_volume(yp, r, y_lo + iy * hy, y_lo + (iy + 1) * hy) / vol;
+        for (int iz = z_first; iz <= z_last; ++iz) {
+          const double w = vol * wx * wy * (sphere_slab_volume(zp, r, z_lo + iz * hz, z_lo + (iz + 1) * hz) / vol);
+          if (!(w > 0)) continue;
+          const std::size_t base = ((std::size_t(ix) * ny + iy) * nz + iz) * kValues + cls * 4;
+          Kokkos::atomic_add(&acc(base), w);
+          for (int c = 0; c < 3; ++c) Kokkos::atomic_add(&acc(base + 1 + c), w * v[c]);
+        }
+      }
+    }
+  });
+  auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), acc);
+  for (std::size_t k = 0; k < sums_.size(); ++k) sums_[k] += h(k);
+  ++n_samples_;
+}
+
+void LayerFields::restore(const std::vector<double>& sums, long n_samples) {
+  if (!sums.empty() && sums.size() != sums_.size())
+    throw std::runtime_error("checkpoint fields do not match this scene's [fields] grid (" + std::to_string(sums.size()) +
+                             " values, expected " + std::to_string(sums_.size()) +
+                             "); restart with the same [fields] settings");
+  for (std::size_t k = 0; k < sums.size(); ++k) sums_[k] += sums[k];
+  n_samples_ = n_samples;
+}
+
+FieldsResult LayerFields::result(const std::vector<double>& s, long n_samples) const {
+  FieldsResult out;
+  const int nx = nx_, ny = ny_, nz = nz_;
+  const std::size_t cells = std::size_t(nx) * ny * nz;
+  const double nan = std::nan(""), cell_volume = hx_ * hy_ * hz_;
+  const double samples = double(std::max(1L, n_samples));
+  auto idx = [&](int ix, int iy, int iz) { return (std::size_t(ix) * ny + iy) * nz + iz; };
+  auto val = [&](std::size_t cell, int cls, int q) { return s[cell * kValues + cls * 4 + q]; };
+  std::vector<double> phi(cells), f_large(cells, nan), v_all(3 * cells, nan), v_large(3 * cells, nan),
+      v_small(3 * cells, nan);
+  for (std::size_t c = 0; c < cells; ++c) {
+    const double vs = val(c, 0, 0), vl = val(c, 1, 0), vt = vs + vl;
+    phi[c] = vt / (samples * cell_volume);
+    if (vt > 0) f_large[c] = vl / vt;
+    for (int q = 0; q < 3; ++q) {
+      if (vt > 0) v_all[3 * c + q] = (val(c, 0, 1 + q) + val(c, 1, 1 + q)) / vt;
+      if (vl > 0) v_large[3 * c + q] = val(c, 1, 1 + q) / vl;
+      if (vs > 0) v_small[3 * c + q] = val(c, 0, 1 + q) / vs;
+    }
+  }
+  const std::vector<unsigned long long> grid = {(unsigned long long)nx, (unsigned long long)ny,
+                                                (unsigned long long)nz};
+  const std::vector<unsigned long long> grid3 = {grid[0], grid[1], grid[2], 3};
+  std::vector<double> xc(nx), yc(ny), zc(nz);
+  for (int i = 0; i < nx; ++i) xc[i] = (i + 0.5) * hx_;
+  for (int i = 0; i < ny; ++i) yc[i] = y_lo_ + (i + 0.5) * hy_;
+  for (int i = 0; i < nz; ++i) zc[i] = z_lo_ + (i + 0.5) * hz_;
+  out.arrays["x"] = {xc, {(unsigned long long)nx}, "m"};
+  out.arrays["y_down"] = {yc, {(unsigned long long)ny}, "m"};
+  out.arrays["z_normal"] = {zc, {(unsigned long long)nz}, "m"};
+  out.arrays["phi"] = {phi, grid, "1"};
+  out.arrays["f_large"] = {f_large, grid, "1"};
+  out.arrays["velocity"] = {v_all, grid3, "m/s (x, y', z')"};
+  out.arrays["velocity_large"] = {v_large, grid3, "m/s (x, y', z')"};
+  out.arrays["velocity_small"] = {v_small, grid3, "m/s (x, y', z')"};
+
+  // depth profiles in the slab around y' = 0, averaged over x
+  const int iy0 = ny / 2;
+  std::vector<double> phi_z(nz), fl_z(nz, nan), vdown_z(nz, nan), fl_x_z(std::size_t(nx) * nz, nan),
+      phi_x_z(std::size_t(nx) * nz);
+  for (int iz = 0; iz < nz; ++iz) {
+    double vs = 0, vl = 0, mom = 0;
+    for (int ix = 0; ix < nx; ++ix) {
+      const std::size_t c = idx(ix, iy0, iz);
+      vs += val(c, 0, 0); vl += val(c, 1, 0);
+      mom += val(c, 0, 2) + val(c, 1, 2);
+      phi_x_z[std::size_t(ix) * nz + iz] = phi[c];
+      fl_x_z[std::size_t(ix) * nz + iz] = f_large[c];
+    }
+    phi_z[iz] = (vs + vl) / (samples * cell_volume * nx);
+    if (vs + vl > 0) { fl_z[iz] = vl / (vs + vl); vdown_z[iz] = mom / (vs + vl); }
+  }
+  out.arrays["profile_phi"] = {phi_z, {(unsigned long long)nz}, "1"};
+  out.arrays["profile_f_large"] = {fl_z, {(unsigned long long)nz}, "1"};
+  out.arrays["profile_v_down"] = {vdown_z, {(unsigned long long)nz}, "m/s"};
+  out.arrays["map_phi"] = {phi_x_z, {(unsigned long long)nx, (unsigned long long)nz}, "1"};
+  out.arrays["map_f_large"] = {fl_x_z, {(unsigned long long)nx, (unsigned long long)nz}, "1"};
+  // free surface: the highest phi = 0.3 crossing; flowing-layer bottom: below
+  // it, the first downward change of sign of v_y'
+  double surface = nan, bottom = nan;
+  int i_surface = -1;
+  for (int iz = nz - 1; iz > 0; --iz)
+    if (phi_z[iz - 1] >= 0.3 && phi_z[iz] < 0.3) {
+      surface = zc[iz - 1] + (0.3 - phi_z[iz - 1]) / (phi_z[iz] - phi_z[iz - 1]) * hz_;
+      i_surface = iz - 1;
+      break;
+    }
+  for (int iz = i_surface; iz > 0; --iz) {
+    const double a = vdown_z[iz], b = vdown_z[iz - 1];
+    if (std::isfinite(a) && std::isfinite(b) && a > 0 && b <= 0) { bottom = zc[iz] - a / (a - b) * hz_; break; }
+  }
+  out.attrs["surface_z"] = surface;
+  out.attrs["flow_bottom_z"] = bottom;
+
+  // displacement maps from start points on y' = 0 inside the bed
+  auto grid_of = [&](const std::vector<double>& primary) {
+    VelocityGrid g;
+    g.nx = nx; g.ny = ny; g.nz = nz;
+    g.x0 = 0.5 * hx_; g.y0 = y_lo_ + 0.5 * hy_; g.z0 = z_lo_ + 0.5 * hz_;
+    g.hx = hx_; g.hy = hy_; g.hz = hz_;
+    g.period_x = scene_.length;
+    g.v.resize(3 * cells);
+    for (std::size_t k = 0; k < 3 * cells; ++k) {  // a species' own field where it is, the mixture's elsewhere
+      const double a = primary[k], b = v_all[k];
+      g.v[k] = std::isfinite(a) ? a : (std::isfinite(b) ? b : 0.0);
+    }
+    return g;
+  };
+  const double omega = std::fabs(scene_.omega());
+  const double max_time = omega > 0 ? 3 * 2 * M_PI / omega : 0;
+  const int stride = std::max(1, nz / 40);
+  std::vector<double> starts, d_all, d_large, d_small, w_large, w_small;
+  if (max_time > 0 && n_samples > 0) {
+    const VelocityGrid ga = grid_of(v_all), gl = grid_of(v_large), gs = grid_of(v_small);
+    for (int ix = 0; ix < nx; ++ix)
+      for (int iz = 0; iz < nz; iz += stride) {
+        const std::size_t c = idx(ix, iy0, iz);
+        if (!(phi[c] >= 0.3)) continue;
+        starts.insert(starts.end(), {xc[ix], zc[iz]});
+        for (auto [g, d] : {std::pair{&ga, &d_all}, std::pair{&gl, &d_large}, std::pair{&gs, &d_small}}) {
+          const Loop l = trace_loop(*g, xc[ix], zc[iz], max_time);
+          d->insert(d->end(), {l.closed ? l.dx : nan, l.closed ? l.dz : nan, l.closed ? l.time : nan});
+        }
+        const double fl = std::isfinite(f_large[c]) ? f_large[c] : 0.0;
+        w_large.push_back(fl * phi[c]);
+        w_small.push_back((1 - fl) * phi[c]);
+      }
+  }
+  const unsigned long long n_starts = starts.size() / 2;
+  out.arrays["displacement_start"] = {starts, {n_starts, 2}, "m (x, z')"};
+  out.arrays["displacement"] = {d_all, {n_starts, 3}, "m, m, s (dx, dz', loop time)"};
+  out.arrays["displacement_large"] = {d_large, {n_starts, 3}, "m, m, s (dx, dz', loop time)"};
+  out.arrays["displacement_small"] = {d_small, {n_starts, 3}, "m, m, s (dx, dz', loop time)"};
+  out.arrays["weight_large"] = {w_large, {n_starts}, "1 (f_large phi at the start)"};
+  out.arrays["weight_small"] = {w_small, {n_starts}, "1 (f_small phi at the start)"};
+  out.attrs["n_samples"] = double(n_samples);
+  out.attrs["t_start"] = scene_.fields_start;
+  out.attrs["t_end"] = scene_.fields_end;
+  out.attrs["dx"] = hx_;
+  out.attrs["dy"] = hy_;
+  out.attrs["dz"] = hz_;
+  return out;
+}
+
+template void LayerFields::sample(const Simulation<double>&, double, double);
+template void LayerFields::sample(const Simulation<float>&, double, double);
+
+}  // namespace tumbler

@@ -1,0 +1,81 @@
+// Time-averaged fields in the flowing-layer frame (physics.md section 2),
+// accumulated in-situ at every series row inside the scene's [fields]
+// window, and what is derived from them at the window's end.
+//
+// Frame, per sample (from that row's diagnostics): x along the axis; z'
+// along the free-surface normal, z' = 0 at the free surface (phi = 0.3),
+// negative into the bed; y' downhill along the surface, y' = 0 at the middle
+// of the surface chord (halfway down the flowing layer). The grid covers the
+// whole cross-section: x in [0, L) (cells of fields.dx), y' in cells of
+// fields.dy centred on y' = 0, z' from -D up to 8 large radii above the
+// surface in cells of fields.dz. Each sample adds, per cell and per class
+// (largest species / the others), the solid volume and the volume-weighted
+// velocity (x, y', z' components, lab frame). A sphere's volume is split
+// between cells as the product of its exact fractions (spherical segments)
+// along x, y' and z': exact along any direction a cell spans the sphere in,
+// and the total is exact.
+//
+// Derived at the end (result()): phi, f_large and the mean velocity per
+// class on the grid; depth profiles phi(z'), f_large(z'), v_y'(z') in the
+// 1 dy thick slab around y' = 0, averaged over x; the free surface and the
+// bottom of the flowing layer (where v_y' changes sign) in that profile; and
+// displacement maps (displacement.hpp) from start points on y' = 0.
+#pragma once
+#include <map>
+#include <string>
+#include <vector>
+
+#include "../sim/simulation.hpp"
+
+namespace tumbler {
+
+struct FieldArray {
+  std::vector<double> data;
+  std::vector<unsigned long long> dims;
+  std::string units;
+};
+
+struct FieldsResult {
+  std::map<std::string, FieldArray> arrays;
+  std::map<std::string, double> attrs;
+};
+
+class LayerFields {
+ public:
+  static constexpr int kValues = 8;  // per cell: per class (0 others, 1 large) volume, volume * (vx, vy', vz')
+
+  explicit LayerFields(const Scene& scene);
+  bool enabled() const { return scene_.fields; }
+  bool in_window(double t) const;
+  // Add one sample of the current state; angle and surface height from the
+  // same row's diagnostics (repose_angle_deg, surface_height).
+  template <class Sim>
+  void sample(const Sim& sim, double repose_angle_deg, double surface_height);
+  long n_samples() const { return n_samples_; }
+  // This rank's sums (host copy); the global field is their sum over ranks.
+  const std::vector<double>& local_sums() const { return sums_; }
+  // Continue from a checkpoint: these sums are added on this rank only.
+  void restore(const std::vector<double>& sums, long n_samples);
+  // Everything derived from global sums over n samples (deterministic: every
+  // rank computes the same from the same sums).
+  FieldsResult result(const std::vector<double>& global_sums, long n_samples) const;
+
+  int nx() const { return nx_; }
+  int ny() const { return ny_; }
+  int nz() const { return nz_; }
+  double hx() const { return hx_; }
+  double hy() const { return hy_; }
+  double hz() const { return hz_; }
+  double y_lo() const { return y_lo_; }
+  double z_lo() const { return z_lo_; }
+  int large_species() const { return large_; }
+
+ private:
+  Scene scene_;
+  int nx_ = 1, ny_ = 1, nz_ = 1, large_ = 0;
+  double hx_ = 1, hy_ = 1, hz_ = 1, y_lo_ = 0, z_lo_ = 0;
+  long n_samples_ = 0;
+  std::vector<double> sums_;  // this rank's running sums (each sample is binned on the device, added here)
+};
+
+}  // namespace tumbler
