@@ -6,11 +6,12 @@
 
 RUN: a run directory (with tumbler.h5) or an HDF5 file. PNGs go into the first
 run's directory unless --out is given. Per-run figures (series, spacetime,
-topview, crosssection, depth_profile) are made for every RUN: the first run's
-under their plain names, the others' prefixed with their run name
-("<name>_series.png"); iseg.png overlays I_seg(t) of all RUNs.
+topview, crosssection, depth_profile, layer_maps, displacement) are made for
+every RUN: the first run's under their plain names, the others' prefixed with
+their run name ("<name>_series.png"); iseg.png and field_profile.png overlay
+all RUNs. A figure whose data a run lacks is skipped with a note.
 
-Figures:
+Figures from the snapshots and series:
   series.png         kinetic energy, dynamic repose angle, surface/bed speed ratio vs time
   spacetime.png      f_large(x, t) (red: large, blue: small, centred on 0.5)
   iseg.png           I_seg(t), one curve per RUN
@@ -19,6 +20,14 @@ Figures:
   depth_profile.png  phi(z'), f_large(z') and the downhill velocity through the flowing
                      layer, in |y'| < half-width around the middle of the free surface,
                      averaged over the snapshots in --window (default: the last half)
+Figures from the in-situ time-averaged fields (/fields, the scene's [fields] window):
+  layer_maps.png     f_large and phi in the x-z' plane at y' = 0, with the free surface
+                     (phi = 0.3) and the flowing-layer bottom (u_y' = 0)
+  displacement.png   net displacement (dx, dz') after one loop through the averaged
+                     velocity field, from start points on y' = 0: all, large, small
+  field_profile.png  phi(z'), f_large(z') and u_y'(z') at y' = 0, one curve per RUN
+                     (labelled with d_l/d_s); prints per RUN the max phi in the flowing
+                     layer against phi of the bed in a band --below D0 D1 under it
 """
 
 from __future__ import annotations
@@ -41,7 +50,8 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import profiles as P  # noqa: E402
 from tumbler_h5 import Run  # noqa: E402
 
-FIGURES = ("series", "spacetime", "iseg", "topview", "crosssection", "depth_profile")
+FIGURES = ("series", "spacetime", "iseg", "topview", "crosssection", "depth_profile",
+           "layer_maps", "displacement", "field_profile")
 RED, BLUE = "#d62728", "#1f5fa8"           # large, small
 CM = 100.0                                 # m -> cm
 
@@ -460,6 +470,300 @@ def fig_depth_profile(run: Run, path: str, window=None, dz=None, half_width=0.00
     return dp, delta
 
 
+# ---- in-situ fields (/fields) ----------------------------------------------------------
+# Written by the simulator, averaged over every step's particles in its [fields] window,
+# so these need no snapshots. z' = 0 at the free surface, y' = 0 at the middle of the chord.
+
+BELOW = (0.010, 0.005)     # reference band of the bed: this far (m) below the flowing-layer bottom
+DILUTE = 0.01              # phi under which f_large and velocities are too noisy to draw (a few grains)
+
+
+def run_fields(run: Run):
+    if not run.has_fields:
+        raise Skip("no /fields group (the scene has no [fields] window)")
+    F = run.load_fields()
+    if F.n_samples == 0:
+        raise Skip("/fields has no samples (the run ended before the [fields] window)")
+    return F
+
+
+def size_ratio_label(run: Run) -> str:
+    sp = sorted(run.species_diameter(i) for i in range(len(run.species_names))) if run.scene else []
+    return f"d_l/d_s = {sp[-1] / sp[0]:.3g}" if len(sp) >= 2 and sp[0] > 0 else ""
+
+
+def cell_edges(c: np.ndarray, h: float) -> np.ndarray:
+    h = h if np.isfinite(h) and h > 0 else (float(np.diff(c).mean()) if len(c) > 1 else 1.0)
+    return np.concatenate([c - 0.5 * h, [c[-1] + 0.5 * h]])
+
+
+def field_zlim(F, lo=-0.04, hi=0.005):
+    """z' range (m): [-4 cm, +5 mm] clipped to the cells holding grains (plus one cell)."""
+    z, dz = F.z_normal, F.attrs.get("dz", 0.0)
+    with np.errstate(invalid="ignore"):
+        dense = np.where(np.nanmax(np.nan_to_num(F["map_phi"]), axis=0) > DILUTE)[0]
+    if len(dense):
+        lo, hi = max(lo, z[dense[0]] - dz), min(hi, z[dense[-1]] + dz)
+    for zz in (F.surface_z, F.flow_bottom_z):         # keep the markers in view
+        if np.isfinite(zz):
+            lo, hi = min(lo, zz - 2 * dz), max(hi, zz + 2 * dz)
+    return lo, hi
+
+
+def periodic_columns(x, a, period):
+    """Maps padded by one column at each end (x is periodic) so contours reach x = 0 and L."""
+    xp = np.concatenate([[x[-1] - period], x, [x[0] + period]])
+    return xp, np.concatenate([a[-1:], a, a[:1]], axis=0)
+
+
+def mark_layer(ax, F, lw=0.9, color_surface="k", color_bottom="m"):
+    """Horizontal lines at the surface and the flowing-layer bottom of the depth profile."""
+    if np.isfinite(F.surface_z):
+        ax.axhline(F.surface_z * CM, color=color_surface, ls=":", lw=lw)
+    if np.isfinite(F.flow_bottom_z):
+        ax.axhline(F.flow_bottom_z * CM, color=color_bottom, ls="--", lw=lw)
+
+
+def layer_handles(F, contours=True):
+    from matplotlib.lines import Line2D
+    h = []
+    if contours:
+        h.append(Line2D([], [], color="k", lw=1.3, label="φ = 0.3 contour (free surface)"))
+    def at(z):
+        return f"{z * CM:.2f} cm" if np.isfinite(z) else "not found"
+    h.append(Line2D([], [], color="k", ls=":", lw=0.9, label=f"surface_z {at(F.surface_z)} (depth profile)"))
+    if contours:
+        h.append(Line2D([], [], color="m", lw=1.3, label="u_y' = 0 contour at y' = 0"))
+    h.append(Line2D([], [], color="m", ls="--", lw=0.9,
+                    label=f"flowing-layer bottom {at(F.flow_bottom_z)} (profile u_y' = 0)"))
+    return h
+
+
+def window_text(F) -> str:
+    return f"averaged t = {F.t_start:.2f}-{F.t_end:.2f} s, {F.n_samples} samples"
+
+
+def fig_layer_maps(run: Run, path: str):
+    F = run_fields(run)
+    x, z = F.x, F.z_normal
+    xe, ze = cell_edges(x, F.attrs.get("dx", np.nan)) * CM, cell_edges(z, F.attrs.get("dz", np.nan)) * CM
+    phi = F["map_phi"]
+    fl = np.where(np.nan_to_num(phi) >= DILUTE, F["map_f_large"], np.nan)
+    u = F.map_velocity(1)
+    period = run.length if run.scene else len(x) * F.attrs.get("dx", 1.0)
+    xp, phi_p = periodic_columns(x, np.nan_to_num(phi), period)
+    _, u_p = periodic_columns(x, u, period)
+    u_p = np.ma.masked_where(~(phi_p >= 0.3) | ~np.isfinite(u_p), u_p)     # the bed and the layer only
+    # the surface contour above the layer bottom (or the middle of the bed): phi also
+    # falls through 0.3 at the wall
+    zlo, zhi = field_zlim(F)
+    upper = z > (F.flow_bottom_z if np.isfinite(F.flow_bottom_z) else 0.5 * (zlo + zhi))
+    fig, axes = plt.subplots(1, 2, figsize=(12, 5.6), sharey=True)
+    with np.errstate(invalid="ignore"):
+        phi_top = max(0.7, float(np.nanmax(phi)) if np.any(np.isfinite(phi)) else 0.0)
+    panels = [(fl, "RdBu_r", Normalize(0, 1), "f_large (volume fraction of large)"),
+              (phi, "viridis", Normalize(0, phi_top), "solid volume fraction φ")]
+    for ax, (a, cmap, norm, lab) in zip(axes, panels):
+        m = ax.pcolormesh(xe, ze, a.T, cmap=cmap, norm=norm, shading="flat")
+        fig.colorbar(m, ax=ax, pad=0.02).set_label(lab)
+        ax.contour(xp * CM, z[upper] * CM, phi_p[:, upper].T, levels=[0.3], colors="k", linewidths=1.3)
+        if u_p.count() and np.nanmin(u_p) < 0 < np.nanmax(u_p):
+            ax.contour(xp * CM, z * CM, u_p.T, levels=[0.0], colors="m", linewidths=1.3)
+        mark_layer(ax, F)
+        ax.set_xlim(xe[0], xe[-1])
+        ax.set_xlabel("axial position x (cm)")
+    axes[0].set_ylabel("z' normal to the free surface (cm)")
+    axes[0].set_ylim(zlo * CM, zhi * CM)
+    axes[0].set_title("large-particle fraction f_large")
+    axes[1].set_title("solid volume fraction φ")
+    fig.legend(handles=layer_handles(F), loc="lower center", ncol=2, frameon=False)
+    fig.suptitle(f"{run.label}: x-z' maps at y' = 0 (cells {F.attrs.get('dx', 0) * CM:.2g} cm x "
+                 f"{F.attrs.get('dz', 0) * 1000:.2g} mm, {F.attrs.get('dy', 0) * CM:.2g} cm along the slope), "
+                 f"{window_text(F)}", fontsize=10)
+    fig.tight_layout(rect=(0, 0.1, 1, 1))
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def nice_number(v: float) -> float:
+    """The nearest (in log) of 1, 2, 5 times a power of ten."""
+    e = np.floor(np.log10(v))
+    cands = np.array([1, 2, 5, 10]) * 10 ** e
+    return float(cands[np.argmin(np.abs(np.log(cands / v)))])
+
+
+def fig_displacement(run: Run, path: str):
+    F = run_fields(run)
+    if "displacement_start" not in F or F["displacement_start"].size == 0:
+        raise Skip("no displacement start points (no cell with phi >= 0.3 on y' = 0)")
+    start = F["displacement_start"].reshape(-1, 2)
+    w_l, w_s = F["weight_large"], F["weight_small"]
+    sets = [("all particles", F["displacement"], w_l + w_s, "φ", "viridis", "loop time (s)"),
+            ("large", F["displacement_large"], w_l, "f_l φ", "Reds", "weight f_large φ at the start"),
+            ("small", F["displacement_small"], w_s, "f_s φ", "Blues", "weight f_small φ at the start")]
+    # one magnification for the three panels, so that arrow lengths compare: the longest
+    # arrows (95th percentile) about the spacing of the start points (no overlap)
+    lengths = np.concatenate([np.hypot(d[:, 0], d[:, 1]) for _, d, *_ in sets])
+    lengths = lengths[np.isfinite(lengths) & (lengths > 0)]
+    if not len(lengths):
+        raise Skip("no closed loop in the displacement maps")
+    spacing = [np.diff(np.unique(start[:, k])) for k in (0, 1)]
+    spacing = np.concatenate([s[s > 1e-9] for s in spacing])
+    spacing = float(spacing.min()) if len(spacing) else float(np.ptp(start[:, 1]) or 0.01)
+    mag = nice_number(spacing / np.percentile(lengths, 95))
+    key = nice_number(np.percentile(lengths, 95))                        # m
+    lo, hi = field_zlim(F)
+    lo, hi = min(lo, start[:, 1].min() - spacing), max(hi, start[:, 1].max() + spacing)
+    x0 = 0.0
+    x1 = run.length if run.scene else float(start[:, 0].max() + 0.5 * F.attrs.get("dx", spacing))
+    fig, axes = plt.subplots(1, 3, figsize=(15, 5.8), sharey=True)
+    q = None
+    for ax, (name, d, w, wname, cmap, clab) in zip(axes, sets):
+        ok = np.all(np.isfinite(d), axis=1)
+        c = d[ok, 2] if name == "all particles" else w[ok]
+        if name == "all particles":
+            norm = Normalize(np.nanmin(c), np.nanmax(c)) if ok.any() else None
+        else:      # weight 0 drawn pale but visible
+            norm = Normalize(0, max(float(np.max(w, initial=0)), 1e-9))
+            cmap = ListedColormap(plt.get_cmap(cmap)(np.linspace(0.2, 1, 256)))
+        ax.plot(start[:, 0] * CM, start[:, 1] * CM, ".", color="0.6", ms=2, zorder=1)
+        if (~ok).any():
+            ax.plot(start[~ok, 0] * CM, start[~ok, 1] * CM, "x", color="0.3", ms=5, mew=0.8, zorder=2)
+        if ok.any():
+            q = ax.quiver(start[ok, 0] * CM, start[ok, 1] * CM, d[ok, 0] * CM * mag, d[ok, 1] * CM * mag, c,
+                          cmap=cmap, norm=norm, angles="xy", scale_units="xy", scale=1, width=0.008,
+                          zorder=3)
+            fig.colorbar(q, ax=ax, pad=0.02).set_label(clab)
+            ww = w[ok]
+            if ww.sum() > 0:
+                mx, mz = (float(np.sum(ww * d[ok, k]) / ww.sum()) for k in (0, 1))
+                mean = f"mean (dx, dz') = ({mx * 1000:+.2f}, {mz * 1000:+.2f}) mm, weight {wname}"
+            else:
+                mean = "weights all 0"
+            stats = (f"{ok.sum()} loops drawn, {(~ok).sum()} not closed (x, not drawn), "
+                     f"loop time {np.mean(d[ok, 2]):.2f} s\n{mean}")
+        else:
+            stats = f"no closed loop ({len(d)} start points)"
+        mark_layer(ax, F)
+        ax.set_title(f"{name}: {stats}", loc="left", fontsize=8.5)
+        ax.set_xlim(x0 * CM, x1 * CM)
+        ax.set_xlabel("axial position x (cm)")
+    axes[0].set_ylim(lo * CM, hi * CM)
+    axes[0].set_ylabel("z' of the start point on y' = 0 (cm)")
+    fig.legend(handles=layer_handles(F, contours=False), loc="lower center", ncol=2, frameon=False)
+    if q is not None:
+        axes[-1].quiverkey(q, 0.93, 0.03, key * CM * mag, f"{key * 1000:g} mm (true length)", labelpos="W",
+                           coordinates="figure", color="k")
+    fig.suptitle(f"{run.label}: displacement (dx, dz') after one loop through the averaged velocity field, "
+                 f"arrows magnified x{mag:g}; {window_text(F)}", fontsize=10)
+    fig.tight_layout(rect=(0, 0.07, 1, 1))
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def field_summary(F, below=BELOW) -> dict:
+    """phi in the flowing layer (flow_bottom_z..surface_z) of the depth profile against the
+    bed just below it, in z' = flow_bottom_z - below[0] .. flow_bottom_z - below[1]. The
+    band is fixed in metres (the same region for every size ratio), starts 5 mm under the
+    layer (past the creep, 2.5 small diameters) and spans 5 mm (several layering periods)."""
+    z, phi = F.z_normal, F["profile_phi"]
+    top, bot = F.surface_z, F.flow_bottom_z
+    out = dict(surface=top, bottom=bot, band=(bot - below[0], bot - below[1]), z_max=np.nan, phi_max=np.nan,
+               phi_layer=np.nan, phi_below=np.nan, ratio=np.nan)
+    if not (np.isfinite(top) and np.isfinite(bot)):
+        return out
+    layer = (z >= bot) & (z <= top) & np.isfinite(phi)
+    if layer.any():
+        k = np.where(layer)[0][np.argmax(phi[layer])]
+        out.update(z_max=float(z[k]), phi_max=float(phi[k]), phi_layer=float(np.mean(phi[layer])))
+    band = (z >= out["band"][0]) & (z <= out["band"][1]) & (phi >= 0.3)    # not the wall
+    if band.any():
+        out["phi_below"] = float(np.mean(phi[band]))
+    if out["phi_below"] > 0:
+        out["ratio"] = out["phi_max"] / out["phi_below"]
+    return out
+
+
+def summary_line(run: Run, s: dict) -> str:
+    lab = size_ratio_label(run)
+    name = f"field_profile {run.label}{f' ({lab})' if lab else ''}"
+    if not (np.isfinite(s["surface"]) and np.isfinite(s["bottom"])):
+        return (f"{name}: no flowing layer found (surface_z = {s['surface']:.4g} m, "
+                f"flow_bottom_z = {s['bottom']:.4g} m)")
+    return (f"{name}: flowing layer z' = {s['bottom'] * CM:.2f}.."
+            f"{s['surface'] * CM:.2f} cm: phi max {s['phi_max']:.3f} at z' = {s['z_max'] * CM:.2f} cm "
+            f"(layer mean {s['phi_layer']:.3f}); bed below, z' = {s['band'][0] * CM:.2f}..{s['band'][1] * CM:.2f} cm: "
+            f"phi {s['phi_below']:.3f}; max/below = {s['ratio']:.3f} (excess {100 * (s['ratio'] - 1):+.1f} %)")
+
+
+def fig_field_profile(runs: list[Run], path: str, below=BELOW):
+    have = []
+    for r in runs:
+        try:
+            have.append((r, run_fields(r)))
+        except Skip as e:
+            note(f"field_profile: {r.label} left out: {e}")
+    if not have:
+        raise Skip("no run with /fields")
+    from matplotlib.lines import Line2D
+    fig, axes = plt.subplots(1, 3, figsize=(12, 6.4), sharey=True)
+    lines, lo, hi = [], 0.0, 0.0
+    labels = [r.label for r, _ in have]
+    if len(set(labels)) < len(labels):
+        labels = [os.path.relpath(r.dir) for r, _ in have]
+    for k, ((r, F), lab) in enumerate(zip(have, labels)):
+        col = f"C{k}"
+        z = F.z_normal * CM
+        phi = F["profile_phi"]
+        dense = np.nan_to_num(phi) >= DILUTE
+        s = field_summary(F, below)
+        lines.append(summary_line(r, s))
+        rl = size_ratio_label(r)
+        axes[0].plot(phi, z, color=col, lw=1.3, label=f"{lab} ({rl})" if rl else lab)
+        axes[1].plot(np.where(dense, F["profile_f_large"], np.nan), z, color=col, lw=1.3)
+        axes[2].plot(np.where(dense, F["profile_v_down"], np.nan) * CM, z, color=col, lw=1.3)
+        if np.isfinite(s["phi_max"]):
+            axes[0].plot(s["phi_max"], s["z_max"] * CM, "o", mfc="none", mec=col, ms=7)
+        if np.isfinite(s["phi_below"]):
+            axes[0].axhspan(s["band"][0] * CM, s["band"][1] * CM, color=col, alpha=0.12, lw=0)
+            axes[0].plot([s["phi_below"]] * 2, np.array(s["band"]) * CM, color=col, lw=3, alpha=0.6)
+        for a in axes:
+            mark_layer(a, F, color_surface=col, color_bottom=col)
+        zl = field_zlim(F)
+        lo, hi = (zl if k == 0 else (min(lo, zl[0]), max(hi, zl[1])))
+        tw = f"t = {F.t_start:.2f}-{F.t_end:.2f} s, {F.n_samples} samples"
+        axes[2].text(0.98, 0.02 + 0.05 * k, f"{lab}: {tw}", color=col, transform=axes[2].transAxes,
+                     ha="right", va="bottom", fontsize=8)
+    ax = axes[0]
+    ax.axvline(0.3, color="0.5", ls=":", lw=0.8)
+    ax.set_xlim(0, 0.8)
+    ax.set_xlabel("solid volume fraction φ")
+    ax.set_ylabel("z' normal to the free surface (cm)")
+    ax.set_ylim(lo * CM, hi * CM)
+    leg = ax.legend(loc="upper right", fontsize=8, title="run")
+    ax.add_artist(leg)
+    ax.legend(handles=[Line2D([], [], color="0.3", ls=":", lw=0.9, label="free surface (φ = 0.3)"),
+                       Line2D([], [], color="0.3", ls="--", lw=0.9, label="flowing-layer bottom (u_y' = 0)"),
+                       Line2D([], [], ls="", marker="o", mfc="none", mec="0.3", label="max φ in the layer"),
+                       Line2D([], [], color="0.3", lw=3, alpha=0.6,
+                              label=f"bed {below[1] * 1000:g}-{below[0] * 1000:g} mm below the layer")],
+              loc="lower left", fontsize=8)
+    axes[1].axvline(0.5, color="0.5", ls=":", lw=0.8)
+    axes[1].set_xlim(0, 1)
+    axes[1].set_xlabel("f_large = φ_large / φ")
+    axes[2].axvline(0, color="0.5", ls=":", lw=0.8)
+    axes[2].set_xlabel("downhill velocity u_y' (cm/s)")
+    for a in axes:
+        a.grid(alpha=0.3)
+    dy = have[0][1].attrs.get("dy", np.nan)
+    fig.suptitle(f"depth profiles from the in-situ fields: slab of {dy * CM:.2g} cm around y' = 0, "
+                 f"averaged over x", fontsize=11)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+    return lines
+
+
 # ---- driver ------------------------------------------------------------------------------
 
 def summary_depth(dp, delta, run: Run):
@@ -490,6 +794,9 @@ def main(argv=None) -> int:
     ap.add_argument("--dz", type=float, help="depth-profile bin width (m), default: small diameter / 8")
     ap.add_argument("--half-width", type=float, default=0.005,
                     help="half-width of the depth-profile slab along the slope (m), default 0.005")
+    ap.add_argument("--below", nargs=2, type=float, default=BELOW, metavar=("D0", "D1"),
+                    help="field_profile: reference band of the bed from D0 to D1 (m) below the "
+                         f"flowing-layer bottom (default {BELOW[0]:g} {BELOW[1]:g})")
     ap.add_argument("--frange", type=float,
                     help="space-time colour range 0.5 ± FRANGE (default: from the data, at least 0.1)")
     args = ap.parse_args(argv)
@@ -541,8 +848,16 @@ def main(argv=None) -> int:
                     note(f"{prefix}depth_profile.png: the bed looks unsettled in this window (phi max "
                          f"{np.nanmax(res[0].phi):.2f}, flowing layer {'not found' if res[1] is None else 'found'}); "
                          f"use a later --window or a longer run")
+        if "layer_maps" in wanted:
+            make("layer_maps", fig_layer_maps, run, prefix=prefix)
+        if "displacement" in wanted:
+            make("displacement", fig_displacement, run, prefix=prefix)
     if "iseg" in wanted:
         make("iseg", fig_iseg, runs)
+    if "field_profile" in wanted:
+        below = tuple(sorted(args.below, reverse=True))
+        for line in make("field_profile", lambda rs, p: fig_field_profile(rs, p, below), runs) or []:
+            print(line)
 
     print(f"files written ({len(written)}, {time.perf_counter() - t_start:.1f} s):")
     for p in written:

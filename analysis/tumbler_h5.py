@@ -7,6 +7,9 @@
     run.series_units("wall_torque")      # "N m"
     for snap in run.snapshots: print(snap.name, snap.time, snap.step)
     s = run.load_snapshot(-1)            # dict of arrays + attrs (time, step, ...)
+    if run.has_fields:                   # time-averaged fields in the flowing-layer frame
+        fl = run.load_fields()
+        fl.z_normal, fl["map_phi"], fl.surface_z, fl.units["velocity"]
 
 Species are indexed in alphabetical order of their names in the scene
 (run.species_names); run.large_species is the index of the species with the
@@ -57,6 +60,82 @@ def run_label(path: str) -> str:
     return stem
 
 
+def _attr_value(v):
+    """Numeric attrs as Python floats/ints, text as str."""
+    if isinstance(v, (bytes, np.bytes_, str)):
+        return _text(v)
+    if isinstance(v, np.ndarray) and v.shape == ():
+        v = v[()]
+    return v.item() if isinstance(v, np.generic) else v
+
+
+@dataclass
+class Fields:
+    """The /fields group: time-averaged fields in the flowing-layer frame
+    (x axial, y' downhill, z' along the surface normal, 0 at the free surface).
+    arrays: every dataset by name (x, y_down, z_normal, phi, f_large, velocity*,
+    profile_*, map_*, displacement*, weight_*); attrs: n_samples, t_start, t_end,
+    dx, dy, dz, surface_z, flow_bottom_z (NaN when not found), frame."""
+    arrays: dict
+    units: dict
+    attrs: dict
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.arrays[name]
+
+    def __contains__(self, name: str) -> bool:
+        return name in self.arrays
+
+    def _attr(self, name: str) -> float:
+        return float(self.attrs.get(name, float("nan")))
+
+    @property
+    def x(self) -> np.ndarray:
+        return self.arrays["x"]
+
+    @property
+    def y_down(self) -> np.ndarray:
+        return self.arrays["y_down"]
+
+    @property
+    def z_normal(self) -> np.ndarray:
+        return self.arrays["z_normal"]
+
+    @property
+    def shape(self) -> tuple:
+        """(nx, ny, nz)"""
+        return len(self.x), len(self.y_down), len(self.z_normal)
+
+    @property
+    def iy0(self) -> int:
+        """Index of the y' = 0 cell (the one the maps and profiles are taken in)."""
+        return len(self.y_down) // 2
+
+    @property
+    def surface_z(self) -> float:
+        return self._attr("surface_z")
+
+    @property
+    def flow_bottom_z(self) -> float:
+        return self._attr("flow_bottom_z")
+
+    @property
+    def n_samples(self) -> int:
+        return int(self._attr("n_samples")) if np.isfinite(self._attr("n_samples")) else 0
+
+    @property
+    def t_start(self) -> float:
+        return self._attr("t_start")
+
+    @property
+    def t_end(self) -> float:
+        return self._attr("t_end")
+
+    def map_velocity(self, component: int, which: str = "velocity") -> np.ndarray:
+        """(nx, nz) map at y' = 0 of one velocity component (0: x, 1: y', 2: z')."""
+        return self.arrays[which][:, self.iy0, :, component]
+
+
 @dataclass(frozen=True)
 class SnapshotInfo:
     name: str      # group name under /snapshots (zero-padded step)
@@ -86,6 +165,7 @@ class Run:
                     snaps.append(SnapshotInfo(name, t, step))
             snaps.sort(key=lambda s: s.step)
             self.snapshots: list[SnapshotInfo] = snaps
+            self.has_fields = "fields" in f and isinstance(f["fields"], h5py.Group)
         toml_text = self.attrs.get("scene_toml", "")
         self.scene: dict = tomllib.loads(toml_text) if toml_text else {}
 
@@ -171,6 +251,18 @@ class Run:
                 out[k] = v.item() if isinstance(v, np.generic) else v
         out["name"] = name
         return out
+
+    # ---- time-averaged fields ------------------------------------------------
+    def load_fields(self) -> Fields:
+        """The /fields group (KeyError if the run has none: see has_fields)."""
+        with h5py.File(self.path, "r") as f:
+            if "fields" not in f:
+                raise KeyError(f"{self.path}: no /fields group (no [fields] window in the scene?)")
+            g = f["fields"]
+            arrays = {k: np.asarray(d[()], dtype=float) for k, d in g.items() if isinstance(d, h5py.Dataset)}
+            units = {k: _text(d.attrs.get("units", "")) for k, d in g.items() if isinstance(d, h5py.Dataset)}
+            attrs = {k: _attr_value(v) for k, v in g.attrs.items()}
+        return Fields(arrays, units, attrs)
 
     def __repr__(self) -> str:
         return (f"Run({self.path!r}: {self.attrs.get('n_particles', '?')} particles, "

@@ -7,6 +7,9 @@
 // carried to the new list by matching (owner, neighbor gid) pairs.
 #pragma once
 #include "bin.hpp"
+#ifdef TUMBLER_HAVE_KOKKOS_KERNELS
+#include <KokkosKernels_SparseUtils.hpp>
+#endif
 
 namespace tumbler {
 
@@ -53,6 +56,25 @@ KOKKOS_INLINE_FUNCTION void for_each_candidate(const CellGrid<Real>& g, const Bi
   }
 }
 
+// Carry the tangential histories of row i (gid-sorted, slots [begin, end))
+// from its old row (also gid-sorted) by a merge; pairs not in it start at 0.
+template <class Real, class Space>
+KOKKOS_INLINE_FUNCTION void carry_history(const NeighborList<Real, Space>& old, int old_row, const NeighborList<Real, Space>& out,
+                                          int begin, int end) {
+  int q = 0, q_end = 0;
+  if (old_row >= 0) { q = old.offsets(old_row); q_end = old.offsets(old_row + 1); }
+  for (int a = begin; a < end; ++a) {
+    while (q < q_end && old.nbr_gid(q) < out.nbr_gid(a)) ++q;
+    const bool found = q < q_end && old.nbr_gid(q) == out.nbr_gid(a);
+    for (int d = 0; d < 3; ++d) out.hist(a, d) = found ? old.hist(q, d) : Real(0);
+  }
+}
+
+// How the rows get their gid order: an insertion sort fused into the fill
+// kernel, or Kokkos Kernels' CRS sort (sort_crs_matrix, keys = gids, values
+// = entry indices) after an unsorted fill. Both give the same lists.
+enum class RowSort { fused, kokkos_kernels };
+
 // Build `out` for owned rows [0, n_local). `old` is the previous list and
 // old_row[i] the row that particle i had in it (-1: none, e.g. new arrival);
 // histories of pairs present in both lists are carried over, others start at 0.
@@ -61,7 +83,7 @@ void build_neighbor_list(const Space& space, const CellGrid<Real>& grid, const B
                          const Particles<Real, Space>& p, Real length, Real skin,
                          const NeighborList<Real, Space>& old,
                          Kokkos::View<const int*, typename Space::memory_space> old_row,
-                         bool has_history, NeighborList<Real, Space>& out) {
+                         bool has_history, NeighborList<Real, Space>& out, RowSort row_sort = RowSort::fused) {
   using Mem = typename Space::memory_space;
   const int n = p.n_local;
   if (int(out.offsets.extent(0)) < n + 1)
@@ -95,11 +117,9 @@ void build_neighbor_list(const Space& space, const CellGrid<Real>& grid, const B
   out.n_slots = total;
   auto nbr = out.nbr;
   auto nbr_gid = out.nbr_gid;
-  auto hist = out.hist;
-  auto old_offsets = old.offsets;
-  auto old_gid = old.nbr_gid;
-  auto old_hist = old.hist;
   const bool carry = has_history && old.n_slots > 0;
+  const bool fused = row_sort == RowSort::fused;
+  const NeighborList<Real, Space> list = out;
   Kokkos::parallel_for(
       "tumbler::neighbor::fill_sort_carry", Kokkos::RangePolicy<Space>(space, 0, n), KOKKOS_LAMBDA(int i) {
         const int begin = offsets(i);
@@ -109,6 +129,7 @@ void build_neighbor_list(const Space& space, const CellGrid<Real>& grid, const B
           nbr_gid(k) = p.gid(j);
           ++k;
         });
+        if (!fused) return;
         const int end = k;
         // rows are short (about 10 to 40 entries): insertion sort by gid
         for (int a = begin + 1; a < end; ++a) {
@@ -119,15 +140,21 @@ void build_neighbor_list(const Space& space, const CellGrid<Real>& grid, const B
           nbr_gid(b + 1) = key;
           nbr(b + 1) = val;
         }
-        if (!has_history) return;
-        // merge with the old row (also gid-sorted) to carry histories over
-        int q = 0, q_end = 0;
-        if (carry && old_row(i) >= 0) { q = old_offsets(old_row(i)); q_end = old_offsets(old_row(i) + 1); }
-        for (int a = begin; a < end; ++a) {
-          while (q < q_end && old_gid(q) < nbr_gid(a)) ++q;
-          const bool found = q < q_end && old_gid(q) == nbr_gid(a);
-          for (int d = 0; d < 3; ++d) hist(a, d) = found ? old_hist(q, d) : Real(0);
-        }
+        if (has_history) carry_history(old, carry ? old_row(i) : -1, list, begin, end);
+      });
+  if (fused) return;
+#ifdef TUMBLER_HAVE_KOKKOS_KERNELS
+  using Range = Kokkos::pair<int, int>;
+  KokkosKernels::Impl::sort_crs_matrix<Space>(Kokkos::subview(offsets, Range(0, n + 1)),
+                                              Kokkos::subview(nbr_gid, Range(0, total)),
+                                              Kokkos::subview(nbr, Range(0, total)));
+#else
+  Kokkos::abort("tumbler: built without Kokkos Kernels (neighbor.row_sort = kokkos-kernels)");
+#endif
+  if (!has_history) return;
+  Kokkos::parallel_for(
+      "tumbler::neighbor::carry", Kokkos::RangePolicy<Space>(space, 0, n), KOKKOS_LAMBDA(int i) {
+        carry_history(old, carry ? old_row(i) : -1, list, offsets(i), offsets(i + 1));
       });
 }
 

@@ -39,3 +39,9 @@ foreach(t threads_bitwise restart_bitwise fields_restart sigterm_restart corrupt
                                  ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_${t})
   set_tests_properties(cli_${t} PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false;TUMBLER_PY=${TUMBLER_PY};MPIRUN=${TUMBLER_MPIRUN}")
 endforeach()
+
+# Python analysis checks (analysis/test_*.py exit non-zero on failure)
+foreach(t profiles fields)
+  add_test(NAME analysis_${t} COMMAND ${TUMBLER_PY} ${CMAKE_SOURCE_DIR}/analysis/test_${t}.py)
+  set_tests_properties(analysis_${t} PROPERTIES ENVIRONMENT "MPLBACKEND=Agg")
+endforeach()

@@ -98,3 +98,12 @@ TEST_CASE("the fields window is checked", "[scene][errors]") {
   CHECK(s.fields_end == s.duration);
   CHECK_FALSE(make_scene().fields);
 }
+
+TEST_CASE("the neighbor row sort is one of the known ones", "[scene][errors]") {
+  CHECK_THAT(error_of({"neighbor.row_sort=bubble"}), Catch::Contains("neighbor.row_sort"));
+#ifdef TUMBLER_HAVE_KOKKOS_KERNELS
+  CHECK(make_scene({"neighbor.row_sort=kokkos-kernels"}).row_sort_kk);
+#else
+  CHECK_THAT(error_of({"neighbor.row_sort=kokkos-kernels"}), Catch::Contains("built without Kokkos Kernels"));
+#endif
+}

@@ -28,6 +28,11 @@ std::string build_info() {
   o << "\n";
   o << "default execution space: " << Kokkos::DefaultExecutionSpace::name()
     << " (concurrency " << Kokkos::DefaultExecutionSpace::concurrency() << ")\n";
+#ifdef TUMBLER_HAVE_KOKKOS_KERNELS
+  o << "Kokkos Kernels: yes (neighbor.row_sort = \"kokkos-kernels\" available)\n";
+#else
+  o << "Kokkos Kernels: no\n";
+#endif
   char mpi_version[MPI_MAX_LIBRARY_VERSION_STRING];
   int len = 0;
   MPI_Get_library_version(mpi_version, &len);

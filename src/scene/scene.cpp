@@ -69,7 +69,8 @@ const std::map<std::string, std::vector<KeySpec>>& schema() {
       {"neighbor",
        {{"skin", Kind::real, false, 0, 1, nullptr, "Verlet skin (m), default 0.25 x smallest diameter"},
         {"reorder", Kind::boolean, false, 0, 0, nullptr, "sort particles by cell at rebuilds"},
-        {"evaluate_pairs", Kind::text, false, 0, 0, "once|both", "contact evaluation strategy (same results)"}}},
+        {"evaluate_pairs", Kind::text, false, 0, 0, "once|both", "contact evaluation strategy (same results)"},
+        {"row_sort", Kind::text, false, 0, 0, "fused|kokkos-kernels", "how list rows are sorted by gid (same results)"}}},
       {"output",
        {{"dir", Kind::text, false, 0, 0, nullptr, "output directory"},
         {"series_every", Kind::real, false, 0, kInf, nullptr, "time-series interval (s)"},
@@ -364,6 +365,12 @@ Scene build(toml::table& root, const std::string& file) {
   s.skin = r.real("neighbor", "skin", 0.25 * d_min);
   s.reorder = r.boolean("neighbor", "reorder", true);
   s.pairs_once = r.text("neighbor", "evaluate_pairs", "both") == "once";
+  s.row_sort_kk = r.text("neighbor", "row_sort", "fused") == "kokkos-kernels";
+#ifndef TUMBLER_HAVE_KOKKOS_KERNELS
+  if (s.row_sort_kk)
+    r.fail("neighbor.row_sort", "this tumbler was built without Kokkos Kernels; use \"fused\" or rebuild with "
+                                "scripts/setup (it builds Kokkos Kernels) or -DKokkosKernels_ROOT=...");
+#endif
 
   s.out_dir = r.text("output", "dir", "");
   s.series_every = r.real("output", "series_every", 0.01);

@@ -190,7 +190,8 @@ void Simulation<Real, ExecSpace>::rebuild(bool wrap, bool reset_build_positions,
   timed("rebuild::bin", [&] { bin_particles(space, grid, length, p_, p_.n_total(), bins_); });
   timed("rebuild::neighbor", [&] {
     build_neighbor_list(space, grid, bins_, p_, length, build_skin, list_,
-                        Kokkos::View<const int*, Mem>(old_row_), scene_.tangential, spare_);
+                        Kokkos::View<const int*, Mem>(old_row_), scene_.tangential, spare_,
+                        scene_.row_sort_kk ? RowSort::kokkos_kernels : RowSort::fused);
     std::swap(list_, spare_);
     prepare_pairs(space, params_.table, p_, list_);
   });

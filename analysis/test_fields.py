@@ -1,0 +1,249 @@
+"""Checks of the /fields reader (tumbler_h5.Fields) and the figures made from it, on a
+synthetic run file with analytic content. Run: /usr/bin/python3 analysis/test_fields.py"""
+
+import contextlib
+import io
+import os
+import sys
+import tempfile
+import traceback
+
+import h5py
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import figures as FG  # noqa: E402  (sets the Agg backend)
+from tumbler_h5 import Run  # noqa: E402
+
+NX, NY, NZ = 4, 5, 80
+DX, DY, DZ = 0.01, 0.01, 0.0005
+Z_LO = -0.035
+SURFACE, BOTTOM = 0.0, -0.01
+CENTRE, THETA = np.array([0.02, -0.015]), 0.1       # rigid rotation of the displacement set
+
+SCENE = """
+seed = 1
+[tumbler]
+diameter = 0.06
+length = 0.04
+rpm = 15.0
+[species.large]
+diameter = 0.004
+density = 1308.0
+[species.small]
+diameter = 0.002
+density = 1308.0
+"""
+
+
+def coords():
+    x = (np.arange(NX) + 0.5) * DX
+    y = (np.arange(NY) - NY // 2) * DY               # the middle cell centred on y' = 0
+    z = Z_LO + (np.arange(NZ) + 0.5) * DZ
+    return x, y, z
+
+
+def phi_of(z):
+    return np.clip(0.3 - 10 * z, 0, 0.6)             # 0.3 at the surface z' = 0
+
+
+def f_large_of(z):
+    return np.clip(0.5 + 10 * z, 0, 1)               # large on top
+
+
+def v_down_of(z):
+    return 10 * (z - BOTTOM)                         # changes sign at the flowing-layer bottom
+
+
+def rotate(p, theta):
+    c, s = np.cos(theta), np.sin(theta)
+    q = p - CENTRE
+    return np.column_stack([c * q[:, 0] - s * q[:, 1], s * q[:, 0] + c * q[:, 1]]) + CENTRE
+
+
+def write_run(directory, fields=True, surface=SURFACE, bottom=BOTTOM):
+    os.makedirs(directory, exist_ok=True)
+    path = os.path.join(directory, "tumbler.h5")
+    x, y, z = coords()
+    with h5py.File(path, "w") as f:
+        f.attrs["scene_toml"] = SCENE
+        f.attrs["n_particles"] = 1000
+        f.attrs["species_names"] = "large,small"
+        f.attrs["large_species"] = 0
+        s = f.create_group("series")
+        t = s.create_dataset("time", data=np.linspace(0, 1, 11))
+        t.attrs["units"] = "s"
+        s.create_dataset("i_seg", data=np.linspace(0, 0.1, 11)).attrs["units"] = "1"
+        if not fields:
+            return path
+        g = f.create_group("fields")
+        attrs = dict(n_samples=31.0, t_start=1.0, t_end=1.6, dx=DX, dy=DY, dz=DZ, surface_z=surface,
+                     flow_bottom_z=bottom)
+        for k, v in attrs.items():
+            g.attrs[k] = v
+        g.attrs["frame"] = "x axial; y_down downhill; z_normal along the surface normal"
+
+        def put(name, a, units):
+            g.create_dataset(name, data=np.asarray(a, dtype=float)).attrs["units"] = units
+
+        put("x", x, "m")
+        put("y_down", y, "m")
+        put("z_normal", z, "m")
+        phi3 = np.broadcast_to(phi_of(z), (NX, NY, NZ))
+        fl3 = np.broadcast_to(f_large_of(z), (NX, NY, NZ))
+        vel = np.zeros((NX, NY, NZ, 3))
+        vel[..., 1] = v_down_of(z)
+        put("phi", phi3, "1")
+        put("f_large", fl3, "1")
+        for name in ("velocity", "velocity_large", "velocity_small"):
+            put(name, vel, "m/s (x, y', z')")
+        put("profile_phi", phi_of(z), "1")
+        put("profile_f_large", f_large_of(z), "1")
+        put("profile_v_down", v_down_of(z), "m/s")
+        put("map_phi", phi3[:, NY // 2], "1")
+        put("map_f_large", fl3[:, NY // 2], "1")
+        zs = z[(phi_of(z) >= 0.3)][::4]
+        start = np.array([(xx, zz) for xx in x for zz in zs])
+        d_all = np.column_stack([rotate(start, THETA) - start, np.full(len(start), 2.0)])
+        d_large = np.column_stack([rotate(start, 0.5 * THETA) - start, np.full(len(start), 2.1)])
+        d_small = np.column_stack([rotate(start, -0.5 * THETA) - start, np.full(len(start), 1.9)])
+        d_large[3] = np.nan                          # a loop that did not close
+        put("displacement_start", start, "m (x, z')")
+        put("displacement", d_all, "m, m, s (dx, dz', loop time)")
+        put("displacement_large", d_large, "m, m, s (dx, dz', loop time)")
+        put("displacement_small", d_small, "m, m, s (dx, dz', loop time)")
+        fs = f_large_of(start[:, 1])
+        put("weight_large", fs * phi_of(start[:, 1]), "1 (f_large phi at the start)")
+        put("weight_small", (1 - fs) * phi_of(start[:, 1]), "1 (f_small phi at the start)")
+    return path
+
+
+def assert_png(path):
+    assert os.path.isfile(path), f"{path} not written"
+    with open(path, "rb") as f:
+        head = f.read(8)
+    assert head == b"\x89PNG\r\n\x1a\n" and os.path.getsize(path) > 10_000, f"{path}: not a PNG with content"
+
+
+@contextlib.contextmanager
+def quiet():
+    """The figure code prints notes; keep the test output short."""
+    with contextlib.redirect_stdout(io.StringIO()) as buf:
+        yield buf
+
+
+def test_reader():
+    with tempfile.TemporaryDirectory() as d:
+        run = Run(write_run(os.path.join(d, "synthetic")))
+        assert run.has_fields and run.label == "synthetic"
+        F = run.load_fields()
+        x, y, z = coords()
+        assert F.shape == (NX, NY, NZ)
+        assert F.iy0 == NY // 2 and F.y_down[F.iy0] == 0.0
+        assert np.allclose(F.x, x) and np.allclose(F.z_normal, z)
+        assert F["phi"].shape == (NX, NY, NZ) and F["velocity"].shape == (NX, NY, NZ, 3)
+        assert F["map_phi"].shape == (NX, NZ) and F["profile_phi"].shape == (NZ,)
+        assert np.allclose(F["profile_phi"], phi_of(z)) and np.allclose(F["map_phi"][2], phi_of(z))
+        assert np.allclose(F.map_velocity(1), v_down_of(z)[None, :].repeat(NX, 0))
+        assert F.units["velocity"] == "m/s (x, y', z')" and F.units["profile_v_down"] == "m/s"
+        assert F.surface_z == SURFACE and F.flow_bottom_z == BOTTOM
+        assert F.n_samples == 31 and isinstance(F.n_samples, int) and (F.t_start, F.t_end) == (1.0, 1.6)
+        assert isinstance(F.attrs["frame"], str) and "z_normal" in F
+        # the displacement set is a rigid rotation: distances to the centre are kept
+        start, d = F["displacement_start"], F["displacement"]
+        assert start.shape[1] == 2 and d.shape == (len(start), 3)
+        r0 = np.hypot(*(start - CENTRE).T)
+        r1 = np.hypot(*(start + d[:, :2] - CENTRE).T)
+        assert np.allclose(r0, r1, rtol=1e-12)
+        assert np.isnan(F["displacement_large"][3]).all() and np.isfinite(F["displacement_small"]).all()
+        assert np.allclose(F["weight_large"] + F["weight_small"], phi_of(start[:, 1]))
+
+
+def test_no_fields():
+    with tempfile.TemporaryDirectory() as d:
+        run = Run(write_run(d, fields=False))
+        assert not run.has_fields
+        try:
+            run.load_fields()
+            raise AssertionError("load_fields without /fields should raise KeyError")
+        except KeyError:
+            pass
+        for fn in (FG.fig_layer_maps, FG.fig_displacement):
+            try:
+                fn(run, os.path.join(d, "x.png"))
+                raise AssertionError(f"{fn.__name__} should skip a run without /fields")
+            except FG.Skip:
+                pass
+        assert not os.path.exists(os.path.join(d, "x.png"))
+
+
+def test_summary():
+    with tempfile.TemporaryDirectory() as d:
+        F = Run(write_run(d)).load_fields()
+        s = FG.field_summary(F, below=(0.010, 0.005))
+        # linear phi: the layer maximum is at its bottom, the band mean at the band middle
+        assert abs(s["z_max"] - BOTTOM) <= DZ and abs(s["phi_max"] - phi_of(BOTTOM)) <= 10 * DZ, s
+        assert abs(s["phi_below"] - phi_of(BOTTOM - 0.0075)) < 1e-9, s
+        assert abs(s["phi_layer"] - phi_of(0.5 * BOTTOM)) < 10 * DZ, s
+        assert abs(s["ratio"] - s["phi_max"] / s["phi_below"]) < 1e-12
+        line = FG.summary_line(Run(d), s)
+        assert "d_l/d_s = 2" in line and "max/below" in line
+    with tempfile.TemporaryDirectory() as d:            # no flowing-layer bottom found
+        F = Run(write_run(d, bottom=np.nan)).load_fields()
+        s = FG.field_summary(F)
+        assert np.isnan(s["phi_max"]) and np.isnan(s["ratio"])
+
+
+def test_figures():
+    with tempfile.TemporaryDirectory() as d:
+        a = Run(write_run(os.path.join(d, "ratio2")))
+        b = Run(write_run(os.path.join(d, "nan_marks"), surface=np.nan, bottom=np.nan))
+        with quiet():
+            for run in (a, b):
+                FG.fig_layer_maps(run, os.path.join(d, f"{run.label}_layer_maps.png"))
+                FG.fig_displacement(run, os.path.join(d, f"{run.label}_displacement.png"))
+            lines = FG.fig_field_profile([a, b], os.path.join(d, "field_profile.png"))
+        assert len(lines) == 2 and lines[0].startswith("field_profile ratio2")
+        for name in ("ratio2_layer_maps", "ratio2_displacement", "nan_marks_layer_maps",
+                     "nan_marks_displacement", "field_profile"):
+            assert_png(os.path.join(d, f"{name}.png"))
+
+
+def test_driver_only():
+    with tempfile.TemporaryDirectory() as d:
+        write_run(os.path.join(d, "run"))
+        out = os.path.join(d, "figs")
+        with quiet() as buf:
+            rc = FG.main([os.path.join(d, "run"), "--out", out, "--only", "layer_maps,displacement,field_profile"])
+        assert rc == 0
+        assert sorted(os.listdir(out)) == ["displacement.png", "field_profile.png", "layer_maps.png"]
+        assert "field_profile run (d_l/d_s = 2)" in buf.getvalue()
+        for p in os.listdir(out):
+            assert_png(os.path.join(out, p))
+        assert all(n in FG.FIGURES for n in ("layer_maps", "displacement", "field_profile"))
+
+
+def test_helpers():
+    assert [FG.nice_number(v) for v in (0.43, 1.4, 1.6, 3.3, 8e-4)] == [0.5, 1.0, 2.0, 5.0, 1e-3]
+    xp, ap = FG.periodic_columns(np.array([0.5, 1.5]), np.array([[1.0], [2.0]]), 2.0)
+    assert np.allclose(xp, [-0.5, 0.5, 1.5, 2.5]) and np.allclose(ap[:, 0], [2, 1, 2, 1])
+    assert np.allclose(FG.cell_edges(np.array([0.5, 1.5, 2.5]), 1.0), [0, 1, 2, 3])
+
+
+def main():
+    tests = [v for k, v in sorted(globals().items()) if k.startswith("test_") and callable(v)]
+    failed = 0
+    for t in tests:
+        try:
+            t()
+            print(f"ok   {t.__name__}")
+        except Exception:
+            failed += 1
+            print(f"FAIL {t.__name__}")
+            traceback.print_exc()
+    print(f"{len(tests) - failed}/{len(tests)} passed")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
