@@ -19,44 +19,14 @@ import argparse
 import csv
 import datetime
 import os
-import platform
-import re
-import subprocess
-import sys
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-TUMBLER = os.path.join(ROOT, "build", "tumbler")
-
-
-def run(cmd, env=None):
-    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
-    if p.returncode != 0:
-        sys.exit(f"bench: {' '.join(cmd)} failed:\n{p.stdout[-3000:]}")
-    return p.stdout
-
-
-def cpu_model():
-    try:
-        for line in open("/proc/cpuinfo"):
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor()
+from common import ROOT, TUMBLER, machine, restart_run, run
 
 
 def tumbler_run(scene, settled_dir, steps, out, profile):
     env = dict(os.environ, OMP_PROC_BIND="spread", OMP_PLACES="threads")
-    cmd = [TUMBLER, "run", "--restart", settled_dir, "--out", out, "--set", "time.duration=1e6",
-           "--set", "output.series_every=1e6", "--set", "output.snapshot_every=0",
-           "--set", "output.checkpoint_wall_seconds=0", "--max-steps", str(steps)]
-    if profile:
-        cmd.append("--profile")
-    text = run(cmd, env)
-    m = re.search(r"stepping: ([0-9.]+) s, ([0-9.e+]+) particle-steps/s, ([0-9.]+) neighbors", text)
-    n = int(re.search(r"done: \d+ steps of (\d+) particles", text).group(1))
-    stages = dict((k, float(v)) for k, v in re.findall(r"^  (\S+)\s+([0-9.]+)\s+[0-9.]+ %", text, re.M))
-    return n, float(m.group(1)), float(m.group(2)), float(m.group(3)), stages
+    r = restart_run(settled_dir, steps, out, env=env, profile=profile)
+    return r["n"], r["seconds"], r["rate"], r["neighbors"], r["stages"]
 
 
 def main():
@@ -72,7 +42,7 @@ def main():
     os.makedirs(a.out, exist_ok=True)
     os.makedirs(a.work, exist_ok=True)
     stamp = datetime.datetime.now().strftime("%Y-%m-%d %H:%M")
-    machine = f"{os.cpu_count()} cores, {cpu_model()}"
+    host = machine()
     rows = []
     for scene in a.scenes:
         name = os.path.splitext(os.path.basename(scene))[0]
@@ -90,7 +60,7 @@ def main():
         _, _, _, _, stages = tumbler_run(scene, settled, a.steps, os.path.join(a.work, name + "-p"), True)
         total = sum(stages.values()) or 1.0
         split = " ".join(f"{k}={100 * v / total:.0f}%" for k, v in sorted(stages.items(), key=lambda kv: -kv[1]))
-        rows.append(dict(date=stamp, machine=machine, scene=name, code="tumbler", backend="OpenMP",
+        rows.append(dict(date=stamp, machine=host, scene=name, code="tumbler", backend="OpenMP",
                          workers=os.cpu_count(), n_particles=n, steps=a.steps, seconds=f"{secs:.4f}",
                          particle_steps_per_second=f"{rate:.4g}", note=f"{nbrs:.1f} neighbors/particle; {split}"))
         print(f"[bench] tumbler  {name}: {rate:.4g} particle-steps/s", flush=True)
@@ -99,7 +69,7 @@ def main():
                   os.path.join(settled, "tumbler.h5"), "--snapshot", "last", "--steps", str(a.steps),
                   "--np", str(a.np), "--repeat", str(a.repeat)])
         line = [l for l in lg.splitlines() if l.startswith("liggghts,")][-1].split(",")
-        rows.append(dict(date=stamp, machine=machine, scene=name, code="liggghts-3.8", backend="MPI",
+        rows.append(dict(date=stamp, machine=host, scene=name, code="liggghts-3.8", backend="MPI",
                          workers=a.np, n_particles=int(line[1]), steps=int(line[2]), seconds=line[3],
                          particle_steps_per_second=line[4], note="meshed rotating wall (surface_ang_vel)"))
         print(f"[bench] liggghts {name}: {float(line[4]):.4g} particle-steps/s", flush=True)
@@ -111,7 +81,7 @@ def main():
             w.writeheader()
         w.writerows(rows)
     with open(os.path.join(a.out, "bench.md"), "w") as f:
-        f.write(f"Measured {stamp} on {machine}; {a.steps} steps from a bed settled {a.settle} s; fastest of {a.repeat}.\n\n")
+        f.write(f"Measured {stamp} on {host}; {a.steps} steps from a bed settled {a.settle} s; fastest of {a.repeat}.\n\n")
         f.write("| scene | particles | tumbler (OpenMP, all cores) | LIGGGHTS 3.8 (%d ranks) | ratio |\n|---|---|---|---|---|\n" % a.np)
         for t, l in zip(rows[0::2], rows[1::2]):
             ratio = float(t["particle_steps_per_second"]) / float(l["particle_steps_per_second"])

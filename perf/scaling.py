@@ -14,21 +14,13 @@ Results: OUT/scaling.csv (appended) and OUT/scaling.md.
 import argparse
 import datetime
 import os
-import re
-import subprocess
-import sys
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-TUMBLER = os.path.join(ROOT, "build", "tumbler")
-MPI = ["mpirun", "--oversubscribe"] + (["--allow-run-as-root"] if os.geteuid() == 0 else [])
+from common import ROOT, TUMBLER, machine, restart_run
+from common import run as run_env
 
 
 def run(cmd, threads):
-    env = dict(os.environ, OMP_NUM_THREADS=str(threads), OMP_PROC_BIND="false")
-    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
-    if p.returncode != 0:
-        sys.exit(f"scaling: {' '.join(cmd)} failed:\n{p.stdout[-3000:]}")
-    return p.stdout
+    return run_env(cmd, dict(os.environ, OMP_NUM_THREADS=str(threads), OMP_PROC_BIND="false"))
 
 
 def settle(scene, out, seconds, extra):
@@ -39,16 +31,10 @@ def settle(scene, out, seconds, extra):
 
 
 def measure(settled, ranks, threads, steps, work):
-    cmd = ([] if ranks == 1 else MPI + ["-np", str(ranks)]) + [
-        TUMBLER, "run", "--restart", settled, "--out", work, "--set", "time.duration=1e6",
-        "--set", "output.series_every=1e6", "--set", "output.checkpoint_wall_seconds=0",
-        "--max-steps", str(steps), "--profile", f"--kokkos-threads={threads}"]
-    text = run(cmd, threads)
-    secs = float(re.search(r"stepping: ([0-9.]+) s", text).group(1))
-    n = int(re.search(r"done: \d+ steps of (\d+) particles", text).group(1))
-    stages = dict((k, float(v)) for k, v in re.findall(r"^  (\S+)\s+([0-9.]+)\s+[0-9.]+ %", text, re.M))
-    comm = sum(v for k, v in stages.items() if k in ("halo", "rebuild::halo", "rebuild::migrate"))
-    return n, secs, n * steps / secs, comm / max(sum(stages.values()), 1e-12)
+    env = dict(os.environ, OMP_NUM_THREADS=str(threads), OMP_PROC_BIND="false")
+    r = restart_run(settled, steps, work, [f"--kokkos-threads={threads}"], ranks, env, profile=True)
+    comm = sum(v for k, v in r["stages"].items() if k in ("halo", "rebuild::halo", "rebuild::migrate"))
+    return r["n"], r["seconds"], r["n"] * steps / r["seconds"], comm / max(sum(r["stages"].values()), 1e-12)
 
 
 def main():
@@ -81,7 +67,7 @@ def main():
         for r in rows:
             f.write(f"{stamp},{r[0]},{r[1]},{r[2]},{r[3]},{r[4]},{r[5]:.4f},{r[6]:.4g},{r[7]:.4f}\n")
     with open(os.path.join(a.out, "scaling.md"), "w") as f:
-        f.write(f"Measured {stamp} on {os.cpu_count()} cores; {a.steps} steps from settled beds, fenced stage timers.\n\n")
+        f.write(f"Measured {stamp} on {machine()}; {a.steps} steps from settled beds, fenced stage timers.\n\n")
         f.write("| kind | scene | particles | ranks x threads | particle-steps/s | speed-up | communication share |\n")
         f.write("|---|---|---|---|---|---|---|\n")
         base = {"strong": rows[0][6], "weak": rows[3][6]}

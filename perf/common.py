@@ -1,0 +1,50 @@
+"""Shared by the perf/ scripts: run a command, the machine's name, and one
+measured tumbler run restarted from a settled bed (parsed from its output)."""
+import os
+import platform
+import re
+import subprocess
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+TUMBLER = os.path.join(ROOT, "build", "tumbler")
+MPI = ["mpirun", "--oversubscribe"] + (["--allow-run-as-root"] if os.geteuid() == 0 else [])
+
+
+def run(cmd, env=None):
+    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
+    if p.returncode != 0:
+        sys.exit(f"perf: {' '.join(cmd)} failed:\n{p.stdout[-3000:]}")
+    return p.stdout
+
+
+def cpu_model():
+    try:
+        for line in open("/proc/cpuinfo"):
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor()
+
+
+def machine():
+    return f"{os.cpu_count()} cores, {cpu_model()}"
+
+
+def restart_run(settled, steps, out, extra=(), ranks=1, env=None, profile=False):
+    """Run `steps` steps from the settled bed's newest checkpoint, no output on
+    the way; returns dict(n, seconds (inside the step loop), rate, neighbors,
+    rebuilds (cumulative count printed at the end), stages {name: s})."""
+    cmd = ([] if ranks == 1 else MPI + ["-np", str(ranks)]) + [
+        TUMBLER, "run", "--restart", settled, "--out", out, "--force", "--set", "time.duration=1e6",
+        "--set", "output.series_every=1e6", "--set", "output.snapshot_every=0",
+        "--set", "output.checkpoint_wall_seconds=0", "--max-steps", str(steps)] + list(extra)
+    if profile:
+        cmd.append("--profile")
+    text = run(cmd, env)
+    m = re.search(r"stepping: ([0-9.]+) s, ([0-9.e+]+) particle-steps/s, ([0-9.]+) neighbors", text)
+    done = re.search(r"done: \d+ steps of (\d+) particles.*\((\d+) neighbor rebuilds\)", text)
+    stages = dict((k, float(v)) for k, v in re.findall(r"^  (\S+)\s+([0-9.]+)\s+[0-9.]+ %", text, re.M))
+    return dict(n=int(done.group(1)), seconds=float(m.group(1)), rate=float(m.group(2)),
+                neighbors=float(m.group(3)), rebuilds=int(done.group(2)), stages=stages)
