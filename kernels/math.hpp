@@ -22,6 +22,8 @@ KOKKOS_INLINE_FUNCTION Real tfloor(Real a) { using std::floor; return floor(a); 
 template <class Real>
 KOKKOS_INLINE_FUNCTION Real tpow(Real a, Real b) { using std::pow; return pow(a, b); }
 template <class Real>
+KOKKOS_INLINE_FUNCTION Real tatan2(Real y, Real x) { using std::atan2; return atan2(y, x); }
+template <class Real>
 KOKKOS_INLINE_FUNCTION bool tisfinite(Real a) { using std::isfinite; return isfinite(a); }
 
 template <class Real>

@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cmath>
+#include <random>
 
 #include "diag/displacement.hpp"
 #include "diag/layer_fields.hpp"
@@ -120,4 +121,47 @@ TEST_CASE("the fields grid covers the cross-section with a cell centred on y' = 
   CHECK(f.in_window(0.5));
   CHECK(f.in_window(1.0));  // default end: the run's end
   CHECK_FALSE(LayerFields(make_scene()).enabled());
+}
+
+TEST_CASE("the cylindrical grid keeps every sphere's volume and sees a rigid rotation", "[fields]") {
+  const Scene s = make_scene({"tumbler.diameter=0.06", "tumbler.length=0.03", "fields.start=0.0"});
+  // spheres anywhere in the bed, including over the axis and at the wall,
+  // turning rigidly at omega about +x
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0, 1);
+  const double omega = 1.3, big_r = s.cyl_radius() - 0.003;
+  std::vector<Body> bodies;
+  double volume = 0;
+  while (bodies.size() < 3000) {
+    const double x = u(rng) * s.length, y = (2 * u(rng) - 1) * big_r, z = (2 * u(rng) - 1) * big_r;
+    if (y * y + z * z > big_r * big_r) continue;
+    const int sp = u(rng) < 0.1 ? kLarge : kSmall;
+    bodies.push_back({sp, {x, y, z}, {0, -omega * z, omega * y}, {0, 0, 0}});
+    const double r = 0.5 * s.species[sp].diameter;
+    volume += 4.0 / 3.0 * M_PI * r * r * r;
+  }
+  bodies.push_back({kLarge, {0.01, 0.0005, -0.0003}, {0, 0.0003 * omega, 0.0005 * omega}, {0, 0, 0}});  // over the axis
+  volume += 4.0 / 3.0 * M_PI * std::pow(0.5 * s.species[kLarge].diameter, 3);
+  Simulation<double> sim(s, make_particles(s, bodies));
+  LayerFields fields(s);
+  fields.sample(sim, 0.0, 0.0);
+  const FieldsResult r = fields.result(fields.local_sums(), fields.n_samples());
+  const auto& phi = r.arrays.at("cyl_phi").data;
+  const auto& vel = r.arrays.at("cyl_velocity").data;
+  const double ht = 2 * M_PI / fields.ntheta(), hr = fields.hr();
+  double total = 0, worst = 0;
+  for (int ix = 0; ix < fields.nx(); ++ix)
+    for (int ir = 0; ir < fields.nr(); ++ir)
+      for (int it = 0; it < fields.ntheta(); ++it) {
+        const std::size_t c = (std::size_t(ix) * fields.nr() + ir) * fields.ntheta() + it;
+        total += phi[c] * 0.5 * ht * fields.hx() * (2 * ir + 1) * hr * hr;
+        if (!(phi[c] > 0) || ir == 0) continue;
+        // radial 0, tangential omega rho: the cell mean lies within the cell's radii
+        worst = std::max(worst, std::fabs(vel[3 * c + 1]) / (omega * hr));
+        CHECK(vel[3 * c + 2] >= omega * (ir * hr - 0.003) - 1e-12);
+        CHECK(vel[3 * c + 2] <= omega * ((ir + 1) * hr + 0.003) + 1e-12);
+      }
+  CHECK(total == Approx(volume).epsilon(1e-12));  // the split fractions add up to 1 per sphere
+  INFO("largest radial velocity / (omega dr): " << worst);
+  CHECK(worst < 0.5);  // the mean of a purely tangential field, seen from the cell's axes
 }

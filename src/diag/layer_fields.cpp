@@ -20,7 +20,10 @@ LayerFields::LayerFields(const Scene& scene) : scene_(scene) {
   hz_ = scene.fields_dz;
   z_lo_ = -2 * big_r;
   nz_ = int(std::ceil((2 * big_r + 8 * scene.max_radius()) / hz_));
-  if (scene.fields) sums_.assign(std::size_t(nx_) * ny_ * nz_ * kValues, 0.0);
+  nr_ = std::max(1, int(std::ceil(big_r / scene.fields_dr)));
+  hr_ = big_r / nr_;
+  ntheta_ = std::max(4, int(std::lround(2 * M_PI / scene.fields_dtheta)));
+  if (scene.fields) sums_.assign(layer_values() + std::size_t(nx_) * nr_ * ntheta_ * kValues, 0.0);
 }
 
 bool LayerFields::in_window(double t) const {
@@ -65,6 +68,46 @@ void LayerFields::sample(const Sim& sim, double repose_angle_deg, double surface
           const double w = vol * wx * wy * (sphere_slab_volume(zp, r, z_lo + iz * hz, z_lo + (iz + 1) * hz) / vol);
           if (!(w > 0)) continue;
           const std::size_t base = ((std::size_t(ix) * ny + iy) * nz + iz) * kValues + cls * 4;
+          Kokkos::atomic_add(&acc(base), w);
+          for (int c = 0; c < 3; ++c) Kokkos::atomic_add(&acc(base + 1 + c), w * v[c]);
+        }
+      }
+    }
+  });
+  // the cylindrical lab-frame grid, after the layer grid in the same buffer
+  const std::size_t cyl0 = layer_values();
+  const int nr = nr_, nt = ntheta_;
+  const double hr = hr_, ht = 2 * M_PI / ntheta_;
+  Kokkos::parallel_for("tumbler::fields::sample_cylindrical", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(int i) {
+    const double r = p.radius(i), vol = 4.18879020478639 * r * r * r;
+    double cx = p.x(i, 0);
+    cx -= length * tfloor(cx / length);
+    const double y = p.x(i, 1), z = p.x(i, 2);
+    const double rho = tsqrt(y * y + z * z);
+    const double th = tatan2(y, -z);  // 0 at the bottom, growing with +x rotation
+    const double er[2] = {rho > 0 ? y / rho : 0.0, rho > 0 ? z / rho : -1.0};
+    const double et[2] = {-er[1], er[0]};
+    const double v[3] = {double(p.v(i, 0)), er[0] * p.v(i, 1) + er[1] * p.v(i, 2), et[0] * p.v(i, 1) + et[1] * p.v(i, 2)};
+    const int cls = p.species(i) == large ? 1 : 0;
+    const int x_first = int(tfloor((cx - r) / hx)), x_last = int(tfloor((cx + r) / hx));
+    int r_first = int(tfloor((rho - r) / hr)), r_last = int(tfloor((rho + r) / hr));
+    r_first = r_first < 0 ? 0 : r_first; r_last = r_last >= nr ? nr - 1 : r_last;
+    const bool over_axis = rho <= r;  // spread over every angle
+    const int t_first = over_axis ? 0 : int(tfloor((th - r / rho + M_PI) / ht));
+    const int t_last = over_axis ? nt - 1 : int(tfloor((th + r / rho + M_PI) / ht));
+    for (int a = x_first; a <= x_last; ++a) {
+      const double wx = sphere_slab_volume(cx, r, a * hx, (a + 1) * hx) / vol;
+      const int ix = ((a % nx) + nx) % nx;
+      for (int ir = r_first; ir <= r_last; ++ir) {  // the innermost and outermost cells take the overhang
+        const double lo = ir == 0 ? -1e30 : ir * hr, hi = ir == nr - 1 ? 1e30 : (ir + 1) * hr;
+        const double wr = sphere_slab_volume(rho, r, lo, hi) / vol;
+        for (int b = t_first; b <= t_last; ++b) {
+          const double wt = over_axis ? 1.0 / nt
+                                      : sphere_slab_volume(0.0, r, rho * (b * ht - M_PI - th), rho * ((b + 1) * ht - M_PI - th)) / vol;
+          const double w = vol * wx * wr * wt;
+          if (!(w > 0)) continue;
+          const int it = ((b % nt) + nt) % nt;
+          const std::size_t base = cyl0 + ((std::size_t(ix) * nr + ir) * nt + it) * kValues + cls * 4;
           Kokkos::atomic_add(&acc(base), w);
           for (int c = 0; c < 3; ++c) Kokkos::atomic_add(&acc(base + 1 + c), w * v[c]);
         }
@@ -200,12 +243,55 @@ FieldsResult LayerFields::result(const std::vector<double>& s, long n_samples) c
   out.arrays["displacement_small"] = {d_small, {n_starts, 3}, "m, m, s (dx, dz', loop time)"};
   out.arrays["weight_large"] = {w_large, {n_starts}, "1 (f_large phi at the start)"};
   out.arrays["weight_small"] = {w_small, {n_starts}, "1 (f_small phi at the start)"};
+  // cylindrical lab-frame grid
+  {
+    const int nr = nr_, nt = ntheta_;
+    const std::size_t ccells = std::size_t(nx) * nr * nt, c0 = layer_values() / kValues;
+    const double ht = 2 * M_PI / nt;
+    std::vector<double> cphi(ccells), cfl(ccells, nan), cv(3 * ccells, nan), cvl(3 * ccells, nan), cvs(3 * ccells, nan);
+    std::vector<double> sec_vol(std::size_t(nr) * nt, 0.0), sec_large(std::size_t(nr) * nt, 0.0), sec_phi(std::size_t(nr) * nt);
+    for (int ix = 0; ix < nx; ++ix)
+      for (int ir = 0; ir < nr; ++ir)
+        for (int it = 0; it < nt; ++it) {
+          const std::size_t c = (std::size_t(ix) * nr + ir) * nt + it, g = c0 + c;
+          const double vs = val(g, 0, 0), vl = val(g, 1, 0), vt = vs + vl;
+          const double cell = 0.5 * ht * hx_ * ((ir + 1) * (ir + 1) - ir * ir) * hr_ * hr_;
+          cphi[c] = vt / (samples * cell);
+          if (vt > 0) cfl[c] = vl / vt;
+          for (int q = 0; q < 3; ++q) {
+            if (vt > 0) cv[3 * c + q] = (val(g, 0, 1 + q) + val(g, 1, 1 + q)) / vt;
+            if (vl > 0) cvl[3 * c + q] = val(g, 1, 1 + q) / vl;
+            if (vs > 0) cvs[3 * c + q] = val(g, 0, 1 + q) / vs;
+          }
+          sec_vol[std::size_t(ir) * nt + it] += vt;
+          sec_large[std::size_t(ir) * nt + it] += vl;
+          sec_phi[std::size_t(ir) * nt + it] += cphi[c] / nx;
+        }
+    std::vector<double> sec_fl(std::size_t(nr) * nt, nan), rc(nr), tc(nt);
+    for (std::size_t k = 0; k < sec_fl.size(); ++k)
+      if (sec_vol[k] > 0) sec_fl[k] = sec_large[k] / sec_vol[k];
+    for (int i = 0; i < nr; ++i) rc[i] = (i + 0.5) * hr_;
+    for (int i = 0; i < nt; ++i) tc[i] = -M_PI + (i + 0.5) * ht;
+    using U = unsigned long long;
+    const std::vector<U> cg = {U(nx), U(nr), U(nt)}, cg3 = {U(nx), U(nr), U(nt), 3}, sec = {U(nr), U(nt)};
+    out.arrays["cyl_r"] = {rc, {U(nr)}, "m"};
+    out.arrays["cyl_theta"] = {tc, {U(nt)}, "rad (0 at the bottom, +x rotation sense)"};
+    out.arrays["cyl_phi"] = {cphi, cg, "1"};
+    out.arrays["cyl_f_large"] = {cfl, cg, "1"};
+    out.arrays["cyl_velocity"] = {cv, cg3, "m/s (x, radial, tangential)"};
+    out.arrays["cyl_velocity_large"] = {cvl, cg3, "m/s (x, radial, tangential)"};
+    out.arrays["cyl_velocity_small"] = {cvs, cg3, "m/s (x, radial, tangential)"};
+    out.arrays["section_phi"] = {sec_phi, sec, "1 (cylindrical grid averaged over x)"};
+    out.arrays["section_f_large"] = {sec_fl, sec, "1 (cylindrical grid averaged over x)"};
+  }
   out.attrs["n_samples"] = double(n_samples);
   out.attrs["t_start"] = scene_.fields_start;
   out.attrs["t_end"] = scene_.fields_end;
   out.attrs["dx"] = hx_;
   out.attrs["dy"] = hy_;
   out.attrs["dz"] = hz_;
+  out.attrs["dr"] = hr_;
+  out.attrs["dtheta"] = 2 * M_PI / ntheta_;
   return out;
 }
 

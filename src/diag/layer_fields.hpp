@@ -15,6 +15,13 @@
 // along x, y' and z': exact along any direction a cell spans the sphere in,
 // and the total is exact.
 //
+// A second, cylindrical grid (x, r, theta) in the lab frame covers the whole
+// bed (theta = 0 at the bottom, increasing with the drum's +x rotation; cells
+// of fields.dx, fields.dr and fields.dtheta) with the same sums, velocity as
+// (x, radial, tangential); a sphere is split exactly along x and, locally
+// flat, along r and the arc (exact to first order in radius / distance from
+// the axis; spheres over the axis spread over all angles).
+//
 // Derived at the end (result()): phi, f_large and the mean velocity per
 // class on the grid; depth profiles phi(z'), f_large(z'), v_y'(z') in the
 // 1 dy thick slab around y' = 0, averaged over x; the free surface and the
@@ -67,15 +74,20 @@ class LayerFields {
   double hy() const { return hy_; }
   double hz() const { return hz_; }
   double y_lo() const { return y_lo_; }
+  int nr() const { return nr_; }
+  int ntheta() const { return ntheta_; }
+  double hr() const { return hr_; }
   double z_lo() const { return z_lo_; }
   int large_species() const { return large_; }
 
  private:
   Scene scene_;
-  int nx_ = 1, ny_ = 1, nz_ = 1, large_ = 0;
+  int nx_ = 1, ny_ = 1, nz_ = 1, large_ = 0, nr_ = 1, ntheta_ = 1;
+  double hr_ = 1;
   double hx_ = 1, hy_ = 1, hz_ = 1, y_lo_ = 0, z_lo_ = 0;
   long n_samples_ = 0;
-  std::vector<double> sums_;  // this rank's running sums (each sample is binned on the device, added here)
+  std::size_t layer_values() const { return std::size_t(nx_) * ny_ * nz_ * kValues; }
+  std::vector<double> sums_;  // this rank's running sums: layer grid, then cylindrical grid; (each sample is binned on the device, added here)
 };
 
 }  // namespace tumbler

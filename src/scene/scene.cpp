@@ -83,7 +83,9 @@ const std::map<std::string, std::vector<KeySpec>>& schema() {
         {"end", Kind::real, false, 0, kInf, nullptr, "window end (s), default: the run's end"},
         {"dx", Kind::real, false, 1e-6, 1000, nullptr, "axial cell width (m), default 0.01"},
         {"dy", Kind::real, false, 1e-6, 100, nullptr, "downhill (y') cell width (m), default 0.01"},
-        {"dz", Kind::real, false, 1e-7, 100, nullptr, "depth (z') cell height (m), default: smallest diameter / 4"}}},
+        {"dz", Kind::real, false, 1e-7, 100, nullptr, "depth (z') cell height (m), default: smallest diameter / 4"},
+        {"dr", Kind::real, false, 1e-7, 100, nullptr, "radial cell width of the cylindrical grid (m), default: smallest diameter"},
+        {"dtheta", Kind::real, false, 1e-4, 3.2, nullptr, "angular cell width of the cylindrical grid (rad), default: 2 pi / 72"}}},
       {"guards",
        {{"max_overlap_fraction", Kind::real, false, 1e-6, 1, nullptr, "stop above this overlap / smaller radius"}}},
       {"parallel",
@@ -387,12 +389,15 @@ Scene build(toml::table& root, const std::string& file) {
       r.fail("fields.end", "must be after fields.start (" + fmt(s.fields_start) + " s); got " + fmt(s.fields_end) + " s");
     if (s.series_every <= 0)
       r.fail("fields.start", "fields are sampled at every series row: set output.series_every > 0");
-  } else if (r.has("fields.end") || r.has("fields.dx") || r.has("fields.dy") || r.has("fields.dz")) {
+  } else if (r.has("fields.end") || r.has("fields.dx") || r.has("fields.dy") || r.has("fields.dz") ||
+             r.has("fields.dr") || r.has("fields.dtheta")) {
     r.fail("fields.start", "the [fields] window needs a start time (s); add fields.start");
   }
   s.fields_dx = r.real("fields", "dx", 0.01);
   s.fields_dy = r.real("fields", "dy", 0.01);
   s.fields_dz = r.real("fields", "dz", 0.5 * s.min_radius());
+  s.fields_dr = r.real("fields", "dr", 2 * s.min_radius());
+  s.fields_dtheta = r.real("fields", "dtheta", 2 * M_PI / 72);
   s.balance_every = int(r.real("parallel", "balance_every", 10));
   s.balance_tolerance = r.real("parallel", "balance_tolerance", 0.1);
   s.gpu_aware_mpi = r.boolean("parallel", "gpu_aware_mpi", false);

@@ -63,7 +63,7 @@ struct Scene {
   // time-averaged fields in the flowing-layer frame (diag/layer_fields.hpp)
   bool fields = false;            // on when [fields] start is given
   double fields_start = 0, fields_end = 0;
-  double fields_dx = 0.01, fields_dy = 0.01, fields_dz = 0;
+  double fields_dx = 0.01, fields_dy = 0.01, fields_dz = 0, fields_dr = 0, fields_dtheta = 0;
 
   double max_overlap_fraction = 0.2;  // stop above this overlap / smaller radius
 
