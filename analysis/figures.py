@@ -6,8 +6,8 @@
 
 RUN: a run directory (with tumbler.h5) or an HDF5 file. PNGs go into the first
 run's directory unless --out is given. Per-run figures (series, spacetime,
-topview, crosssection, depth_profile, layer_maps, displacement) are made for
-every RUN: the first run's under their plain names, the others' prefixed with
+topview, crosssection, depth_profile, layer_maps, displacement, bed_section) are
+made for every RUN: the first run's under their plain names, the others' prefixed with
 their run name ("<name>_series.png"); iseg.png and field_profile.png overlay
 all RUNs. A figure whose data a run lacks is skipped with a note.
 
@@ -28,6 +28,9 @@ Figures from the in-situ time-averaged fields (/fields, the scene's [fields] win
   field_profile.png  phi(z'), f_large(z') and u_y'(z') at y' = 0, one curve per RUN
                      (labelled with d_l/d_s); prints per RUN the max phi in the flowing
                      layer against phi of the bed in a band --below D0 D1 under it
+  bed_section.png    the whole bed's cross-section seen from +x (as crosssection.png) on the
+                     cylindrical lab-frame grid, averaged over x: f_large (cells with
+                     phi < 0.05 blank), phi and the in-plane speed; shows the radial core
 """
 
 from __future__ import annotations
@@ -51,7 +54,7 @@ import profiles as P  # noqa: E402
 from tumbler_h5 import Run  # noqa: E402
 
 FIGURES = ("series", "spacetime", "iseg", "topview", "crosssection", "depth_profile",
-           "layer_maps", "displacement", "field_profile")
+           "layer_maps", "displacement", "field_profile", "bed_section")
 RED, BLUE = "#d62728", "#1f5fa8"           # large, small
 CM = 100.0                                 # m -> cm
 
@@ -366,8 +369,8 @@ def fig_crosssection(run: Run, path: str, window=None):
     plt.close(fig)
 
 
-def decorate_section(ax, run: Run, frame, pos, rad):
-    R = run.radius
+def decorate_section(ax, run: Run, frame, pos, rad, radius=None):
+    R = run.radius if radius is None else radius
     ax.add_patch(Circle((0, 0), R * CM, fill=False, lw=1.8, color="k", zorder=3))
     if pos is not None:
         hs = float(np.max(frame.to_local(pos)[:, 2] + rad))
@@ -474,6 +477,7 @@ def fig_depth_profile(run: Run, path: str, window=None, dz=None, half_width=0.00
 # Written by the simulator, averaged over every step's particles in its [fields] window,
 # so these need no snapshots. z' = 0 at the free surface, y' = 0 at the middle of the chord.
 
+MIXED = (0.4, 0.85)        # f_large range taken as the mixed layer
 BELOW = (0.010, 0.005)     # reference band of the bed: this far (m) below the flowing-layer bottom
 DILUTE = 0.01              # phi under which f_large and velocities are too noisy to draw (a few grains)
 
@@ -681,6 +685,21 @@ def field_summary(F, below=BELOW) -> dict:
         out["phi_below"] = float(np.mean(phi[band]))
     if out["phi_below"] > 0:
         out["ratio"] = out["phi_max"] / out["phi_below"]
+    # the paper's comparison: the mixed layer (its phi peaks near f_l = 0.72)
+    # against the pure small layer flowing under it (f_l < 0.1, same flow)
+    fl = F["profile_f_large"]
+    out.update(z_mixed=np.nan, phi_mixed=np.nan, fl_mixed=np.nan, phi_small=np.nan, phi_trough=np.nan,
+               mixed_ratio=np.nan)
+    mixed = layer & (phi >= 0.3) & (fl >= MIXED[0]) & (fl <= MIXED[1])
+    if mixed.any():
+        k = np.where(mixed)[0][np.argmax(phi[mixed])]
+        out.update(z_mixed=float(z[k]), phi_mixed=float(phi[k]), fl_mixed=float(fl[k]))
+        small = layer & (fl < 0.1) & (z < z[k])
+        if small.any():
+            out["phi_small"] = float(np.mean(phi[small]))
+            between = layer & (z < z[k]) & (z >= z[small].max())
+            out["phi_trough"] = float(np.min(phi[between]))
+            out["mixed_ratio"] = out["phi_mixed"] / out["phi_small"]
     return out
 
 
@@ -693,7 +712,10 @@ def summary_line(run: Run, s: dict) -> str:
     return (f"{name}: flowing layer z' = {s['bottom'] * CM:.2f}.."
             f"{s['surface'] * CM:.2f} cm: phi max {s['phi_max']:.3f} at z' = {s['z_max'] * CM:.2f} cm "
             f"(layer mean {s['phi_layer']:.3f}); bed below, z' = {s['band'][0] * CM:.2f}..{s['band'][1] * CM:.2f} cm: "
-            f"phi {s['phi_below']:.3f}; max/below = {s['ratio']:.3f} (excess {100 * (s['ratio'] - 1):+.1f} %)")
+            f"phi {s['phi_below']:.3f}; max/below = {s['ratio']:.3f} (excess {100 * (s['ratio'] - 1):+.1f} %); "
+            f"mixed layer ({MIXED[0]:g} <= f_l <= {MIXED[1]:g}): phi max {s['phi_mixed']:.3f} at z' = "
+            f"{s['z_mixed'] * CM:.2f} cm (f_l {s['fl_mixed']:.2f}); small layer in the flow (f_l < 0.1): phi "
+            f"{s['phi_small']:.3f} (lowest {s['phi_trough']:.3f} between them); mixed/small = {s['mixed_ratio']:.3f}")
 
 
 def fig_field_profile(runs: list[Run], path: str, below=BELOW):
@@ -762,6 +784,62 @@ def fig_field_profile(runs: list[Run], path: str, below=BELOW):
     fig.savefig(path)
     plt.close(fig)
     return lines
+
+
+# ---- bed cross-section from the cylindrical grid ------------------------------------------
+# /fields also holds a lab-frame grid (x, r, theta) over the whole bed; its x-averaged
+# sections show the bed as crosssection.png does (seen from +x, y right, z up), but
+# averaged over every step of the window instead of a few snapshots.
+
+SECTION_EMPTY = 0.05       # phi under which a section cell's f_large and speed are left blank
+
+
+def fig_bed_section(run: Run, path: str):
+    F = run_fields(run)
+    if not F.has_section:
+        raise Skip("/fields has no section_f_large (a run from before the cylindrical grid)")
+    ye, ze = (a * CM for a in F.section_corners())
+    yc, zc = (a * CM for a in F.section_centres())
+    phi = F["section_phi"]
+    dense = np.nan_to_num(phi) >= SECTION_EMPTY
+    fl = np.where(dense, F["section_f_large"], np.nan)
+    R = run.radius if run.scene else float(F.cyl_r[-1] + 0.5 * F.dr)
+    with np.errstate(invalid="ignore"):
+        phi_top = max(0.7, float(np.nanmax(phi)) if np.any(np.isfinite(phi)) else 0.0)
+        dev = float(np.nanmax(np.abs(fl - 0.5))) if dense.any() else 0.1
+    half = float(np.clip(np.ceil(dev * 20) / 20, 0.1, 0.5))
+    panels = [(fl, "RdBu_r", Normalize(0.5 - half, 0.5 + half), "f_large (volume fraction of large)",
+               f"large-particle fraction f_large (blank: φ < {SECTION_EMPTY:g})"),
+              (np.where(np.nan_to_num(phi) > 0, phi, np.nan), "viridis", Normalize(0, phi_top),
+               "solid volume fraction φ", "solid volume fraction φ")]
+    if "cyl_velocity" in F:
+        speed = np.where(dense, F.section_speed(), np.nan) * CM
+        top = float(np.nanpercentile(speed, 99)) if np.any(np.isfinite(speed)) else 1.0
+        panels.append((speed, "magma_r", Normalize(0, max(top, 1e-6)), "in-plane speed (cm/s)",
+                       "mean speed √(u_r² + u_θ²) in the section"))
+    # free surface: phi = 0.3, away from the outermost ring (grains cannot fill it at the wall)
+    inner = np.where(F.cyl_r[:, None] < R - F.dr, np.nan_to_num(phi), np.nan)
+    surface = bool(np.nanmax(inner, initial=0) > 0.3)
+    fig, axes = plt.subplots(1, len(panels), figsize=(5.3 * len(panels), 5.6))
+    for ax, (a, cmap, norm, clab, title) in zip(axes, panels):
+        m = ax.pcolormesh(ye, ze, np.ma.masked_invalid(a), cmap=cmap, norm=norm, shading="flat")
+        cb = fig.colorbar(m, ax=ax, pad=0.02, shrink=0.85,
+                          extend="both" if cmap == "RdBu_r" and half < 0.5 else "neither")
+        cb.set_label(clab)
+        if surface:
+            ax.contour(yc, zc, np.ma.masked_invalid(inner), levels=[0.3], colors="k", linewidths=1.1)
+        decorate_section(ax, run, None, None, None, radius=R)
+        ax.set_title(title, fontsize=10)
+    from matplotlib.lines import Line2D
+    handles = [Line2D([], [], color="k", lw=1.8, label=f"drum wall (D = {2 * R * CM:.3g} cm)")]
+    if surface:
+        handles.insert(0, Line2D([], [], color="k", lw=1.1, label="φ = 0.3 (free surface)"))
+    fig.legend(handles=handles, loc="lower center", ncol=2, frameon=False)
+    fig.suptitle(f"{run.label}: bed cross-section seen from +x (rotation about +x), averaged over x "
+                 f"(cells {F.dr * 1000:.2g} mm x {np.degrees(F.dtheta):.3g}°), {window_text(F)}", fontsize=10)
+    fig.tight_layout(rect=(0, 0.05, 1, 1))
+    fig.savefig(path)
+    plt.close(fig)
 
 
 # ---- driver ------------------------------------------------------------------------------
@@ -852,6 +930,8 @@ def main(argv=None) -> int:
             make("layer_maps", fig_layer_maps, run, prefix=prefix)
         if "displacement" in wanted:
             make("displacement", fig_displacement, run, prefix=prefix)
+        if "bed_section" in wanted:
+            make("bed_section", fig_bed_section, run, prefix=prefix)
     if "iseg" in wanted:
         make("iseg", fig_iseg, runs)
     if "field_profile" in wanted:

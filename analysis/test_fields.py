@@ -20,6 +20,8 @@ DX, DY, DZ = 0.01, 0.01, 0.0005
 Z_LO = -0.035
 SURFACE, BOTTOM = 0.0, -0.01
 CENTRE, THETA = np.array([0.02, -0.015]), 0.1       # rigid rotation of the displacement set
+NR, NT = 12, 36                                     # cylindrical grid over the drum (R = 0.03)
+OMEGA = 2 * np.pi * 15.0 / 60                       # rad/s at the scene's 15 rpm
 
 SCENE = """
 seed = 1
@@ -55,13 +57,27 @@ def v_down_of(z):
     return 10 * (z - BOTTOM)                         # changes sign at the flowing-layer bottom
 
 
+def cyl_coords():
+    dr, dt = 0.03 / NR, 2 * np.pi / NT
+    return (np.arange(NR) + 0.5) * dr, -np.pi + (np.arange(NT) + 0.5) * dt, dr, dt
+
+
+def section_of(r, theta):
+    """The lower half of the drum full (phi 0.6), the upper half empty; large outside
+    (f_large = r / R, the radial core); rigid rotation (v_t = omega r)."""
+    r, theta = np.broadcast_arrays(r, theta)
+    full = np.abs(theta) < 0.5 * np.pi
+    phi = np.where(full, 0.6, 0.0)
+    return phi, np.where(full, r / 0.03, np.nan), np.where(full, OMEGA * r, np.nan)
+
+
 def rotate(p, theta):
     c, s = np.cos(theta), np.sin(theta)
     q = p - CENTRE
     return np.column_stack([c * q[:, 0] - s * q[:, 1], s * q[:, 0] + c * q[:, 1]]) + CENTRE
 
 
-def write_run(directory, fields=True, surface=SURFACE, bottom=BOTTOM):
+def write_run(directory, fields=True, surface=SURFACE, bottom=BOTTOM, section=True):
     os.makedirs(directory, exist_ok=True)
     path = os.path.join(directory, "tumbler.h5")
     x, y, z = coords()
@@ -115,6 +131,22 @@ def write_run(directory, fields=True, surface=SURFACE, bottom=BOTTOM):
         fs = f_large_of(start[:, 1])
         put("weight_large", fs * phi_of(start[:, 1]), "1 (f_large phi at the start)")
         put("weight_small", (1 - fs) * phi_of(start[:, 1]), "1 (f_small phi at the start)")
+        if not section:
+            return path
+        r, theta, dr, dt = cyl_coords()
+        g.attrs["dr"], g.attrs["dtheta"] = dr, dt
+        phi2, fl2, vt2 = section_of(r[:, None], theta[None, :])
+        cvel = np.zeros((NX, NR, NT, 3))
+        cvel[..., 0] = 0.01                          # axial drift: not part of the in-plane speed
+        cvel[..., 2] = vt2
+        cvel[:, phi2 == 0] = np.nan                  # NaN where empty
+        put("cyl_r", r, "m")
+        put("cyl_theta", theta, "rad (0 at the bottom, +x rotation sense)")
+        put("cyl_phi", np.broadcast_to(phi2, (NX, NR, NT)), "1")
+        put("cyl_f_large", np.broadcast_to(fl2, (NX, NR, NT)), "1")
+        put("cyl_velocity", cvel, "m/s (x, radial, tangential)")
+        put("section_phi", phi2, "1 (cylindrical grid averaged over x)")
+        put("section_f_large", fl2, "1 (cylindrical grid averaged over x)")
     return path
 
 
@@ -159,6 +191,30 @@ def test_reader():
         assert np.allclose(F["weight_large"] + F["weight_small"], phi_of(start[:, 1]))
 
 
+def test_section_reader():
+    with tempfile.TemporaryDirectory() as d:
+        F = Run(write_run(d)).load_fields()
+        r, theta, dr, dt = cyl_coords()
+        assert F.has_section and np.allclose(F.cyl_r, r) and np.allclose(F.cyl_theta, theta)
+        assert (F.dr, F.dtheta) == (dr, dt) and F["section_f_large"].shape == (NR, NT)
+        assert F.units["section_phi"].startswith("1") and F["cyl_velocity"].shape == (NX, NR, NT, 3)
+        # lab frame: theta = 0 at the bottom (z = -r), theta = pi/2 on the +y side
+        y, z = F.section_centres()
+        assert np.allclose(np.arctan2(y, -z), theta[None, :]) and np.allclose(np.hypot(y, z), r[:, None])
+        ye, ze = F.section_corners()
+        assert ye.shape == ze.shape == (NR + 1, NT + 1)
+        assert np.allclose(np.hypot(ye, ze)[:, 0], np.arange(NR + 1) * dr)
+        assert np.allclose(ye[0], 0) and np.allclose(ze[0], 0)                 # the axis
+        k = np.argmin(np.abs(theta - 0.5 * np.pi))                           # the +y side
+        assert y[-1, k] > 0.99 * r[-1] and abs(z[-1, k]) < dt * r[-1]
+        # in-plane speed of the rigid rotation, the axial drift left out; NaN where empty
+        speed = F.section_speed()
+        full = F["section_phi"] > 0
+        assert np.allclose(speed[full], (OMEGA * r[:, None] * np.ones(NT))[full]) and np.isnan(speed[~full]).all()
+    with tempfile.TemporaryDirectory() as d:            # a run from before the cylindrical grid
+        assert not Run(write_run(d, section=False)).load_fields().has_section
+
+
 def test_no_fields():
     with tempfile.TemporaryDirectory() as d:
         run = Run(write_run(d, fields=False))
@@ -168,7 +224,7 @@ def test_no_fields():
             raise AssertionError("load_fields without /fields should raise KeyError")
         except KeyError:
             pass
-        for fn in (FG.fig_layer_maps, FG.fig_displacement):
+        for fn in (FG.fig_layer_maps, FG.fig_displacement, FG.fig_bed_section):
             try:
                 fn(run, os.path.join(d, "x.png"))
                 raise AssertionError(f"{fn.__name__} should skip a run without /fields")
@@ -186,8 +242,12 @@ def test_summary():
         assert abs(s["phi_below"] - phi_of(BOTTOM - 0.0075)) < 1e-9, s
         assert abs(s["phi_layer"] - phi_of(0.5 * BOTTOM)) < 10 * DZ, s
         assert abs(s["ratio"] - s["phi_max"] / s["phi_below"]) < 1e-12
+        # the mixed layer: the densest cell of the layer with 0.4 <= f_l <= 0.85
+        assert FG.MIXED[0] <= s["fl_mixed"] <= FG.MIXED[1], s
+        assert abs(s["phi_mixed"] - phi_of(s["z_mixed"])) < 1e-9, s
+        assert BOTTOM <= s["z_mixed"] <= 0, s
         line = FG.summary_line(Run(d), s)
-        assert "d_l/d_s = 2" in line and "max/below" in line
+        assert "d_l/d_s = 2" in line and "max/below" in line and "mixed layer" in line
     with tempfile.TemporaryDirectory() as d:            # no flowing-layer bottom found
         F = Run(write_run(d, bottom=np.nan)).load_fields()
         s = FG.field_summary(F)
@@ -203,10 +263,23 @@ def test_figures():
                 FG.fig_layer_maps(run, os.path.join(d, f"{run.label}_layer_maps.png"))
                 FG.fig_displacement(run, os.path.join(d, f"{run.label}_displacement.png"))
             lines = FG.fig_field_profile([a, b], os.path.join(d, "field_profile.png"))
+            FG.fig_bed_section(a, os.path.join(d, "bed_section.png"))
         assert len(lines) == 2 and lines[0].startswith("field_profile ratio2")
         for name in ("ratio2_layer_maps", "ratio2_displacement", "nan_marks_layer_maps",
-                     "nan_marks_displacement", "field_profile"):
+                     "nan_marks_displacement", "field_profile", "bed_section"):
             assert_png(os.path.join(d, f"{name}.png"))
+
+
+def test_bed_section_skip():
+    """A run with /fields but no cylindrical sections: bed_section is skipped with a note,
+    the other field figures are still made."""
+    with tempfile.TemporaryDirectory() as d:
+        write_run(os.path.join(d, "old"), section=False)
+        out = os.path.join(d, "figs")
+        with quiet() as buf:
+            rc = FG.main([os.path.join(d, "old"), "--out", out, "--only", "layer_maps,bed_section"])
+        assert rc == 0 and sorted(os.listdir(out)) == ["layer_maps.png"]
+        assert "note: bed_section.png skipped: /fields has no section_f_large" in buf.getvalue()
 
 
 def test_driver_only():
@@ -214,13 +287,15 @@ def test_driver_only():
         write_run(os.path.join(d, "run"))
         out = os.path.join(d, "figs")
         with quiet() as buf:
-            rc = FG.main([os.path.join(d, "run"), "--out", out, "--only", "layer_maps,displacement,field_profile"])
+            rc = FG.main([os.path.join(d, "run"), "--out", out, "--only",
+                          "layer_maps,displacement,field_profile,bed_section"])
         assert rc == 0
-        assert sorted(os.listdir(out)) == ["displacement.png", "field_profile.png", "layer_maps.png"]
+        assert sorted(os.listdir(out)) == ["bed_section.png", "displacement.png", "field_profile.png",
+                                           "layer_maps.png"]
         assert "field_profile run (d_l/d_s = 2)" in buf.getvalue()
         for p in os.listdir(out):
             assert_png(os.path.join(out, p))
-        assert all(n in FG.FIGURES for n in ("layer_maps", "displacement", "field_profile"))
+        assert all(n in FG.FIGURES for n in ("layer_maps", "displacement", "field_profile", "bed_section"))
 
 
 def test_helpers():

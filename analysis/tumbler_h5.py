@@ -10,6 +10,9 @@
     if run.has_fields:                   # time-averaged fields in the flowing-layer frame
         fl = run.load_fields()
         fl.z_normal, fl["map_phi"], fl.surface_z, fl.units["velocity"]
+        if fl.has_section:               # the cylindrical lab-frame grid, averaged over x
+            y, z = fl.section_corners()  # (nr+1, nt+1) cell corners in the y-z plane
+            fl["section_f_large"], fl["section_phi"], fl.section_speed()   # (nr, nt)
 
 Species are indexed in alphabetical order of their names in the scene
 (run.species_names); run.large_species is the index of the species with the
@@ -75,7 +78,12 @@ class Fields:
     (x axial, y' downhill, z' along the surface normal, 0 at the free surface).
     arrays: every dataset by name (x, y_down, z_normal, phi, f_large, velocity*,
     profile_*, map_*, displacement*, weight_*); attrs: n_samples, t_start, t_end,
-    dx, dy, dz, surface_z, flow_bottom_z (NaN when not found), frame."""
+    dx, dy, dz, surface_z, flow_bottom_z (NaN when not found), frame.
+    Newer runs also hold a cylindrical lab-frame grid over the whole bed (dr, dtheta
+    attrs): cyl_r (nr,), cyl_theta (nt,) in -pi..pi (0 at the bottom of the drum, growing
+    in the rotation sense about +x: theta = atan2(y, -z)), cyl_phi, cyl_f_large (nx, nr, nt),
+    cyl_velocity* (nx, nr, nt, 3: x, radial, tangential) and the x-averaged sections
+    section_phi, section_f_large (nr, nt); NaN where empty."""
     arrays: dict
     units: dict
     attrs: dict
@@ -134,6 +142,60 @@ class Fields:
     def map_velocity(self, component: int, which: str = "velocity") -> np.ndarray:
         """(nx, nz) map at y' = 0 of one velocity component (0: x, 1: y', 2: z')."""
         return self.arrays[which][:, self.iy0, :, component]
+
+    # ---- cylindrical lab-frame grid --------------------------------------------
+    @property
+    def has_section(self) -> bool:
+        """Whether the run holds the x-averaged cylindrical sections (newer runs)."""
+        return all(k in self.arrays for k in ("cyl_r", "cyl_theta", "section_phi", "section_f_large"))
+
+    @property
+    def cyl_r(self) -> np.ndarray:
+        """(nr,) radii of the cell centres (m)."""
+        return self.arrays["cyl_r"]
+
+    @property
+    def cyl_theta(self) -> np.ndarray:
+        """(nt,) angles of the cell centres (rad, -pi..pi, 0 at the bottom of the drum)."""
+        return self.arrays["cyl_theta"]
+
+    @property
+    def dr(self) -> float:
+        d = self._attr("dr")
+        return d if np.isfinite(d) and d > 0 else float(np.diff(self.cyl_r).mean())
+
+    @property
+    def dtheta(self) -> float:
+        d = self._attr("dtheta")
+        return d if np.isfinite(d) and d > 0 else 2 * np.pi / len(self.cyl_theta)
+
+    def section_corners(self) -> tuple[np.ndarray, np.ndarray]:
+        """Corners of the cylindrical cells in the lab y-z plane (y horizontal, z up, seen
+        from +x): (y, z), each (nr+1, nt+1), for pcolormesh with the (nr, nt) sections."""
+        r = np.concatenate([self.cyl_r - 0.5 * self.dr, [self.cyl_r[-1] + 0.5 * self.dr]])
+        t = np.concatenate([self.cyl_theta - 0.5 * self.dtheta, [self.cyl_theta[-1] + 0.5 * self.dtheta]])
+        return to_yz(np.maximum(r, 0.0)[:, None], t[None, :])
+
+    def section_centres(self) -> tuple[np.ndarray, np.ndarray]:
+        """Cell centres of the sections in the lab y-z plane: (y, z), each (nr, nt)."""
+        return to_yz(self.cyl_r[:, None], self.cyl_theta[None, :])
+
+    def section_speed(self, which: str = "cyl_velocity") -> np.ndarray:
+        """(nr, nt) in-plane speed sqrt(v_r^2 + v_t^2) averaged over x, each x cell weighted
+        by its solid volume fraction (cyl_phi, when stored); NaN where empty."""
+        v = self.arrays[which]
+        speed = np.hypot(v[..., 1], v[..., 2])                          # (nx, nr, nt)
+        w = self.arrays.get("cyl_phi")
+        w = np.ones_like(speed) if w is None else np.nan_to_num(w)
+        w = np.where(np.isfinite(speed), w, 0.0)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return np.where(w.sum(0) > 0, np.sum(w * np.nan_to_num(speed), 0) / w.sum(0), np.nan)
+
+
+def to_yz(r, theta) -> tuple[np.ndarray, np.ndarray]:
+    """Polar (r, theta) of the cylindrical grid -> lab (y, z): theta = 0 at the bottom
+    (y = 0, z = -r), growing in the rotation sense about +x (towards +y)."""
+    return r * np.sin(theta), -r * np.cos(theta)
 
 
 @dataclass(frozen=True)
