@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """tumbler vs LIGGGHTS 3.8, side by side, on settled tumbler beds.
 
-    perf/bench.py [--scenes inputs/demo.toml inputs/bench_20k.toml] [--steps 2000]
+    perf/bench.py [--scenes inputs/demo.toml inputs/bench_20k.toml] [--steps 2000] [--set KEY=VALUE ...]
                   [--settle 0.25] [--repeat 3] [--np 2] [--out perf/results]
 
 For each scene: tumbler inserts the particles and settles them under gravity
@@ -23,9 +23,10 @@ import os
 from common import ROOT, TUMBLER, machine, restart_run, run
 
 
-def tumbler_run(scene, settled_dir, steps, out, profile):
+def tumbler_run(scene, settled_dir, steps, out, profile, sets=()):
     env = dict(os.environ, OMP_PROC_BIND="spread", OMP_PLACES="threads")
-    r = restart_run(settled_dir, steps, out, env=env, profile=profile)
+    extra = [a for kv in sets for a in ("--set", kv)]
+    r = restart_run(settled_dir, steps, out, extra, env=env, profile=profile)
     return r["n"], r["seconds"], r["rate"], r["neighbors"], r["stages"]
 
 
@@ -38,6 +39,8 @@ def main():
     ap.add_argument("--np", type=int, default=2)
     ap.add_argument("--out", default=os.path.join(ROOT, "perf", "results"))
     ap.add_argument("--work", default=os.path.join(ROOT, "runs", "perf"))
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="scene override for the tumbler runs (e.g. neighbor.evaluate_pairs=once); repeatable")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     os.makedirs(a.work, exist_ok=True)
@@ -54,15 +57,15 @@ def main():
                 dict(os.environ, OMP_PROC_BIND="spread", OMP_PLACES="threads"))
         best = None
         for k in range(a.repeat):
-            r = tumbler_run(scene, settled, a.steps, os.path.join(a.work, name + "-t"), False)
+            r = tumbler_run(scene, settled, a.steps, os.path.join(a.work, name + "-t"), False, a.set)
             best = r if best is None or r[1] < best[1] else best
         n, secs, rate, nbrs, _ = best
-        _, _, _, _, stages = tumbler_run(scene, settled, a.steps, os.path.join(a.work, name + "-p"), True)
+        _, _, _, _, stages = tumbler_run(scene, settled, a.steps, os.path.join(a.work, name + "-p"), True, a.set)
         total = sum(stages.values()) or 1.0
         split = " ".join(f"{k}={100 * v / total:.0f}%" for k, v in sorted(stages.items(), key=lambda kv: -kv[1]))
         rows.append(dict(date=stamp, machine=host, scene=name, code="tumbler", backend="OpenMP",
                          workers=os.cpu_count(), n_particles=n, steps=a.steps, seconds=f"{secs:.4f}",
-                         particle_steps_per_second=f"{rate:.4g}", note=f"{nbrs:.1f} neighbors/particle; {split}"))
+                         particle_steps_per_second=f"{rate:.4g}", note=f"{nbrs:.1f} neighbors/particle; {split}" + "".join(f"; {kv}" for kv in a.set)))
         print(f"[bench] tumbler  {name}: {rate:.4g} particle-steps/s", flush=True)
         lg = run(["/usr/bin/python3", os.path.join(ROOT, "perf", "liggghts", "run.py"),
                   os.path.join(settled, "..", os.path.basename(settled), "scene.toml") if False else scene,

@@ -70,7 +70,7 @@ const std::map<std::string, std::vector<KeySpec>>& schema() {
        {{"skin", Kind::real, false, 0, 1, nullptr, "Verlet skin (m), default 0.25 x smallest diameter"},
         {"reorder", Kind::boolean, false, 0, 0, nullptr, "sort particles by cell at rebuilds"},
         {"evaluate_pairs", Kind::text, false, 0, 0, "once|both", "contact evaluation strategy (same results)"},
-        {"row_sort", Kind::text, false, 0, 0, "fused|kokkos-kernels", "how list rows are sorted by gid (same results)"}}},
+        {"row_sort", Kind::text, false, 0, 0, "auto|fused|kokkos-kernels", "how list rows are sorted by gid (same results)"}}},
       {"output",
        {{"dir", Kind::text, false, 0, 0, nullptr, "output directory"},
         {"series_every", Kind::real, false, 0, kInf, nullptr, "time-series interval (s)"},
@@ -367,7 +367,14 @@ Scene build(toml::table& root, const std::string& file) {
   s.skin = r.real("neighbor", "skin", 0.25 * d_min);
   s.reorder = r.boolean("neighbor", "reorder", true);
   s.pairs_once = r.text("neighbor", "evaluate_pairs", "both") == "once";
-  s.row_sort_kk = r.text("neighbor", "row_sort", "fused") == "kokkos-kernels";
+  // auto: Kokkos Kernels' sort where tumbler was built with it (measured as
+  // fast as the fused sort, perf/row_sort.py), else the fused one
+  const std::string row_sort = r.text("neighbor", "row_sort", "auto");
+#ifdef TUMBLER_HAVE_KOKKOS_KERNELS
+  s.row_sort_kk = row_sort != "fused";
+#else
+  s.row_sort_kk = row_sort == "kokkos-kernels";
+#endif
 #ifndef TUMBLER_HAVE_KOKKOS_KERNELS
   if (s.row_sort_kk)
     r.fail("neighbor.row_sort", "this tumbler was built without Kokkos Kernels; use \"fused\" or rebuild with "
