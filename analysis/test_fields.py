@@ -6,13 +6,13 @@ import io
 import os
 import sys
 import tempfile
-import traceback
 
 import h5py
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import figures as FG  # noqa: E402  (sets the Agg backend)
+from testing import run_tests  # noqa: E402
 from tumbler_h5 import Run  # noqa: E402
 
 NX, NY, NZ = 4, 5, 80
@@ -305,20 +305,5 @@ def test_helpers():
     assert np.allclose(FG.cell_edges(np.array([0.5, 1.5, 2.5]), 1.0), [0, 1, 2, 3])
 
 
-def main():
-    tests = [v for k, v in sorted(globals().items()) if k.startswith("test_") and callable(v)]
-    failed = 0
-    for t in tests:
-        try:
-            t()
-            print(f"ok   {t.__name__}")
-        except Exception:
-            failed += 1
-            print(f"FAIL {t.__name__}")
-            traceback.print_exc()
-    print(f"{len(tests) - failed}/{len(tests)} passed")
-    return 1 if failed else 0
-
-
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_tests(globals()))

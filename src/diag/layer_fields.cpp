@@ -136,18 +136,28 @@ FieldsResult LayerFields::result(const std::vector<double>& s, long n_samples) c
   const double samples = double(std::max(1L, n_samples));
   auto idx = [&](int ix, int iy, int iz) { return (std::size_t(ix) * ny + iy) * nz + iz; };
   auto val = [&](std::size_t cell, int cls, int q) { return s[cell * kValues + cls * 4 + q]; };
-  std::vector<double> phi(cells), f_large(cells, nan), v_all(3 * cells, nan), v_large(3 * cells, nan),
-      v_small(3 * cells, nan);
-  for (std::size_t c = 0; c < cells; ++c) {
-    const double vs = val(c, 0, 0), vl = val(c, 1, 0), vt = vs + vl;
-    phi[c] = vt / (samples * cell_volume);
-    if (vt > 0) f_large[c] = vl / vt;
+  // Per-cell means of one grid: phi, f_large, velocity of all / large / small.
+  struct CellMeans {
+    std::vector<double> phi, f_large, v_all, v_large, v_small;
+    explicit CellMeans(std::size_t n)
+        : phi(n), f_large(n, std::nan("")), v_all(3 * n, std::nan("")), v_large(3 * n, std::nan("")),
+          v_small(3 * n, std::nan("")) {}
+  };
+  // cell c of this grid is sums cell `g`; its volume `volume`
+  auto derive = [&](CellMeans& m, std::size_t c, std::size_t g, double volume) {
+    const double vs = val(g, 0, 0), vl = val(g, 1, 0), vt = vs + vl;
+    m.phi[c] = vt / (samples * volume);
+    if (vt > 0) m.f_large[c] = vl / vt;
     for (int q = 0; q < 3; ++q) {
-      if (vt > 0) v_all[3 * c + q] = (val(c, 0, 1 + q) + val(c, 1, 1 + q)) / vt;
-      if (vl > 0) v_large[3 * c + q] = val(c, 1, 1 + q) / vl;
-      if (vs > 0) v_small[3 * c + q] = val(c, 0, 1 + q) / vs;
+      if (vt > 0) m.v_all[3 * c + q] = (val(g, 0, 1 + q) + val(g, 1, 1 + q)) / vt;
+      if (vl > 0) m.v_large[3 * c + q] = val(g, 1, 1 + q) / vl;
+      if (vs > 0) m.v_small[3 * c + q] = val(g, 0, 1 + q) / vs;
     }
-  }
+  };
+  CellMeans layer(cells);
+  for (std::size_t c = 0; c < cells; ++c) derive(layer, c, c, cell_volume);
+  const std::vector<double>&phi = layer.phi, &f_large = layer.f_large, &v_all = layer.v_all,
+                    &v_large = layer.v_large, &v_small = layer.v_small;
   const std::vector<unsigned long long> grid = {(unsigned long long)nx, (unsigned long long)ny,
                                                 (unsigned long long)nz};
   const std::vector<unsigned long long> grid3 = {grid[0], grid[1], grid[2], 3};
@@ -248,24 +258,16 @@ FieldsResult LayerFields::result(const std::vector<double>& s, long n_samples) c
     const int nr = nr_, nt = ntheta_;
     const std::size_t ccells = std::size_t(nx) * nr * nt, c0 = layer_values() / kValues;
     const double ht = 2 * M_PI / nt;
-    std::vector<double> cphi(ccells), cfl(ccells, nan), cv(3 * ccells, nan), cvl(3 * ccells, nan), cvs(3 * ccells, nan);
+    CellMeans cyl(ccells);
     std::vector<double> sec_vol(std::size_t(nr) * nt, 0.0), sec_large(std::size_t(nr) * nt, 0.0), sec_phi(std::size_t(nr) * nt);
     for (int ix = 0; ix < nx; ++ix)
       for (int ir = 0; ir < nr; ++ir)
         for (int it = 0; it < nt; ++it) {
           const std::size_t c = (std::size_t(ix) * nr + ir) * nt + it, g = c0 + c;
-          const double vs = val(g, 0, 0), vl = val(g, 1, 0), vt = vs + vl;
-          const double cell = 0.5 * ht * hx_ * ((ir + 1) * (ir + 1) - ir * ir) * hr_ * hr_;
-          cphi[c] = vt / (samples * cell);
-          if (vt > 0) cfl[c] = vl / vt;
-          for (int q = 0; q < 3; ++q) {
-            if (vt > 0) cv[3 * c + q] = (val(g, 0, 1 + q) + val(g, 1, 1 + q)) / vt;
-            if (vl > 0) cvl[3 * c + q] = val(g, 1, 1 + q) / vl;
-            if (vs > 0) cvs[3 * c + q] = val(g, 0, 1 + q) / vs;
-          }
-          sec_vol[std::size_t(ir) * nt + it] += vt;
-          sec_large[std::size_t(ir) * nt + it] += vl;
-          sec_phi[std::size_t(ir) * nt + it] += cphi[c] / nx;
+          derive(cyl, c, g, 0.5 * ht * hx_ * ((ir + 1) * (ir + 1) - ir * ir) * hr_ * hr_);
+          sec_vol[std::size_t(ir) * nt + it] += val(g, 0, 0) + val(g, 1, 0);
+          sec_large[std::size_t(ir) * nt + it] += val(g, 1, 0);
+          sec_phi[std::size_t(ir) * nt + it] += cyl.phi[c] / nx;
         }
     std::vector<double> sec_fl(std::size_t(nr) * nt, nan), rc(nr), tc(nt);
     for (std::size_t k = 0; k < sec_fl.size(); ++k)
@@ -276,11 +278,11 @@ FieldsResult LayerFields::result(const std::vector<double>& s, long n_samples) c
     const std::vector<U> cg = {U(nx), U(nr), U(nt)}, cg3 = {U(nx), U(nr), U(nt), 3}, sec = {U(nr), U(nt)};
     out.arrays["cyl_r"] = {rc, {U(nr)}, "m"};
     out.arrays["cyl_theta"] = {tc, {U(nt)}, "rad (0 at the bottom, +x rotation sense)"};
-    out.arrays["cyl_phi"] = {cphi, cg, "1"};
-    out.arrays["cyl_f_large"] = {cfl, cg, "1"};
-    out.arrays["cyl_velocity"] = {cv, cg3, "m/s (x, radial, tangential)"};
-    out.arrays["cyl_velocity_large"] = {cvl, cg3, "m/s (x, radial, tangential)"};
-    out.arrays["cyl_velocity_small"] = {cvs, cg3, "m/s (x, radial, tangential)"};
+    out.arrays["cyl_phi"] = {cyl.phi, cg, "1"};
+    out.arrays["cyl_f_large"] = {cyl.f_large, cg, "1"};
+    out.arrays["cyl_velocity"] = {cyl.v_all, cg3, "m/s (x, radial, tangential)"};
+    out.arrays["cyl_velocity_large"] = {cyl.v_large, cg3, "m/s (x, radial, tangential)"};
+    out.arrays["cyl_velocity_small"] = {cyl.v_small, cg3, "m/s (x, radial, tangential)"};
     out.arrays["section_phi"] = {sec_phi, sec, "1 (cylindrical grid averaged over x)"};
     out.arrays["section_f_large"] = {sec_fl, sec, "1 (cylindrical grid averaged over x)"};
   }
