@@ -97,6 +97,9 @@ TEST_CASE("the fields window is checked", "[scene][errors]") {
   CHECK(s.fields);
   CHECK(s.fields_end == s.duration);
   CHECK_FALSE(make_scene().fields);
+  // a run shorter than the window's start: allowed, no samples
+  const Scene short_run = make_scene({"fields.start=3.0"});
+  CHECK(short_run.fields_end == short_run.fields_start);
 }
 
 TEST_CASE("the neighbor row sort is one of the known ones", "[scene][errors]") {

@@ -84,6 +84,9 @@ int run_loop(const Scene& scene, const RunOptions& opt, const std::string& out_d
   const long checkpoint_every = steps_for(scene.checkpoint_every, dt);
   Diagnostics diag(scene);
   LayerFields fields(scene);
+  if (root && fields.enabled() && scene.fields_start > scene.duration)
+    std::printf("fields: the [fields] window starts at %.4g s, after the run's end (%.4g s): no fields\n",
+                scene.fields_start, scene.duration);
   if (restart && fields.enabled())  // the saved sums are global: one rank carries them on
     fields.restore(is_root() ? restart->field_sums : std::vector<double>(), restart->field_samples);
   auto global_field_sums = [&]() {

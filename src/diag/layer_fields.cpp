@@ -121,9 +121,9 @@ void LayerFields::sample(const Sim& sim, double repose_angle_deg, double surface
 
 void LayerFields::restore(const std::vector<double>& sums, long n_samples) {
   if (!sums.empty() && sums.size() != sums_.size())
-    throw std::runtime_error("checkpoint fields do not match this scene's [fields] grid (" + std::to_string(sums.size()) +
-                             " values, expected " + std::to_string(sums_.size()) +
-                             "); restart with the same [fields] settings");
+    throw SceneError(scene_.source + ": [fields]: the checkpoint's field sums (" + std::to_string(sums.size()) +
+                     " values) do not fit this scene's fields grid (" + std::to_string(sums_.size()) +
+                     "); restart with the [fields] settings (and tumbler version) that wrote the checkpoint");
   for (std::size_t k = 0; k < sums.size(); ++k) sums_[k] += sums[k];
   n_samples_ = n_samples;
 }

@@ -391,8 +391,10 @@ Scene build(toml::table& root, const std::string& file) {
   s.fields = r.has("fields.start");
   if (s.fields) {
     s.fields_start = r.real("fields", "start", 0);
-    s.fields_end = r.real("fields", "end", s.duration);
-    if (s.fields_end <= s.fields_start)
+    // without an explicit end the window closes with the run (a run shortened
+    // below the start just takes no samples; the run says so)
+    s.fields_end = r.real("fields", "end", std::max(s.duration, s.fields_start));
+    if (r.has("fields.end") && s.fields_end <= s.fields_start)
       r.fail("fields.end", "must be after fields.start (" + fmt(s.fields_start) + " s); got " + fmt(s.fields_end) + " s");
     if (s.series_every <= 0)
       r.fail("fields.start", "fields are sampled at every series row: set output.series_every > 0");

@@ -9,6 +9,13 @@ grep -q "fields: 7 samples averaged" straight.log || { cat straight.log; fail "n
 "$TUMBLER" run --restart split > second.log
 OMP_NUM_THREADS=1 $MPIRUN -np 2 "$TUMBLER" run "$SCENE" --out np2 --max-steps 5000 "${W[@]}" > np2.log 2>&1 || { cat np2.log; fail "2-rank run"; }
 OMP_NUM_THREADS=1 $MPIRUN -np 3 "$TUMBLER" run --restart np2 > np3.log 2>&1 || { cat np3.log; fail "3-rank restart"; }
+# a restart with another fields grid is refused with the reason (input error: exit 2)
+set +e
+"$TUMBLER" run --restart split --out mismatch --set fields.dz=0.001 > mismatch.log 2>&1
+rc=$?
+set -e
+[ "$rc" = 2 ] || { cat mismatch.log; fail "restart with another fields grid: exit $rc, expected 2"; }
+grep -q "do not fit this scene's fields grid" mismatch.log || { cat mismatch.log; fail "no fields-grid message"; }
 "$PY" - <<'PY'
 import h5py, numpy as np, sys
 ref = h5py.File("straight/tumbler.h5", "r")["fields"]
