@@ -235,20 +235,31 @@ def fig_iseg(runs: list[Run], path: str):
     have = [r for r in runs if r.has_series("i_seg") and len(r.series("time")) >= 2]
     if not have:
         raise Skip("no run with at least 2 series rows")
-    fig, ax = plt.subplots(figsize=(7, 4.5))
+    # the waviness of the mixed layer (its growth precedes the bands), where recorded
+    wavy = [r for r in have if r.has_series("mixed_layer_amplitude")]
+    fig, axes = plt.subplots(2 if wavy else 1, 1, figsize=(7, 7.5 if wavy else 4.5), sharex=True, squeeze=False)
+    ax = axes[0, 0]
     labels = [r.label for r in have]
     if len(set(labels)) < len(labels):              # same directory names: use more of the path
         labels = [os.path.relpath(r.dir) for r in have]
-    for r, lab in zip(have, labels):
+    for k, (r, lab) in enumerate(zip(have, labels)):
         sp = sorted(r.species_diameter(i) for i in range(len(r.species_names)))
         extra = f" (d_l/d_s = {sp[-1] / sp[0]:.3g})" if len(sp) >= 2 and len(have) > 1 else ""
-        ax.plot(r.series("time"), r.series("i_seg"), lw=1.4, label=lab + extra)
-    ax.set_xlabel("time (s)")
+        ax.plot(r.series("time"), r.series("i_seg"), lw=1.4, color=f"C{k}", label=lab + extra)
+        if r in wavy:
+            amp = r.series("mixed_layer_amplitude")
+            axes[1, 0].plot(r.series("time"), np.where(amp > 0, amp, np.nan) * 1000, lw=1.2, color=f"C{k}")
     ax.set_ylabel("segregation index I_seg")
     ax.set_ylim(bottom=0)
-    ax.grid(alpha=0.3)
     ax.legend(loc="best")
-    ax.set_title("axial segregation index")
+    ax.set_title("axial segregation index" + (" and the waviness of the mixed layer" if wavy else ""))
+    if wavy:
+        ax = axes[1, 0]
+        ax.set_yscale("log")
+        ax.set_ylabel("mixed-layer waviness amplitude (mm)")
+    axes[-1, 0].set_xlabel("time (s)")
+    for a in axes[:, 0]:
+        a.grid(alpha=0.3)
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)

@@ -170,3 +170,31 @@ TEST_CASE("the large fraction at the free surface sees a large layer on top", "[
     else CHECK(row.at("surface_f_large")[0] < 0.05);
   }
 }
+
+TEST_CASE("the waviness of the mixed layer is recovered", "[diagnostics]") {
+  const Scene s = diag_scene();  // L = 0.1 m, 20 slices
+  // flat bed below z = 0; large above an interface at depth 8 mm + 2 mm sin(2 pi x / 0.05), small below
+  const double depth0 = 0.008, amp = 0.002, lambda = 0.05;
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> u01(0, 1);
+  const HostParticles bed = synthetic_bed(s, 30000, 7, [&](double x, double, double z) {
+    const double interface = -(depth0 + amp * std::sin(2 * M_PI * x / lambda));
+    if (z > interface) return u01(rng) < 1 / std::pow(2.5, 3) ? kLarge : -1;  // equal number density of volume
+    return kSmall;
+  });
+  const Row row = diagnose(s, bed);
+  const double surface = row.at("surface_height")[0];
+  INFO("surface " << surface << " m, mean depth " << row.at("mixed_layer_mean_depth")[0] << " m, amplitude "
+                  << row.at("mixed_layer_amplitude")[0] << " m, wavelength " << row.at("mixed_layer_wavelength")[0]);
+  CHECK(row.at("mixed_layer_wavelength")[0] == Approx(lambda));
+  // the interface is smeared over a particle size and the surface sits a bin
+  // (2 mm) from z = 0: amplitude within 25 %, mean depth within 2 mm
+  CHECK(row.at("mixed_layer_amplitude")[0] == Approx(amp).epsilon(0.25));
+  CHECK(row.at("mixed_layer_mean_depth")[0] == Approx(depth0 + surface).margin(0.002));
+  // a flat interface: no waviness to speak of
+  const HostParticles flat = synthetic_bed(s, 30000, 8, [&](double, double, double z) {
+    if (z > -depth0) return u01(rng) < 1 / std::pow(2.5, 3) ? kLarge : -1;
+    return kSmall;
+  });
+  CHECK(diagnose(s, flat).at("mixed_layer_amplitude")[0] < 0.25 * amp);
+}

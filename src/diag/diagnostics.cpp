@@ -189,6 +189,66 @@ void Diagnostics::append(const Sim& sim, std::map<std::string, std::vector<doubl
   units["radial_small"] = "m";
   units["surface_f_large"] = "1";
 
+  // waviness of the mixed layer: in each axial slice, the depth below the
+  // free surface where f_large first drops below 0.5 (the large-rich top
+  // giving way to the small-rich layer under it), in the middle half of the
+  // chord; its dominant Fourier mode along x is the waviness
+  const double wave_dz = 0.5 * dz;  // half a small diameter
+  const int n_depth = std::max(2, int(0.5 * big_r / wave_dz));
+  Kokkos::View<double**, Mem> layer("tumbler::diag::mixed_layer", std::size_t(n_slices) * n_depth, 2);
+  const double down_y = uz, down_z = -uy;  // along the chord (either sense: only |y'| is used)
+  Kokkos::parallel_for("tumbler::diag::mixed_layer", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(int i) {
+    const double y = p.x(i, 1), z = p.x(i, 2);
+    const double along = down_y * y + down_z * z;
+    if ((along < 0 ? -along : along) >= half_chord) return;
+    const double depth = surface - (uy * y + uz * z);  // > 0 below the surface
+    const double r = p.radius(i), vol = 4.18879020478639 * r * r * r;
+    double c = p.x(i, 0);
+    c -= length * tfloor(c / length);
+    const int col = p.species(i) == large ? 1 : 0;
+    int d_first = int(tfloor((depth - r) / wave_dz)), d_last = int(tfloor((depth + r) / wave_dz));
+    d_first = d_first < 0 ? 0 : d_first;
+    d_last = d_last >= n_depth ? n_depth - 1 : d_last;
+    const int x_first = int(tfloor((c - r) / width)), x_last = int(tfloor((c + r) / width));
+    for (int a = x_first; a <= x_last; ++a) {
+      const double wx = sphere_slab_volume(c, r, a * width, (a + 1) * width) / vol;
+      const int slot = ((a % n_slices) + n_slices) % n_slices;
+      for (int k = d_first; k <= d_last; ++k) {
+        const double w = wx * sphere_slab_volume(depth, r, k * wave_dz, (k + 1) * wave_dz);
+        if (w > 0) Kokkos::atomic_add(&layer(std::size_t(slot) * n_depth + k, col), w);
+      }
+    }
+  });
+  auto hl = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), layer);
+  sum_over_ranks(sim.slabs(), hl.data(), int(2 * n_slices * n_depth));
+  std::vector<double> mixed_depth(n_slices, std::nan(""));
+  for (int sl = 0; sl < n_slices; ++sl) {
+    double prev = std::nan("");
+    for (int k = 0; k < n_depth; ++k) {
+      const std::size_t b = std::size_t(sl) * n_depth + k;
+      const double tot = hl(b, 0) + hl(b, 1);
+      if (!(tot > 0)) continue;
+      const double f = hl(b, 1) / tot;
+      if (std::isfinite(prev) && prev >= 0.5 && f < 0.5) {  // interpolate between the two cell centres
+        mixed_depth[sl] = (k - 0.5 + (prev - 0.5) / (prev - f)) * wave_dz;
+        break;
+      }
+      prev = f;
+    }
+  }
+  double depth_sum = 0;
+  int depth_n = 0;
+  for (double d : mixed_depth) if (std::isfinite(d)) { depth_sum += d; ++depth_n; }
+  const Band wave = dominant_band(mixed_depth, length);
+  row["mixed_layer_depth"] = mixed_depth;
+  row["mixed_layer_mean_depth"] = {depth_n ? depth_sum / depth_n : std::nan("")};
+  row["mixed_layer_amplitude"] = {depth_n >= n_slices / 2 ? wave.amplitude : std::nan("")};
+  row["mixed_layer_wavelength"] = {depth_n >= n_slices / 2 ? wave.wavelength : std::nan("")};
+  units["mixed_layer_depth"] = "m";
+  units["mixed_layer_mean_depth"] = "m";
+  units["mixed_layer_amplitude"] = "m";
+  units["mixed_layer_wavelength"] = "m";
+
   row["surface_speed"] = {n_surf > 0 ? v_surf / n_surf : 0.0};
   row["bed_speed"] = {n_deep > 0 ? v_deep / n_deep : 0.0};
   units["surface_speed"] = "m/s";

@@ -21,6 +21,12 @@
 //                     largest species and of the others (radial segregation)
 //   surface_f_large   large-species volume fraction within 2 large diameters
 //                     below the free surface
+//   mixed_layer_depth per axial slice, the depth below the free surface where
+//                     f_large first falls below 0.5 going down (middle half
+//                     of the chord; NaN where it does not)
+//   mixed_layer_mean_depth, mixed_layer_amplitude, mixed_layer_wavelength
+//                     its mean and dominant Fourier mode along x: the
+//                     waviness of the mixed layer (physics.md section 2)
 #pragma once
 #include <map>
 #include <string>
