@@ -31,11 +31,18 @@ struct ForceParams {
 // Per-slot constants of a new neighbor list: kn and gamma_n (they depend
 // only on the two radii and masses, so one pow() per pair per build instead
 // of per contact per step; same formula, same pair orientation as the
-// forces), and for an owned neighbor the slot of the reverse pair in its row
-// (-1 for a ghost), so each owned pair can be evaluated once.
+// forces). For the "once" strategy also, per owned neighbor, the slot of the
+// reverse pair in its row (-1 for a ghost), and room for the per-slot results:
+// "both" needs neither, so it allocates and searches nothing for them.
 template <class Space, class Real>
 void prepare_pairs(const Space& space, const ContactTable<Real>& table, const Particles<Real, Space>& p,
-                   const NeighborList<Real, Space>& list) {
+                   NeighborList<Real, Space>& list, bool pairs_once) {
+  using Mem = typename Space::memory_space;
+  if (pairs_once && int(list.mirror.extent(0)) < list.n_slots) {
+    const int cap = int(list.nbr.extent(0));
+    list.mirror = Kokkos::View<int*, Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::mirror"), cap);
+    list.pair_out = Kokkos::View<Real* [8], Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::pair_out"), cap);
+  }
   const auto offsets = list.offsets;
   const auto nbr = list.nbr;
   const auto nbr_gid = list.nbr_gid;
@@ -56,6 +63,7 @@ void prepare_pairs(const Space& space, const ContactTable<Real>& table, const Pa
           const Real kn = hooke_kn(c, r_eff, m_eff);
           stiffness(k, 0) = kn;
           stiffness(k, 1) = hooke_gamma_n(c, m_eff, kn);
+          if (!pairs_once) continue;
           int m = -1;
           if (j < n_local) {  // binary search for gid i in j's gid-sorted row
             int lo = offsets(j), hi = offsets(j + 1) - 1;
@@ -73,10 +81,11 @@ void prepare_pairs(const Space& space, const ContactTable<Real>& table, const Pa
 
 // One listed pair (i, j) evaluated in canonical orientation. Returns false
 // if not touching (and drops the history). On contact: force and torque on
-// i and on j, and the overlap and smaller radius for the overlap guard.
+// i, n x F_t (from which the partner's torque follows), and the overlap and
+// smaller radius for the overlap guard.
 template <class Real>
 struct PairOutcome {
-  Vec3<Real> f_i, t_i, f_j, t_j;
+  Vec3<Real> f_i, t_i;
   Vec3<Real> n_cross_ft;  // torque on either side = -(its radius - delta / 2) * n_cross_ft
   Real delta, r_min;
 };
@@ -116,8 +125,6 @@ KOKKOS_FORCEINLINE_FUNCTION bool evaluate_pair(const ForceParams<Real>& prm, con
   const Vec3<Real> minus_f = -res.force_i;
   out.f_i = i_is_a ? res.force_i : minus_f;
   out.t_i = i_is_a ? res.torque_i : res.torque_j;
-  out.f_j = i_is_a ? minus_f : res.force_i;
-  out.t_j = i_is_a ? res.torque_j : res.torque_i;
   out.n_cross_ft = res.n_cross_ft;
   out.delta = delta;
   out.r_min = ra < rb ? ra : rb;

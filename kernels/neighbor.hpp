@@ -21,8 +21,9 @@ struct NeighborList {
   Kokkos::View<GlobalId*, Mem> nbr_gid;   // its global id (row sort key, history key)
   Kokkos::View<Real* [3], Mem> hist;      // tangential history of the pair
   Kokkos::View<Real* [2], Mem> stiffness; // kn, gamma_n of the pair (forces.hpp fills it)
+  // evaluate_pairs = "once" only (allocated and filled by prepare_pairs):
   Kokkos::View<int*, Mem> mirror;         // slot of the reverse pair in the neighbor's row, -1 for ghosts
-  Kokkos::View<Real* [8], Mem> pair_out;  // per slot: force, torque on the row's particle, delta, r_min
+  Kokkos::View<Real* [8], Mem> pair_out;  // per slot: force on the row's particle, n x F_t, delta, r_min
   int n_rows = 0;
   int n_slots = 0;
 };
@@ -110,8 +111,6 @@ void build_neighbor_list(const Space& space, const CellGrid<Real>& grid, const B
     if (has_history)
       out.hist = Kokkos::View<Real* [3], Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::hist"), cap);
     out.stiffness = Kokkos::View<Real* [2], Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::stiffness"), cap);
-    out.mirror = Kokkos::View<int*, Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::mirror"), cap);
-    out.pair_out = Kokkos::View<Real* [8], Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::pair_out"), cap);
   }
   out.n_rows = n;
   out.n_slots = total;
