@@ -68,23 +68,14 @@ void Diagnostics::append(const Sim& sim, std::map<std::string, std::vector<doubl
   const int n = p.n_local;
   const double length = scene_.length;
   const int n_slices = n_slices_;
-  const double width = length / n_slices;
   const int large = large_species_;
 
   // axial profile: each sphere split between the slices it spans (periodic)
   Kokkos::View<double**, Mem> vol("tumbler::diag::slice_volume", n_slices, 2);
   Kokkos::parallel_for("tumbler::diag::axial_profile", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(int i) {
-    const double r = p.radius(i);
-    double c = p.x(i, 0);
-    c -= length * tfloor(c / length);
     const int col = p.species(i) == large ? 1 : 0;
-    const int first = int(tfloor((c - r) / width));
-    const int last = int(tfloor((c + r) / width));
-    for (int s = first; s <= last; ++s) {
-      const double v = sphere_slab_volume(c, r, s * width, (s + 1) * width);
-      const int slot = ((s % n_slices) + n_slices) % n_slices;
-      Kokkos::atomic_add(&vol(slot, col), v);
-    }
+    for_each_axial_slice(p.x(i, 0), p.radius(i), length, n_slices,
+                         [&](int slot, double v) { Kokkos::atomic_add(&vol(slot, col), v); });
   });
   auto hv = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), vol);
   sum_over_ranks(sim.slabs(), hv.data(), 2 * n_slices);
@@ -203,21 +194,16 @@ void Diagnostics::append(const Sim& sim, std::map<std::string, std::vector<doubl
     if ((along < 0 ? -along : along) >= half_chord) return;
     const double depth = surface - (uy * y + uz * z);  // > 0 below the surface
     const double r = p.radius(i), vol = 4.18879020478639 * r * r * r;
-    double c = p.x(i, 0);
-    c -= length * tfloor(c / length);
     const int col = p.species(i) == large ? 1 : 0;
     int d_first = int(tfloor((depth - r) / wave_dz)), d_last = int(tfloor((depth + r) / wave_dz));
     d_first = d_first < 0 ? 0 : d_first;
     d_last = d_last >= n_depth ? n_depth - 1 : d_last;
-    const int x_first = int(tfloor((c - r) / width)), x_last = int(tfloor((c + r) / width));
-    for (int a = x_first; a <= x_last; ++a) {
-      const double wx = sphere_slab_volume(c, r, a * width, (a + 1) * width) / vol;
-      const int slot = ((a % n_slices) + n_slices) % n_slices;
+    for_each_axial_slice(p.x(i, 0), r, length, n_slices, [&](int slot, double in_slice) {
       for (int k = d_first; k <= d_last; ++k) {
-        const double w = wx * sphere_slab_volume(depth, r, k * wave_dz, (k + 1) * wave_dz);
+        const double w = in_slice / vol * sphere_slab_volume(depth, r, k * wave_dz, (k + 1) * wave_dz);
         if (w > 0) Kokkos::atomic_add(&layer(std::size_t(slot) * n_depth + k, col), w);
       }
-    }
+    });
   });
   auto hl = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), layer);
   sum_over_ranks(sim.slabs(), hl.data(), int(2 * n_slices * n_depth));

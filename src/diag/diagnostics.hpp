@@ -70,4 +70,14 @@ KOKKOS_INLINE_FUNCTION double sphere_slab_volume(double c, double r, double a, d
   return pi * ((r * r * hi - hi * hi * hi / 3) - (r * r * lo - lo * lo * lo / 3));
 }
 
+// Split a sphere (raw axial position x, radius r) between the n periodic
+// slices of [0, length): fn(slice, volume of the sphere in it) for each slice
+// it reaches.
+template <class Fn>
+KOKKOS_INLINE_FUNCTION void for_each_axial_slice(double x, double r, double length, int n, Fn&& fn) {
+  const double c = x - length * tfloor(x / length), width = length / n;
+  const int first = int(tfloor((c - r) / width)), last = int(tfloor((c + r) / width));
+  for (int a = first; a <= last; ++a) fn(((a % n) + n) % n, sphere_slab_volume(c, r, a * width, (a + 1) * width));
+}
+
 }  // namespace tumbler

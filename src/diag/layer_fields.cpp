@@ -44,24 +44,20 @@ void LayerFields::sample(const Sim& sim, double repose_angle_deg, double surface
   const double dy = -sense * uz, dz = sense * uy;
   const double h_s = surface_height, length = scene_.length;
   const int nx = nx_, ny = ny_, nz = nz_, large = large_;
-  const double hx = hx_, hy = hy_, hz = hz_, y_lo = y_lo_, z_lo = z_lo_;
+  const double hy = hy_, hz = hz_, y_lo = y_lo_, z_lo = z_lo_;
   Kokkos::View<double*, Mem> acc("tumbler::fields::sample", sums_.size());
   Kokkos::parallel_for("tumbler::fields::sample", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(int i) {
     const double r = p.radius(i), vol = 4.18879020478639 * r * r * r;
-    double cx = p.x(i, 0);
-    cx -= length * tfloor(cx / length);
     const double y = p.x(i, 1), z = p.x(i, 2);
     const double yp = dy * y + dz * z, zp = uy * y + uz * z - h_s;
     const double v[3] = {double(p.v(i, 0)), dy * p.v(i, 1) + dz * p.v(i, 2), uy * p.v(i, 1) + uz * p.v(i, 2)};
     const int cls = p.species(i) == large ? 1 : 0;
-    const int x_first = int(tfloor((cx - r) / hx)), x_last = int(tfloor((cx + r) / hx));
     int y_first = int(tfloor((yp - r - y_lo) / hy)), y_last = int(tfloor((yp + r - y_lo) / hy));
     int z_first = int(tfloor((zp - r - z_lo) / hz)), z_last = int(tfloor((zp + r - z_lo) / hz));
     y_first = y_first < 0 ? 0 : y_first; y_last = y_last >= ny ? ny - 1 : y_last;
     z_first = z_first < 0 ? 0 : z_first; z_last = z_last >= nz ? nz - 1 : z_last;
-    for (int a = x_first; a <= x_last; ++a) {
-      const double wx = sphere_slab_volume(cx, r, a * hx, (a + 1) * hx) / vol;
-      const int ix = ((a % nx) + nx) % nx;
+    for_each_axial_slice(p.x(i, 0), r, length, nx, [&](int ix, double in_slice) {
+      const double wx = in_slice / vol;
       for (int iy = y_first; iy <= y_last; ++iy) {
         const double wy = sphere_slab_volume(yp, r, y_lo + iy * hy, y_lo + (iy + 1) * hy) / vol;
         for (int iz = z_first; iz <= z_last; ++iz) {
@@ -72,7 +68,7 @@ void LayerFields::sample(const Sim& sim, double repose_angle_deg, double surface
           for (int c = 0; c < 3; ++c) Kokkos::atomic_add(&acc(base + 1 + c), w * v[c]);
         }
       }
-    }
+    });
   });
   // the cylindrical lab-frame grid, after the layer grid in the same buffer
   const std::size_t cyl0 = layer_values();
@@ -80,8 +76,6 @@ void LayerFields::sample(const Sim& sim, double repose_angle_deg, double surface
   const double hr = hr_, ht = 2 * M_PI / ntheta_;
   Kokkos::parallel_for("tumbler::fields::sample_cylindrical", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(int i) {
     const double r = p.radius(i), vol = 4.18879020478639 * r * r * r;
-    double cx = p.x(i, 0);
-    cx -= length * tfloor(cx / length);
     const double y = p.x(i, 1), z = p.x(i, 2);
     const double rho = tsqrt(y * y + z * z);
     const double th = tatan2(y, -z);  // 0 at the bottom, growing with +x rotation
@@ -89,15 +83,13 @@ void LayerFields::sample(const Sim& sim, double repose_angle_deg, double surface
     const double et[2] = {-er[1], er[0]};
     const double v[3] = {double(p.v(i, 0)), er[0] * p.v(i, 1) + er[1] * p.v(i, 2), et[0] * p.v(i, 1) + et[1] * p.v(i, 2)};
     const int cls = p.species(i) == large ? 1 : 0;
-    const int x_first = int(tfloor((cx - r) / hx)), x_last = int(tfloor((cx + r) / hx));
     int r_first = int(tfloor((rho - r) / hr)), r_last = int(tfloor((rho + r) / hr));
     r_first = r_first < 0 ? 0 : r_first; r_last = r_last >= nr ? nr - 1 : r_last;
     const bool over_axis = rho <= r;  // spread over every angle
     const int t_first = over_axis ? 0 : int(tfloor((th - r / rho + M_PI) / ht));
     const int t_last = over_axis ? nt - 1 : int(tfloor((th + r / rho + M_PI) / ht));
-    for (int a = x_first; a <= x_last; ++a) {
-      const double wx = sphere_slab_volume(cx, r, a * hx, (a + 1) * hx) / vol;
-      const int ix = ((a % nx) + nx) % nx;
+    for_each_axial_slice(p.x(i, 0), r, length, nx, [&](int ix, double in_slice) {
+      const double wx = in_slice / vol;
       for (int ir = r_first; ir <= r_last; ++ir) {  // the innermost and outermost cells take the overhang
         const double lo = ir == 0 ? -1e30 : ir * hr, hi = ir == nr - 1 ? 1e30 : (ir + 1) * hr;
         const double wr = sphere_slab_volume(rho, r, lo, hi) / vol;
@@ -112,7 +104,7 @@ void LayerFields::sample(const Sim& sim, double repose_angle_deg, double surface
           for (int c = 0; c < 3; ++c) Kokkos::atomic_add(&acc(base + 1 + c), w * v[c]);
         }
       }
-    }
+    });
   });
   auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), acc);
   for (std::size_t k = 0; k < sums_.size(); ++k) sums_[k] += h(k);
