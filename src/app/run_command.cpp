@@ -95,10 +95,12 @@ int run_loop(const Scene& scene, const RunOptions& opt, const std::string& out_d
     if (distributed) MPI_Allreduce(MPI_IN_PLACE, sums.data(), int(sums.size()), MPI_DOUBLE, MPI_SUM, comm);
     return sums;
   };
-  auto write_fields = [&]() {  // collective
-    if (!fields.enabled() || fields.n_samples() == 0) return;
+  long fields_written = 0;  // samples in the last /fields written by this process
+  auto write_fields = [&]() {  // collective (every rank has the same sample count)
+    if (!fields.enabled() || fields.n_samples() == fields_written) return;
     out.write_fields(fields.result(global_field_sums(), fields.n_samples()));
     out.flush();
+    fields_written = fields.n_samples();
   };
 
   auto checkpoint = [&](const char* why) {  // collective: every rank writes its part
@@ -215,7 +217,7 @@ int run_loop(const Scene& scene, const RunOptions& opt, const std::string& out_d
     return 3;
   }
   if (root) progress.finish();
-  write_fields();  // what the window holds so far (the same again if it closed)
+  write_fields();  // what the window holds so far, unless that is written already
   checkpoint("end");
   if (snapshot_every && sim.step_count() % snapshot_every != 0) snapshot(sim.step_count());
   const double secs = wall.seconds();
