@@ -43,7 +43,6 @@ struct ContactResult {
   Vec3<Real> force_i;    // on i; -force_i acts on j
   Vec3<Real> torque_i;   // -c_i (n x F_t)
   Vec3<Real> torque_j;   // -c_j (n x F_t)
-  Vec3<Real> n_cross_ft; // n x F_t: each torque is minus its arm times this
 };
 
 // gamma_n = sqrt(4 m* kn / (1 + (pi / ln e)^2))
@@ -65,7 +64,6 @@ KOKKOS_FORCEINLINE_FUNCTION ContactResult<Real> hooke_history_k(
   r.force_i = f_n * n;
   r.torque_i = {0, 0, 0};
   r.torque_j = {0, 0, 0};
-  r.n_cross_ft = {0, 0, 0};
   if constexpr (HasTangential) {
     const Vec3<Real> v_t = dv - v_n * n - cross(c_i * w_i + c_j * w_j, n);
     const Real kt = c.kt_over_kn * kn;
@@ -86,7 +84,6 @@ KOKKOS_FORCEINLINE_FUNCTION ContactResult<Real> hooke_history_k(
     const Vec3<Real> nxft = cross(n, f_t);
     r.torque_i = (-c_i) * nxft;
     r.torque_j = (-c_j) * nxft;
-    r.n_cross_ft = nxft;
   }
   return r;
 }

@@ -80,13 +80,12 @@ void prepare_pairs(const Space& space, const ContactTable<Real>& table, const Pa
 }
 
 // One listed pair (i, j) evaluated in canonical orientation. Returns false
-// if not touching (and drops the history). On contact: force and torque on
-// i, n x F_t (from which the partner's torque follows), and the overlap and
-// smaller radius for the overlap guard.
+// if not touching (and drops the history). On contact: the force on i (-f_i
+// acts on j), the torques on i and on j, and the overlap and smaller radius
+// for the overlap guard.
 template <class Real>
 struct PairOutcome {
-  Vec3<Real> f_i, t_i;
-  Vec3<Real> n_cross_ft;  // torque on either side = -(its radius - delta / 2) * n_cross_ft
+  Vec3<Real> f_i, t_i, t_j;
   Real delta, r_min;
 };
 
@@ -125,7 +124,7 @@ KOKKOS_FORCEINLINE_FUNCTION bool evaluate_pair(const ForceParams<Real>& prm, con
   const Vec3<Real> minus_f = -res.force_i;
   out.f_i = i_is_a ? res.force_i : minus_f;
   out.t_i = i_is_a ? res.torque_i : res.torque_j;
-  out.n_cross_ft = res.n_cross_ft;
+  out.t_j = i_is_a ? res.torque_j : res.torque_i;
   out.delta = delta;
   out.r_min = ra < rb ? ra : rb;
   return true;
@@ -191,14 +190,16 @@ void compute_forces_per_particle(const Space& space, const ForceParams<Real>& pr
 }
 
 // Strategy "once": a pair of owned particles is evaluated only by its
-// canonical side (lower gid), which stores the force on itself, n x F_t, the
-// overlap and the smaller radius in its own slot; ghost pairs are evaluated
-// from the owned side. A second kernel sums each row in the same gid order
-// as "both", taking a partner's slot (force negated, torque from this side's
-// arm) where the partner did the work: bitwise the same forces with half the
-// contact evaluations and no writes into another particle's row. Only the
-// canonical slot's history is kept current; sync_mirror_history copies it to
-// the partner's slot before anything reads the list's histories.
+// canonical side (lower gid), which stores in its own slot the force and
+// torque on itself and in the partner's slot (the mirror) the force and
+// torque on the partner, each with the overlap and the smaller radius; ghost
+// pairs are evaluated from the owned side. Every slot is written by exactly
+// one thread (no atomics). A second kernel sums each row in the same gid order
+// as "both", streaming its own slots: bitwise the same forces with half the
+// contact evaluations. The scattered accesses are writes (the partner's slot),
+// not reads. Only the canonical slot's history is kept current;
+// sync_mirror_history copies it to the partner's slot before anything reads
+// the list's histories.
 template <class Model, class Space, class Real>
 void compute_forces_per_pair(const Space& space, const ForceParams<Real>& prm, const Particles<Real, Space>& p,
                              const NeighborList<Real, Space>& list) {
@@ -207,35 +208,34 @@ void compute_forces_per_pair(const Space& space, const ForceParams<Real>& prm, c
       "tumbler::forces::pairs", Kokkos::RangePolicy<Space>(space, 0, p.n_local), KOKKOS_LAMBDA(int i) {
         const GlobalId gi = p.gid(i);
         for (int k = list.offsets(i); k < list.offsets(i + 1); ++k) {
-          if (list.mirror(k) >= 0 && gi > list.nbr_gid(k)) continue;  // the partner's thread does this pair
+          const int m = list.mirror(k);
+          if (m >= 0 && gi > list.nbr_gid(k)) continue;  // the partner's thread does this pair
           PairOutcome<Real> o;
           if (!evaluate_pair<Model>(prm, p, list, i, k, o)) {
             out(k, 6) = 0;
+            if (m >= 0) out(m, 6) = 0;
             continue;
           }
           out(k, 0) = o.f_i.x; out(k, 1) = o.f_i.y; out(k, 2) = o.f_i.z;
-          out(k, 3) = o.n_cross_ft.x; out(k, 4) = o.n_cross_ft.y; out(k, 5) = o.n_cross_ft.z;
+          out(k, 3) = o.t_i.x; out(k, 4) = o.t_i.y; out(k, 5) = o.t_i.z;
           out(k, 6) = o.delta; out(k, 7) = o.r_min;
+          if (m < 0) continue;
+          out(m, 0) = -o.f_i.x; out(m, 1) = -o.f_i.y; out(m, 2) = -o.f_i.z;
+          out(m, 3) = o.t_j.x; out(m, 4) = o.t_j.y; out(m, 5) = o.t_j.z;
+          out(m, 6) = o.delta; out(m, 7) = o.r_min;
         }
       });
   Kokkos::parallel_for(
       "tumbler::forces::sum", Kokkos::RangePolicy<Space>(space, 0, p.n_local), KOKKOS_LAMBDA(int i) {
-        const GlobalId gi = p.gid(i);
-        const Real ri = p.radius(i);
         Vec3<Real> f = p.mass(i) * prm.gravity;
         Vec3<Real> t{0, 0, 0};
         Real worst_delta = 0, worst_radius = 1;
         for (int k = list.offsets(i); k < list.offsets(i + 1); ++k) {
-          const int m = list.mirror(k);
-          const bool from_partner = m >= 0 && gi > list.nbr_gid(k);
-          const int src = from_partner ? m : k;
-          const Real delta = out(src, 6);
+          const Real delta = out(k, 6);
           if (!(delta > Real(0))) continue;
-          const Vec3<Real> force{out(src, 0), out(src, 1), out(src, 2)};
-          f = f + (from_partner ? -force : force);
-          const Vec3<Real> nxft{out(src, 3), out(src, 4), out(src, 5)};
-          t = t + (-(ri - Real(0.5) * delta)) * nxft;
-          const Real r_min = out(src, 7);
+          f = f + Vec3<Real>{out(k, 0), out(k, 1), out(k, 2)};
+          t = t + Vec3<Real>{out(k, 3), out(k, 4), out(k, 5)};
+          const Real r_min = out(k, 7);
           if (delta * worst_radius > worst_delta * r_min) { worst_delta = delta; worst_radius = r_min; }
         }
         finish_particle<Model>(prm, p, i, f, t, worst_delta / worst_radius);

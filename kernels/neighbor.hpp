@@ -23,7 +23,7 @@ struct NeighborList {
   Kokkos::View<Real* [2], Mem> stiffness; // kn, gamma_n of the pair (forces.hpp fills it)
   // evaluate_pairs = "once" only (allocated and filled by prepare_pairs):
   Kokkos::View<int*, Mem> mirror;         // slot of the reverse pair in the neighbor's row, -1 for ghosts
-  Kokkos::View<Real* [8], Mem> pair_out;  // per slot: force on the row's particle, n x F_t, delta, r_min
+  Kokkos::View<Real* [8], Mem> pair_out;  // per slot: force and torque on the row's particle, delta, r_min
   int n_rows = 0;
   int n_slots = 0;
 };
