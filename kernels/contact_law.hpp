@@ -45,6 +45,10 @@ struct ContactResult {
   Vec3<Real> torque_j;   // -c_j (n x F_t)
 };
 
+// m* = m_a m_b / (m_a + m_b) (commutative: the same bits in either order)
+template <class Real>
+KOKKOS_INLINE_FUNCTION Real pair_mass(Real ma, Real mb) { return ma * mb / (ma + mb); }
+
 // gamma_n = sqrt(4 m* kn / (1 + (pi / ln e)^2))
 template <class Real>
 KOKKOS_INLINE_FUNCTION Real hooke_gamma_n(const ContactCoeffs<Real>& c, Real m_eff, Real kn) {

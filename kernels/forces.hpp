@@ -28,12 +28,14 @@ struct ForceParams {
   Vec3<Real> gravity; // body acceleration now (m/s^2)
 };
 
-// Per-slot constants of a new neighbor list: kn and gamma_n (they depend
-// only on the two radii and masses, so one pow() per pair per build instead
-// of per contact per step; same formula, same pair orientation as the
-// forces). For the "once" strategy also, per owned neighbor, the slot of the
-// reverse pair in its row (-1 for a ghost), and room for the per-slot results:
-// "both" needs neither, so it allocates and searches nothing for them.
+// Per-slot constants of a new neighbor list: kn (it depends only on the two
+// radii and masses, so one pow() per pair per build instead of per contact
+// per step; same formula, same pair orientation as the forces), and per row
+// the split between neighbors with lower and higher gids (the row is sorted
+// by gid), which tells the force kernels which side is canonical without
+// reading the gids. For the "once" strategy also, per owned neighbor, the slot
+// of the reverse pair in its row (-1 for a ghost), and room for the per-slot
+// results: "both" needs neither, so it allocates and searches nothing for them.
 template <class Space, class Real>
 void prepare_pairs(const Space& space, const ContactTable<Real>& table, const Particles<Real, Space>& p,
                    NeighborList<Real, Space>& list, bool pairs_once) {
@@ -41,28 +43,31 @@ void prepare_pairs(const Space& space, const ContactTable<Real>& table, const Pa
   if (pairs_once && int(list.mirror.extent(0)) < list.n_slots) {
     const int cap = int(list.nbr.extent(0));
     list.mirror = Kokkos::View<int*, Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::mirror"), cap);
-    list.pair_out = Kokkos::View<Real* [8], Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::pair_out"), cap);
+    list.pair_out = Kokkos::View<Real* [7], Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::pair_out"), cap);
   }
+  if (pairs_once && int(list.row_out.extent(0)) < list.n_rows)
+    list.row_out = Kokkos::View<Real* [7], Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::row_out"),
+                                                list.offsets.extent(0));
   const auto offsets = list.offsets;
   const auto nbr = list.nbr;
   const auto nbr_gid = list.nbr_gid;
-  const auto stiffness = list.stiffness;
+  const auto kn = list.kn;
+  const auto split = list.split;
   const auto mirror = list.mirror;
   const int n_local = p.n_local;
   Kokkos::parallel_for(
       "tumbler::forces::prepare_pairs", Kokkos::RangePolicy<Space>(space, 0, list.n_rows), KOKKOS_LAMBDA(int i) {
         const GlobalId gi = p.gid(i);
+        int first_higher = offsets(i + 1);
+        for (int k = offsets(i + 1) - 1; k >= offsets(i) && nbr_gid(k) > gi; --k) first_higher = k;
+        split(i) = first_higher;
         for (int k = offsets(i); k < offsets(i + 1); ++k) {
           const int j = nbr(k);
-          const bool i_is_a = gi < nbr_gid(k);
+          const bool i_is_a = k >= first_higher;
           const int a = i_is_a ? i : j, b = i_is_a ? j : i;
-          const Real ra = p.radius(a), rb = p.radius(b), ma = p.mass(a), mb = p.mass(b);
+          const Real ra = p.radius(a), rb = p.radius(b);
           const Real r_eff = ra * rb / (ra + rb);
-          const Real m_eff = ma * mb / (ma + mb);
-          const ContactCoeffs<Real>& c = table.pair[p.species(a)][p.species(b)];
-          const Real kn = hooke_kn(c, r_eff, m_eff);
-          stiffness(k, 0) = kn;
-          stiffness(k, 1) = hooke_gamma_n(c, m_eff, kn);
+          kn(k) = hooke_kn(table.pair[p.species(a)][p.species(b)], r_eff, pair_mass(p.mass(a), p.mass(b)));
           if (!pairs_once) continue;
           int m = -1;
           if (j < n_local) {  // binary search for gid i in j's gid-sorted row
@@ -79,22 +84,21 @@ void prepare_pairs(const Space& space, const ContactTable<Real>& table, const Pa
       });
 }
 
-// One listed pair (i, j) evaluated in canonical orientation. Returns false
-// if not touching (and drops the history). On contact: the force on i (-f_i
-// acts on j), the torques on i and on j, and the overlap and smaller radius
-// for the overlap guard.
+// One listed pair (i, j) evaluated in canonical orientation (i_is_a: i has
+// the lower gid). Returns false if not touching (and drops the history). On
+// contact: the force on i (-f_i acts on j), the torques on i and on j, and
+// the overlap over the smaller radius (for the overlap guard).
 template <class Real>
 struct PairOutcome {
   Vec3<Real> f_i, t_i, t_j;
-  Real delta, r_min;
+  Real overlap_ratio;
 };
 
 template <class Model, class Space, class Real>
 KOKKOS_FORCEINLINE_FUNCTION bool evaluate_pair(const ForceParams<Real>& prm, const Particles<Real, Space>& p,
-                                               const NeighborList<Real, Space>& list, int i, int k,
+                                               const NeighborList<Real, Space>& list, int i, int k, bool i_is_a,
                                                PairOutcome<Real>& out) {
   const int j = list.nbr(k);
-  const bool i_is_a = p.gid(i) < list.nbr_gid(k);
   const int a = i_is_a ? i : j, b = i_is_a ? j : i;
   const Real ra = p.radius(a), rb = p.radius(b);
   const Real dx = (p.x(a, 0) - p.x(b, 0)) + Real(p.image(a) - p.image(b)) * prm.length;
@@ -116,17 +120,17 @@ KOKKOS_FORCEINLINE_FUNCTION bool evaluate_pair(const ForceParams<Real>& prm, con
   const Vec3<Real> n{dx * inv_dist, dy * inv_dist, dz * inv_dist};
   Vec3<Real> s{0, 0, 0};
   if constexpr (Model::has_tangential) s = load3(hist, k);
+  const ContactCoeffs<Real>& c = prm.table.pair[p.species(a)][p.species(b)];
+  const Real kn = list.kn(k);
   const ContactResult<Real> res = hooke_history_k<Real, Model::has_tangential>(
-      prm.table.pair[p.species(a)][p.species(b)], list.stiffness(k, 0), list.stiffness(k, 1), delta, n,
-      load3(p.v, a) - load3(p.v, b), ra - Real(0.5) * delta, load3(p.w, a), rb - Real(0.5) * delta, load3(p.w, b),
-      prm.dt, s);
+      c, kn, hooke_gamma_n(c, pair_mass(p.mass(a), p.mass(b)), kn), delta, n, load3(p.v, a) - load3(p.v, b),
+      ra - Real(0.5) * delta, load3(p.w, a), rb - Real(0.5) * delta, load3(p.w, b), prm.dt, s);
   if constexpr (Model::has_tangential) store3(hist, k, s);
   const Vec3<Real> minus_f = -res.force_i;
   out.f_i = i_is_a ? res.force_i : minus_f;
   out.t_i = i_is_a ? res.torque_i : res.torque_j;
   out.t_j = i_is_a ? res.torque_j : res.torque_i;
-  out.delta = delta;
-  out.r_min = ra < rb ? ra : rb;
+  out.overlap_ratio = delta / (ra < rb ? ra : rb);
   return true;
 }
 
@@ -168,6 +172,23 @@ KOKKOS_FORCEINLINE_FUNCTION void finish_particle(const ForceParams<Real>& prm, c
   p.overlap_ratio(i) = max_ratio;
 }
 
+// Summation order, shared by both strategies so they agree bitwise: a row is
+// sorted by gid, so it splits into a lower part (neighbors with lower gids,
+// which are the canonical side) and an upper part (where i is). The force on
+// i is (m g + the lower part's contributions in order) + (the upper part's,
+// summed in order from zero); "once" can then keep the upper part in
+// registers. The largest overlap ratio is a plain max (order-free).
+template <class Real>
+struct RowSum {
+  Vec3<Real> f{0, 0, 0}, t{0, 0, 0};
+  Real max_ratio = 0;
+  KOKKOS_FORCEINLINE_FUNCTION void add(Vec3<Real> fi, Vec3<Real> ti, Real ratio) {
+    f = f + fi;
+    t = t + ti;
+    if (ratio > max_ratio) max_ratio = ratio;
+  }
+};
+
 // Strategy "both": thread i evaluates every pair in its row (each owned pair
 // twice, once from each side), one kernel, nothing stored per slot. Suits GPUs.
 template <class Model, class Space, class Real>
@@ -175,70 +196,79 @@ void compute_forces_per_particle(const Space& space, const ForceParams<Real>& pr
                                  const NeighborList<Real, Space>& list) {
   Kokkos::parallel_for(
       "tumbler::forces", Kokkos::RangePolicy<Space>(space, 0, p.n_local), KOKKOS_LAMBDA(int i) {
-        Vec3<Real> f = p.mass(i) * prm.gravity;
-        Vec3<Real> t{0, 0, 0};
-        Real worst_delta = 0, worst_radius = 1;  // largest delta / smaller radius, compared without dividing
-        for (int k = list.offsets(i); k < list.offsets(i + 1); ++k) {
+        const int split = list.split(i);
+        RowSum<Real> lower, upper;
+        lower.f = p.mass(i) * prm.gravity;
+        for (int k = list.offsets(i); k < split; ++k) {
           PairOutcome<Real> o;
-          if (!evaluate_pair<Model>(prm, p, list, i, k, o)) continue;
-          f = f + o.f_i;
-          t = t + o.t_i;
-          if (o.delta * worst_radius > worst_delta * o.r_min) { worst_delta = o.delta; worst_radius = o.r_min; }
+          if (evaluate_pair<Model>(prm, p, list, i, k, false, o)) lower.add(o.f_i, o.t_i, o.overlap_ratio);
         }
-        finish_particle<Model>(prm, p, i, f, t, worst_delta / worst_radius);
+        for (int k = split; k < list.offsets(i + 1); ++k) {
+          PairOutcome<Real> o;
+          if (evaluate_pair<Model>(prm, p, list, i, k, true, o)) upper.add(o.f_i, o.t_i, o.overlap_ratio);
+        }
+        lower.add(upper.f, upper.t, upper.max_ratio);
+        finish_particle<Model>(prm, p, i, lower.f, lower.t, lower.max_ratio);
       });
 }
 
 // Strategy "once": a pair of owned particles is evaluated only by its
-// canonical side (lower gid), which stores in its own slot the force and
-// torque on itself and in the partner's slot (the mirror) the force and
-// torque on the partner, each with the overlap and the smaller radius; ghost
-// pairs are evaluated from the owned side. Every slot is written by exactly
-// one thread (no atomics). A second kernel sums each row in the same gid order
-// as "both", streaming its own slots: bitwise the same forces with half the
-// contact evaluations. The scattered accesses are writes (the partner's slot),
-// not reads. Only the canonical slot's history is kept current;
-// sync_mirror_history copies it to the partner's slot before anything reads
-// the list's histories.
+// canonical side (lower gid). That thread sums the upper part of its row (see
+// RowSum) in registers and writes the force and torque on the partner, with
+// the overlap ratio, into the partner's slot (the mirror), so every slot is
+// written by exactly one thread and no atomics are needed. Ghost pairs are
+// evaluated from the owned side; those in the lower part go to the row's own
+// slot. A second kernel sums the lower part of each row from its slots and
+// adds the upper part: bitwise the same forces as "both" with half the
+// contact evaluations, and half of each row streamed back. Only the canonical
+// slot's history is kept current; sync_mirror_history copies it to the
+// partner's slot before anything reads the list's histories.
 template <class Model, class Space, class Real>
 void compute_forces_per_pair(const Space& space, const ForceParams<Real>& prm, const Particles<Real, Space>& p,
                              const NeighborList<Real, Space>& list) {
   const auto out = list.pair_out;
+  const auto upper_sum = list.row_out;
   Kokkos::parallel_for(
       "tumbler::forces::pairs", Kokkos::RangePolicy<Space>(space, 0, p.n_local), KOKKOS_LAMBDA(int i) {
-        const GlobalId gi = p.gid(i);
-        for (int k = list.offsets(i); k < list.offsets(i + 1); ++k) {
-          const int m = list.mirror(k);
-          if (m >= 0 && gi > list.nbr_gid(k)) continue;  // the partner's thread does this pair
-          PairOutcome<Real> o;
-          if (!evaluate_pair<Model>(prm, p, list, i, k, o)) {
+        const int split = list.split(i);
+        for (int k = list.offsets(i); k < split; ++k) {
+          if (list.mirror(k) >= 0) continue;  // the partner's thread does this pair
+          PairOutcome<Real> o;  // a ghost with a lower gid: evaluated here, summed by the second kernel
+          if (!evaluate_pair<Model>(prm, p, list, i, k, false, o)) {
             out(k, 6) = 0;
-            if (m >= 0) out(m, 6) = 0;
             continue;
           }
           out(k, 0) = o.f_i.x; out(k, 1) = o.f_i.y; out(k, 2) = o.f_i.z;
           out(k, 3) = o.t_i.x; out(k, 4) = o.t_i.y; out(k, 5) = o.t_i.z;
-          out(k, 6) = o.delta; out(k, 7) = o.r_min;
+          out(k, 6) = o.overlap_ratio;
+        }
+        RowSum<Real> upper;
+        for (int k = split; k < list.offsets(i + 1); ++k) {
+          const int m = list.mirror(k);
+          PairOutcome<Real> o;
+          if (!evaluate_pair<Model>(prm, p, list, i, k, true, o)) {
+            if (m >= 0) out(m, 6) = 0;
+            continue;
+          }
+          upper.add(o.f_i, o.t_i, o.overlap_ratio);
           if (m < 0) continue;
           out(m, 0) = -o.f_i.x; out(m, 1) = -o.f_i.y; out(m, 2) = -o.f_i.z;
           out(m, 3) = o.t_j.x; out(m, 4) = o.t_j.y; out(m, 5) = o.t_j.z;
-          out(m, 6) = o.delta; out(m, 7) = o.r_min;
+          out(m, 6) = o.overlap_ratio;
         }
+        upper_sum(i, 0) = upper.f.x; upper_sum(i, 1) = upper.f.y; upper_sum(i, 2) = upper.f.z;
+        upper_sum(i, 3) = upper.t.x; upper_sum(i, 4) = upper.t.y; upper_sum(i, 5) = upper.t.z;
+        upper_sum(i, 6) = upper.max_ratio;
       });
   Kokkos::parallel_for(
       "tumbler::forces::sum", Kokkos::RangePolicy<Space>(space, 0, p.n_local), KOKKOS_LAMBDA(int i) {
-        Vec3<Real> f = p.mass(i) * prm.gravity;
-        Vec3<Real> t{0, 0, 0};
-        Real worst_delta = 0, worst_radius = 1;
-        for (int k = list.offsets(i); k < list.offsets(i + 1); ++k) {
-          const Real delta = out(k, 6);
-          if (!(delta > Real(0))) continue;
-          f = f + Vec3<Real>{out(k, 0), out(k, 1), out(k, 2)};
-          t = t + Vec3<Real>{out(k, 3), out(k, 4), out(k, 5)};
-          const Real r_min = out(k, 7);
-          if (delta * worst_radius > worst_delta * r_min) { worst_delta = delta; worst_radius = r_min; }
-        }
-        finish_particle<Model>(prm, p, i, f, t, worst_delta / worst_radius);
+        RowSum<Real> lower;
+        lower.f = p.mass(i) * prm.gravity;
+        for (int k = list.offsets(i); k < list.split(i); ++k)
+          if (out(k, 6) > Real(0)) lower.add({out(k, 0), out(k, 1), out(k, 2)}, {out(k, 3), out(k, 4), out(k, 5)}, out(k, 6));
+        lower.add({upper_sum(i, 0), upper_sum(i, 1), upper_sum(i, 2)}, {upper_sum(i, 3), upper_sum(i, 4), upper_sum(i, 5)},
+                  upper_sum(i, 6));
+        finish_particle<Model>(prm, p, i, lower.f, lower.t, lower.max_ratio);
       });
 }
 

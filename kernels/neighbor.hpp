@@ -20,10 +20,12 @@ struct NeighborList {
   Kokkos::View<int*, Mem> nbr;            // entry index of the neighbor
   Kokkos::View<GlobalId*, Mem> nbr_gid;   // its global id (row sort key, history key)
   Kokkos::View<Real* [3], Mem> hist;      // tangential history of the pair
-  Kokkos::View<Real* [2], Mem> stiffness; // kn, gamma_n of the pair (forces.hpp fills it)
+  Kokkos::View<Real*, Mem> kn;            // normal stiffness of the pair (forces.hpp fills it)
+  Kokkos::View<int*, Mem> split;          // per row: its first slot whose neighbor has a higher gid
   // evaluate_pairs = "once" only (allocated and filled by prepare_pairs):
   Kokkos::View<int*, Mem> mirror;         // slot of the reverse pair in the neighbor's row, -1 for ghosts
-  Kokkos::View<Real* [8], Mem> pair_out;  // per slot: force and torque on the row's particle, delta, r_min
+  Kokkos::View<Real* [7], Mem> pair_out;  // per slot: force and torque on the row's particle, overlap / smaller radius
+  Kokkos::View<Real* [7], Mem> row_out;   // per row: the same over the neighbors with higher gids (sums, max)
   int n_rows = 0;
   int n_slots = 0;
 };
@@ -110,8 +112,11 @@ void build_neighbor_list(const Space& space, const CellGrid<Real>& grid, const B
     out.nbr_gid = Kokkos::View<GlobalId*, Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::nbr_gid"), cap);
     if (has_history)
       out.hist = Kokkos::View<Real* [3], Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::hist"), cap);
-    out.stiffness = Kokkos::View<Real* [2], Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::stiffness"), cap);
+    out.kn = Kokkos::View<Real*, Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::kn"), cap);
   }
+  if (out.split.extent(0) < out.offsets.extent(0))
+    out.split = Kokkos::View<int*, Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::split"),
+                                        out.offsets.extent(0));
   out.n_rows = n;
   out.n_slots = total;
   auto nbr = out.nbr;

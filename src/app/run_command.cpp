@@ -54,8 +54,8 @@ double memory_estimate(const Scene& s, double n) {
   const double real = s.precision == "float" ? 4 : 8;
   const double per_particle = 30 * real + 24;
   const double slots = 40;  // typical full-list row length with the default skin
-  // neighbor index and gid, kn and gamma_n, history; "once" adds the mirror slot and per-slot results
-  const double per_slot = 4 + 8 + 2 * real + (s.tangential ? 3 * real : 0) + (s.pairs_once ? 4 + 8 * real : 0);
+  // neighbor index and gid, kn, history; "once" adds the mirror slot and per-slot results
+  const double per_slot = 4 + 8 + real + (s.tangential ? 3 * real : 0) + (s.pairs_once ? 4 + 7 * real : 0);
   return n * (per_particle + slots * per_slot) * 1.3;  // growth margin and ghosts
 }
 
