@@ -1,5 +1,6 @@
 // Scene validation: every class of bad input gives a SceneError that names
 // the file and the key; overrides go through the same checks.
+#include <Kokkos_Macros.hpp>
 #include <catch2/catch.hpp>
 
 #include <fstream>
@@ -100,6 +101,18 @@ TEST_CASE("the fields window is checked", "[scene][errors]") {
   // a run shorter than the window's start: allowed, no samples
   const Scene short_run = make_scene({"fields.start=3.0"});
   CHECK(short_run.fields_end == short_run.fields_start);
+}
+
+TEST_CASE("the contact evaluation strategy: auto is once on CPU builds", "[scene][errors]") {
+#if defined(KOKKOS_ENABLE_CUDA) || defined(KOKKOS_ENABLE_HIP)
+  constexpr bool device_build = true;
+#else
+  constexpr bool device_build = false;
+#endif
+  CHECK_THAT(error_of({"neighbor.evaluate_pairs=twice"}), Catch::Contains("neighbor.evaluate_pairs"));
+  CHECK(make_scene({"neighbor.evaluate_pairs=once"}).pairs_once);
+  CHECK_FALSE(make_scene({"neighbor.evaluate_pairs=both"}).pairs_once);
+  CHECK(make_scene().pairs_once == !device_build);  // auto
 }
 
 TEST_CASE("the neighbor row sort is one of the known ones", "[scene][errors]") {

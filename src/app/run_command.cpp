@@ -228,7 +228,7 @@ int run_loop(const Scene& scene, const RunOptions& opt, const std::string& out_d
               steps_done * double(n_total) / std::max(stepping_seconds, 1e-9),
               double(sim.n_neighbor_slots()) / std::max(1, sim.n_particles()));
   if (opt.profile) {
-    std::printf("stage times (s, fenced):\n");
+    std::printf("stage times (s, fenced; pairs evaluated %s):\n", sim.scene().pairs_once ? "once" : "from both sides");
     for (const auto& [stage, t] : sim.stage_times())
       std::printf("  %-24s %9.3f  %5.1f %%\n", stage.c_str(), t, 100 * t / std::max(stepping_seconds, 1e-9));
   }

@@ -69,7 +69,7 @@ const std::map<std::string, std::vector<KeySpec>>& schema() {
       {"neighbor",
        {{"skin", Kind::real, false, 0, 1, nullptr, "Verlet skin (m), default 0.25 x smallest diameter"},
         {"reorder", Kind::boolean, false, 0, 0, nullptr, "sort particles by cell at rebuilds"},
-        {"evaluate_pairs", Kind::text, false, 0, 0, "once|both", "contact evaluation strategy (same results)"},
+        {"evaluate_pairs", Kind::text, false, 0, 0, "auto|once|both", "contact evaluation strategy (same results)"},
         {"row_sort", Kind::text, false, 0, 0, "auto|fused|kokkos-kernels", "how list rows are sorted by gid (same results)"}}},
       {"output",
        {{"dir", Kind::text, false, 0, 0, nullptr, "output directory"},
@@ -366,7 +366,14 @@ Scene build(toml::table& root, const std::string& file) {
   for (const auto& spc : s.species) d_min = std::min(d_min, spc.diameter * (1 - spc.spread));
   s.skin = r.real("neighbor", "skin", 0.25 * d_min);
   s.reorder = r.boolean("neighbor", "reorder", true);
-  s.pairs_once = r.text("neighbor", "evaluate_pairs", "both") == "once";
+  // auto: "once" on CPU backends (measured faster there, perf/bench.py
+  // --set); "both", the single kernel, on GPUs until measured there
+  const std::string pairs = r.text("neighbor", "evaluate_pairs", "auto");
+#ifdef TUMBLER_DEVICE_BACKEND
+  s.pairs_once = pairs == "once";
+#else
+  s.pairs_once = pairs != "both";
+#endif
   // auto: Kokkos Kernels' sort where tumbler was built with it (measured as
   // fast as the fused sort, perf/row_sort.py), else the fused one
   const std::string row_sort = r.text("neighbor", "row_sort", "auto");
