@@ -18,6 +18,29 @@ find_package(Kokkos 3.4 REQUIRED)
 
 set(TUMBLER_WARNINGS -Wall -Wextra)
 
+# Code for this machine's CPU (AVX2/AVX-512 where it has them): 8-18 % faster
+# steps on the 2-core test machine (README, Performance). Floating-point
+# contraction stays off, so Serial, OpenMP and any thread count keep giving
+# bitwise the same trajectories. Off for GPU builds (the host code may run on
+# another machine) and for -DTUMBLER_NATIVE=OFF (portable binaries).
+include(CheckCXXCompilerFlag)
+if(Kokkos_DEVICES MATCHES "CUDA|HIP")
+  set(TUMBLER_NATIVE_DEFAULT OFF)
+else()
+  set(TUMBLER_NATIVE_DEFAULT ON)
+endif()
+option(TUMBLER_NATIVE "Compile for this machine's CPU (-march=native)" ${TUMBLER_NATIVE_DEFAULT})
+check_cxx_compiler_flag("-march=native" TUMBLER_HAS_MARCH_NATIVE)
+if(Kokkos_DEVICES MATCHES "CUDA|HIP")
+  set(TUMBLER_NATIVE_SUMMARY "host code generic (GPU build)")
+elseif(TUMBLER_NATIVE AND TUMBLER_HAS_MARCH_NATIVE)
+  add_compile_options(-march=native -ffp-contract=off)
+  set(TUMBLER_NATIVE_SUMMARY "-march=native")
+else()
+  add_compile_options(-ffp-contract=off)
+  set(TUMBLER_NATIVE_SUMMARY "generic (TUMBLER_NATIVE=OFF)")
+endif()
+
 # Header-only device kernels: depend on Kokkos only.
 add_library(tumbler_kernels INTERFACE)
 target_include_directories(tumbler_kernels INTERFACE ${CMAKE_SOURCE_DIR}/kernels)
@@ -77,6 +100,8 @@ add_library(tumbler_core
   src/app/run_command.cpp)
 target_include_directories(tumbler_core PUBLIC ${CMAKE_SOURCE_DIR}/src ${CLI11_INCLUDE} ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(tumbler_core PUBLIC TUMBLER_VERSION="${PROJECT_VERSION}" ${HDF5_DEFINITIONS})
+configure_file(${CMAKE_SOURCE_DIR}/src/app/build_config.hpp.in ${CMAKE_BINARY_DIR}/generated/build_config.hpp @ONLY)
+target_include_directories(tumbler_core PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(tumbler_core PUBLIC tumbler_scene tumbler_kernels MPI::MPI_CXX ${HDF5_C_LIBRARIES})
 target_compile_options(tumbler_core PRIVATE ${TUMBLER_WARNINGS})
 
@@ -89,6 +114,7 @@ set_target_properties(tumbler PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY
 message(STATUS "tumbler ${PROJECT_VERSION}: Kokkos ${Kokkos_VERSION} at ${Kokkos_DIR}")
 message(STATUS "tumbler: Kokkos devices: ${Kokkos_DEVICES}")
 message(STATUS "tumbler: Kokkos Kernels: ${TUMBLER_KK_SUMMARY}")
+message(STATUS "tumbler: CPU code: ${TUMBLER_NATIVE_SUMMARY}")
 message(STATUS "tumbler: MPI ${MPI_CXX_VERSION}, HDF5 ${HDF5_VERSION} (parallel: ${HDF5_IS_PARALLEL})")
 
 if(TUMBLER_BUILD_TESTS)

@@ -1,3 +1,4 @@
+#include "build_config.hpp"
 #include "info.hpp"
 
 #include <Kokkos_Core.hpp>
@@ -33,6 +34,7 @@ std::string build_info() {
 #else
   o << "Kokkos Kernels: no\n";
 #endif
+  o << "CPU code: " << TUMBLER_CPU_CODE << "\n";
   char mpi_version[MPI_MAX_LIBRARY_VERSION_STRING];
   int len = 0;
   MPI_Get_library_version(mpi_version, &len);
