@@ -284,6 +284,16 @@ int run_command(const RunOptions& opt) {
       std::printf("restart from %s\n", used.c_str());
     }
     scene = load_scene_from_string(restart.scene_toml, restart.scene_source, opt.overrides);
+    // Time is counted in steps (t = step x dt): another dt would silently rescale the
+    // simulated time, the rotation schedule and every output interval.
+    const Scene saved = load_scene_from_string(restart.scene_toml, restart.scene_source, {});
+    if (scene.dt != saved.dt) {
+      std::ostringstream msg;
+      msg << restart.scene_source << ": time.dt: a restart keeps the checkpoint's time step (" << saved.dt
+          << " s; asked for " << scene.dt << " s), since simulated time is counted in steps; drop the override, "
+          << "or start a new run";
+      throw SceneError(msg.str());
+    }
     if (out_dir.empty()) out_dir = fs::is_directory(opt.restart) ? opt.restart : fs::path(used).parent_path().string();
   } else {
     scene = load_scene(opt.scene_path, opt.overrides);

@@ -11,6 +11,8 @@ rc=0; "$TUMBLER" run /no/such.toml > out.log 2> err.log || rc=$?
 rc=0; "$TUMBLER" run "$SCENE" --out once --max-steps 10 > out.log 2> err.log || rc=$?
 [ "$rc" = 2 ] && grep -q -- "--force" err.log || fail "existing output directory not protected"
 "$TUMBLER" run "$SCENE" --out once --max-steps 10 --force > out.log || fail "--force"
+rc=0; "$TUMBLER" run --restart once --set time.dt=1e-6 > out.log 2> err.log || rc=$?
+[ "$rc" = 2 ] && grep -q "time.dt: a restart keeps the checkpoint's time step" err.log || fail "restart with another dt: $(cat err.log)"
 "$TUMBLER" check "$SCENE" | grep -q "small-small" || fail "check prints constants"
 "$TUMBLER" info > info.log
 grep -q "default execution space: OpenMP" info.log || fail "OpenMP is not the default: $(cat info.log)"
