@@ -1,5 +1,5 @@
 # The same run on 1, 2 and 3 MPI ranks (slabs along the axis) ends in bitwise
-# the same state, so does a 2-rank run restarted from its checkpoint on 3
+# the same state, with either contact strategy, so does a 2-rank run restarted from its checkpoint on 3
 # ranks, and every particle (by global id) is still there after many slab
 # crossings. $MPIRUN carries the launcher and its flags.
 source "$(dirname "$0")/common.sh"
@@ -10,6 +10,9 @@ for np in 2 3; do
   grep -q "MPI: $np ranks" np$np.log || fail "np $np did not run distributed"
   same_final_state np1 np$np
 done
+# the single-kernel contact strategy ("both"; CPU builds default to "once") on 2 ranks
+$MPIRUN -np 2 "$TUMBLER" run "$SCENE" --out both --set neighbor.evaluate_pairs=both > both.log 2>&1 || { cat both.log; fail "np 2 both run"; }
+same_final_state np1 both
 # GPU-aware path (device buffers straight to MPI; here device memory is host memory)
 $MPIRUN -np 2 "$TUMBLER" run "$SCENE" --out aware --set parallel.gpu_aware_mpi=true > aware.log 2>&1 || { cat aware.log; fail "gpu-aware run"; }
 same_final_state np1 aware
