@@ -20,7 +20,7 @@ import csv
 import datetime
 import os
 
-from common import ROOT, TUMBLER, machine, restart_run, run
+from common import ROOT, machine, restart_run, run, settle_bed
 
 
 def tumbler_run(scene, settled_dir, steps, out, profile, sets=()):
@@ -50,11 +50,7 @@ def main():
     for scene in a.scenes:
         name = os.path.splitext(os.path.basename(scene))[0]
         settled = os.path.join(a.work, name + "-settled")
-        if not os.path.exists(os.path.join(settled, "tumbler.h5")):
-            print(f"[bench] settling {scene} for {a.settle} s", flush=True)
-            run([TUMBLER, "run", scene, "--out", settled, "--force", "--set", f"time.duration={a.settle}",
-                 "--set", f"output.snapshot_every={a.settle}", "--set", f"output.series_every={a.settle}"],
-                dict(os.environ, OMP_PROC_BIND="spread", OMP_PLACES="threads"))
+        settle_bed(scene, settled, a.settle, dict(os.environ, OMP_PROC_BIND="spread", OMP_PLACES="threads"), tag="bench")
         best = None
         for k in range(a.repeat):
             r = tumbler_run(scene, settled, a.steps, os.path.join(a.work, name + "-t"), False, a.set)
@@ -67,8 +63,7 @@ def main():
                          workers=os.cpu_count(), n_particles=n, steps=a.steps, seconds=f"{secs:.4f}",
                          particle_steps_per_second=f"{rate:.4g}", note=f"{nbrs:.1f} neighbors/particle; {split}" + "".join(f"; {kv}" for kv in a.set)))
         print(f"[bench] tumbler  {name}: {rate:.4g} particle-steps/s", flush=True)
-        lg = run(["/usr/bin/python3", os.path.join(ROOT, "perf", "liggghts", "run.py"),
-                  os.path.join(settled, "..", os.path.basename(settled), "scene.toml") if False else scene,
+        lg = run(["/usr/bin/python3", os.path.join(ROOT, "perf", "liggghts", "run.py"), scene,
                   os.path.join(settled, "tumbler.h5"), "--snapshot", "last", "--steps", str(a.steps),
                   "--np", str(a.np), "--repeat", str(a.repeat)])
         line = [l for l in lg.splitlines() if l.startswith("liggghts,")][-1].split(",")

@@ -32,6 +32,16 @@ def machine():
     return f"{os.cpu_count()} cores, {cpu_model()}"
 
 
+def settle_bed(scene, out, seconds, env=None, extra=(), tag="perf"):
+    """Insert the scene's particles and run `seconds` (drum turning), unless
+    `out` already holds such a bed: the start of every timed restart_run."""
+    if os.path.exists(os.path.join(out, "tumbler.h5")):
+        return
+    print(f"[{tag}] settling {scene} for {seconds} s {' '.join(extra)}".rstrip(), flush=True)
+    run([TUMBLER, "run", scene, "--out", out, "--force", "--set", f"time.duration={seconds}",
+         "--set", f"output.snapshot_every={seconds}", "--set", f"output.series_every={seconds}"] + list(extra), env)
+
+
 def restart_run(settled, steps, out, extra=(), ranks=1, env=None, profile=False):
     """Run `steps` steps from the settled bed's newest checkpoint, no output on
     the way; returns dict(n, seconds (inside the step loop), rate, neighbors,

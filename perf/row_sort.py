@@ -21,7 +21,7 @@ import statistics
 
 import h5py
 
-from common import ROOT, TUMBLER, machine, restart_run, run
+from common import ROOT, machine, restart_run, settle_bed
 
 
 def rebuilds_at(settled):
@@ -43,9 +43,7 @@ def main():
     env = dict(os.environ, OMP_PROC_BIND="spread", OMP_PLACES="threads")
     name = os.path.splitext(os.path.basename(a.scene))[0]
     settled = os.path.join(a.work, name + "-settled")
-    if not os.path.exists(os.path.join(settled, "tumbler.h5")):
-        run([TUMBLER, "run", a.scene, "--out", settled, "--force", "--set", f"time.duration={a.settle}",
-             "--set", f"output.snapshot_every={a.settle}", "--set", f"output.series_every={a.settle}"], env)
+    settle_bed(a.scene, settled, a.settle, env, tag="row_sort")
     before = rebuilds_at(settled)
     per_build = {"fused": [], "kokkos-kernels": []}
     rate = {"fused": [], "kokkos-kernels": []}

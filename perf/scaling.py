@@ -15,19 +15,11 @@ import argparse
 import datetime
 import os
 
-from common import ROOT, TUMBLER, machine, restart_run
-from common import run as run_env
-
-
-def run(cmd, threads):
-    return run_env(cmd, dict(os.environ, OMP_NUM_THREADS=str(threads), OMP_PROC_BIND="false"))
+from common import ROOT, machine, restart_run, settle_bed
 
 
 def settle(scene, out, seconds, extra):
-    if not os.path.exists(os.path.join(out, "tumbler.h5")):
-        print(f"[scaling] settling {scene} {' '.join(extra)}", flush=True)
-        run([TUMBLER, "run", scene, "--out", out, "--force", "--set", f"time.duration={seconds}",
-             "--set", f"output.series_every={seconds}"] + extra, 2)
+    settle_bed(scene, out, seconds, dict(os.environ, OMP_NUM_THREADS="2", OMP_PROC_BIND="false"), extra, tag="scaling")
 
 
 def measure(settled, ranks, threads, steps, work):
