@@ -265,7 +265,8 @@ void compute_forces_per_pair(const Space& space, const ForceParams<Real>& prm, c
       "tumbler::forces::sum", Kokkos::RangePolicy<Space>(space, 0, p.n_local), KOKKOS_LAMBDA(int i) {
         RowSum<Real> lower;
         lower.f = p.mass(i) * prm.gravity;
-        for (int k = list.offsets(i); k < list.split(i); ++k)
+        const int split = list.split(i);
+        for (int k = list.offsets(i); k < split; ++k)
           if (out(k, 6) > Real(0)) lower.add({out(k, 0), out(k, 1), out(k, 2)}, {out(k, 3), out(k, 4), out(k, 5)}, out(k, 6));
         lower.add({upper_sum(i, 0), upper_sum(i, 1), upper_sum(i, 2)}, {upper_sum(i, 3), upper_sum(i, 4), upper_sum(i, 5)},
                   upper_sum(i, 6));

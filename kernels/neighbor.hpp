@@ -21,7 +21,7 @@ struct NeighborList {
   Kokkos::View<GlobalId*, Mem> nbr_gid;   // its global id (row sort key, history key)
   Kokkos::View<Real* [3], Mem> hist;      // tangential history of the pair
   Kokkos::View<Real*, Mem> kn;            // normal stiffness of the pair (forces.hpp fills it)
-  Kokkos::View<int*, Mem> split;          // per row: its first slot whose neighbor has a higher gid
+  Kokkos::View<int*, Mem> split;          // per row: its first slot whose neighbor has a higher gid (prepare_pairs)
   // evaluate_pairs = "once" only (allocated and filled by prepare_pairs):
   Kokkos::View<int*, Mem> mirror;         // slot of the reverse pair in the neighbor's row, -1 for ghosts
   Kokkos::View<Real* [7], Mem> pair_out;  // per slot: force and torque on the row's particle, overlap / smaller radius

@@ -380,10 +380,8 @@ Scene build(toml::table& root, const std::string& file) {
 #ifdef TUMBLER_HAVE_KOKKOS_KERNELS
   s.row_sort_kk = row_sort != "fused";
 #else
-  s.row_sort_kk = row_sort == "kokkos-kernels";
-#endif
-#ifndef TUMBLER_HAVE_KOKKOS_KERNELS
-  if (s.row_sort_kk)
+  s.row_sort_kk = false;
+  if (row_sort == "kokkos-kernels")
     r.fail("neighbor.row_sort", "this tumbler was built without Kokkos Kernels; use \"fused\" or rebuild with "
                                 "scripts/setup (it builds Kokkos Kernels) or -DKokkosKernels_ROOT=...");
 #endif

@@ -53,7 +53,7 @@ struct Scene {
   double skin = 0;
   bool reorder = true;
   bool row_sort_kk = false;    // neighbor.row_sort = "kokkos-kernels" | "fused" (bitwise the same lists)
-  bool pairs_once = false;     // neighbor.evaluate_pairs = "once" | "both" (bitwise the same forces)
+  bool pairs_once = false;     // neighbor.evaluate_pairs resolved ("auto": once on CPU builds); bitwise the same forces
 
   std::string out_dir;
   double series_every = 0, snapshot_every = 0, checkpoint_every = 0;
