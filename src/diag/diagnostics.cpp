@@ -163,7 +163,7 @@ void Diagnostics::append(const Sim& sim, std::map<std::string, std::vector<doubl
   Kokkos::parallel_reduce(
       "tumbler::diag::radial", Kokkos::RangePolicy<Space>(0, n),
       KOKKOS_LAMBDA(int i, double& vl, double& rl, double& vs, double& rs, double& sl, double& sa) {
-        const double r = p.radius(i), vol = 4.18879020478639 * r * r * r;
+        const double r = p.radius(i), vol = sphere_volume(r);
         const double y = p.x(i, 1), z = p.x(i, 2);
         const double rho = tsqrt(y * y + z * z);
         const bool is_large = p.species(i) == large;
@@ -193,7 +193,7 @@ void Diagnostics::append(const Sim& sim, std::map<std::string, std::vector<doubl
     const double along = down_y * y + down_z * z;
     if ((along < 0 ? -along : along) >= half_chord) return;
     const double depth = surface - (uy * y + uz * z);  // > 0 below the surface
-    const double r = p.radius(i), vol = 4.18879020478639 * r * r * r;
+    const double r = p.radius(i), vol = sphere_volume(r);
     const int col = p.species(i) == large ? 1 : 0;
     int d_first = int(tfloor((depth - r) / wave_dz)), d_last = int(tfloor((depth + r) / wave_dz));
     d_first = d_first < 0 ? 0 : d_first;

@@ -62,6 +62,9 @@ struct Band {
 // Dominant mode of a periodic profile over length L (NaN slices taken as the mean).
 Band dominant_band(const std::vector<double>& f_large, double length);
 
+// Volume of a sphere of radius r (4 pi / 3 r^3).
+KOKKOS_INLINE_FUNCTION double sphere_volume(double r) { return 4.18879020478639 * r * r * r; }
+
 // Volume of the part of a sphere (centre c, radius r) between planes a < b.
 KOKKOS_INLINE_FUNCTION double sphere_slab_volume(double c, double r, double a, double b) {
   const double lo = (a - c) < -r ? -r : ((a - c) > r ? r : (a - c));

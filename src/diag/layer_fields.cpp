@@ -47,7 +47,7 @@ void LayerFields::sample(const Sim& sim, double repose_angle_deg, double surface
   const double hy = hy_, hz = hz_, y_lo = y_lo_, z_lo = z_lo_;
   Kokkos::View<double*, Mem> acc("tumbler::fields::sample", sums_.size());
   Kokkos::parallel_for("tumbler::fields::sample", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(int i) {
-    const double r = p.radius(i), vol = 4.18879020478639 * r * r * r;
+    const double r = p.radius(i), vol = sphere_volume(r);
     const double y = p.x(i, 1), z = p.x(i, 2);
     const double yp = dy * y + dz * z, zp = uy * y + uz * z - h_s;
     const double v[3] = {double(p.v(i, 0)), dy * p.v(i, 1) + dz * p.v(i, 2), uy * p.v(i, 1) + uz * p.v(i, 2)};
@@ -75,7 +75,7 @@ void LayerFields::sample(const Sim& sim, double repose_angle_deg, double surface
   const int nr = nr_, nt = ntheta_;
   const double hr = hr_, ht = 2 * M_PI / ntheta_;
   Kokkos::parallel_for("tumbler::fields::sample_cylindrical", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(int i) {
-    const double r = p.radius(i), vol = 4.18879020478639 * r * r * r;
+    const double r = p.radius(i), vol = sphere_volume(r);
     const double y = p.x(i, 1), z = p.x(i, 2);
     const double rho = tsqrt(y * y + z * z);
     const double th = tatan2(y, -z);  // 0 at the bottom, growing with +x rotation
