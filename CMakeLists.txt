@@ -18,8 +18,8 @@ find_package(Kokkos 3.4 REQUIRED)
 
 set(TUMBLER_WARNINGS -Wall -Wextra)
 
-# Code for this machine's CPU (AVX2/AVX-512 where it has them): 8-18 % faster
-# steps on the 2-core test machine (README, Performance). Floating-point
+# Code for this machine's CPU (AVX2/AVX-512 where it has them): 15 % faster
+# steps on the 2-core test machine (perf/ab.py, README Performance). Floating-point
 # contraction stays off, so Serial, OpenMP and any thread count keep giving
 # bitwise the same trajectories. Off for GPU builds (the host code may run on
 # another machine) and for -DTUMBLER_NATIVE=OFF (portable binaries).

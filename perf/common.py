@@ -42,12 +42,12 @@ def settle_bed(scene, out, seconds, env=None, extra=(), tag="perf"):
          "--set", f"output.snapshot_every={seconds}", "--set", f"output.series_every={seconds}"] + list(extra), env)
 
 
-def restart_run(settled, steps, out, extra=(), ranks=1, env=None, profile=False):
-    """Run `steps` steps from the settled bed's newest checkpoint, no output on
-    the way; returns dict(n, seconds (inside the step loop), rate, neighbors,
+def restart_run(settled, steps, out, extra=(), ranks=1, env=None, profile=False, binary=TUMBLER):
+    """Run `steps` steps from the settled bed's newest checkpoint (with
+    `binary`), no output on the way; returns dict(n, seconds (inside the step loop), rate, neighbors,
     rebuilds (cumulative count printed at the end), stages {name: s})."""
     cmd = ([] if ranks == 1 else MPI + ["-np", str(ranks)]) + [
-        TUMBLER, "run", "--restart", settled, "--out", out, "--force", "--set", "time.duration=1e6",
+        binary, "run", "--restart", settled, "--out", out, "--force", "--set", "time.duration=1e6",
         "--set", "output.series_every=1e6", "--set", "output.snapshot_every=0",
         "--set", "output.checkpoint_wall_seconds=0", "--max-steps", str(steps)] + list(extra)
     if profile:

@@ -1,0 +1,57 @@
+#!/usr/bin/python3
+"""A/B of tumbler variants on one settled bed, runs alternating (A B A B ...)
+so that the machine's slow and fast periods hit every variant alike.
+
+    perf/ab.py [--scene inputs/bench_20k.toml] [--steps 1000] [--rounds 5]
+               VARIANT VARIANT ...
+
+A variant is NAME=[BINARY][:KEY=VALUE,KEY=VALUE...], e.g.
+    once=:neighbor.evaluate_pairs=once  both=:neighbor.evaluate_pairs=both
+    native=build/tumbler  generic=build-generic/tumbler
+(an empty BINARY is build/tumbler). Prints each run's particle-steps/s and,
+per variant, the best and the mean; the first variant is the baseline.
+"""
+import argparse
+import os
+import statistics
+
+from common import ROOT, TUMBLER, machine, restart_run, settle_bed
+
+
+def parse(spec):
+    name, _, rest = spec.partition("=")
+    binary, _, sets = rest.partition(":")
+    extra = [a for kv in sets.split(",") if kv for a in ("--set", kv)]
+    return name, (os.path.join(ROOT, binary) if binary and not os.path.isabs(binary) else binary or TUMBLER), extra
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("variants", nargs="+", metavar="NAME=[BINARY][:KEY=VALUE,...]")
+    ap.add_argument("--scene", default=os.path.join(ROOT, "inputs", "bench_20k.toml"))
+    ap.add_argument("--steps", type=int, default=1000)
+    ap.add_argument("--rounds", type=int, default=5)
+    ap.add_argument("--settle", type=float, default=0.25)
+    ap.add_argument("--work", default=os.path.join(ROOT, "runs", "perf"))
+    a = ap.parse_args()
+    env = dict(os.environ, OMP_PROC_BIND="spread", OMP_PLACES="threads")
+    name = os.path.splitext(os.path.basename(a.scene))[0]
+    settled = os.path.join(a.work, name + "-settled")
+    settle_bed(a.scene, settled, a.settle, env, tag="ab")
+    variants = [parse(v) for v in a.variants]
+    rates = {v[0]: [] for v in variants}
+    for _ in range(a.rounds):
+        for vname, binary, extra in variants:
+            r = restart_run(settled, a.steps, os.path.join(a.work, name + "-ab"), extra, env=env, binary=binary)
+            rates[vname].append(r["rate"])
+            print(f"[ab] {vname}: {r['rate']:.4g} particle-steps/s", flush=True)
+    base = variants[0][0]
+    print(f"\n{machine()}; {name}, {a.steps} steps from a bed settled {a.settle} s, {a.rounds} alternating rounds")
+    for vname, _, _ in variants:
+        best, mean = max(rates[vname]), statistics.mean(rates[vname])
+        print(f"{vname:>12}: best {best:.4g}, mean {mean:.4g} particle-steps/s"
+              f" ({best / max(rates[base]):.3f}x / {mean / statistics.mean(rates[base]):.3f}x {base})")
+
+
+if __name__ == "__main__":
+    main()
