@@ -43,6 +43,7 @@ struct ContactResult {
   Vec3<Real> force_i;    // on i; -force_i acts on j
   Vec3<Real> torque_i;   // -c_i (n x F_t)
   Vec3<Real> torque_j;   // -c_j (n x F_t)
+  Vec3<Real> history;    // tangential history after the step
 };
 
 // m* = m_a m_b / (m_a + m_b) (commutative: the same bits in either order)
@@ -51,17 +52,24 @@ KOKKOS_INLINE_FUNCTION Real pair_mass(Real ma, Real mb) { return ma * mb / (ma +
 
 // gamma_n = sqrt(4 m* kn / (1 + (pi / ln e)^2))
 template <class Real>
+KOKKOS_INLINE_FUNCTION Real hooke_gamma_n(Real damp_factor, Real m_eff, Real kn) {
+  return tsqrt(damp_factor * m_eff * kn);
+}
+template <class Real>
 KOKKOS_INLINE_FUNCTION Real hooke_gamma_n(const ContactCoeffs<Real>& c, Real m_eff, Real kn) {
-  return tsqrt(c.damp_factor * m_eff * kn);
+  return hooke_gamma_n(c.damp_factor, m_eff, kn);
 }
 
 // One contact with overlap delta > 0, given its kn and gamma_n. dv = v_i - v_j
 // at the centres. c_i, c_j: contact arms (R - delta/2; 0 for a wall's side).
-// w_i, w_j spins. s: tangential history (elastic displacement), updated in place.
+// w_i, w_j spins. s: tangential history (elastic displacement) before the
+// step; the result carries it after. mu, kt/kn and gamma_t/gamma_n are
+// those of ContactCoeffs. Real may be a simd type (host pair kernels), so
+// the law is branch-free.
 template <class Real, bool HasTangential>
 KOKKOS_FORCEINLINE_FUNCTION ContactResult<Real> hooke_history_k(
-    const ContactCoeffs<Real>& c, Real kn, Real gamma_n, Real delta, Vec3<Real> n,
-    Vec3<Real> dv, Real c_i, Vec3<Real> w_i, Real c_j, Vec3<Real> w_j, Real dt, Vec3<Real>& s) {
+    Real mu, Real kt_over_kn, Real gammat_over_gamman, Real kn, Real gamma_n, Real delta, Vec3<Real> n,
+    Vec3<Real> dv, Real c_i, Vec3<Real> w_i, Real c_j, Vec3<Real> w_j, Real dt, Vec3<Real> s) {
   const Real v_n = dot(dv, n);
   const Real f_n = kn * delta - gamma_n * v_n;  // may turn slightly attractive
   ContactResult<Real> r;
@@ -70,25 +78,27 @@ KOKKOS_FORCEINLINE_FUNCTION ContactResult<Real> hooke_history_k(
   r.torque_j = {0, 0, 0};
   if constexpr (HasTangential) {
     const Vec3<Real> v_t = dv - v_n * n - cross(c_i * w_i + c_j * w_j, n);
-    const Real kt = c.kt_over_kn * kn;
-    const Real gamma_t = c.gammat_over_gamman * gamma_n;
+    const Real kt = kt_over_kn * kn;
+    const Real gamma_t = gammat_over_gamman * gamma_n;
     s = s + dt * v_t;
     s = s - dot(s, n) * n;  // project onto the tangent plane, no rescaling
-    const Real ft_max = c.mu * tfabs(f_n);
+    const Real ft_max = mu * tfabs(f_n);
     const Real s_sq = dot(s, s);
-    Vec3<Real> f_t;
-    if (kt * kt * s_sq > ft_max * ft_max) {  // slip: capped at mu |F_n|, no damping
-      const Real ratio = ft_max / (kt * tsqrt(s_sq));
-      f_t = (-ratio * kt) * s;
-      s = ratio * s;  // = -f_t / kt: the history follows the cap
-    } else {
-      f_t = (-kt) * s - gamma_t * v_t;
-    }
+    // slip: capped at mu |F_n|, no damping, and the history follows the cap
+    // (s = -f_t / kt). Both branches are computed and one is selected, so the
+    // pair kernels vectorize across lanes (host) without changing a bit.
+    const auto slip = kt * kt * s_sq > ft_max * ft_max;  // a bool, or a mask over lanes
+    const Real ratio = ft_max / (kt * tsqrt(s_sq));  // inf/NaN when s = 0: then not selected
+    const Vec3<Real> f_slip = (-ratio * kt) * s, s_slip = ratio * s;
+    const Vec3<Real> f_stick = (-kt) * s - gamma_t * v_t;
+    const Vec3<Real> f_t = select(slip, f_slip, f_stick);
+    s = select(slip, s_slip, s);
     r.force_i = r.force_i + f_t;
     const Vec3<Real> nxft = cross(n, f_t);
     r.torque_i = (-c_i) * nxft;
     r.torque_j = (-c_j) * nxft;
   }
+  r.history = s;
   return r;
 }
 
@@ -96,10 +106,10 @@ KOKKOS_FORCEINLINE_FUNCTION ContactResult<Real> hooke_history_k(
 template <class Real, bool HasTangential>
 KOKKOS_INLINE_FUNCTION ContactResult<Real> hooke_history(
     const ContactCoeffs<Real>& c, Real r_eff, Real m_eff, Real delta, Vec3<Real> n,
-    Vec3<Real> dv, Real c_i, Vec3<Real> w_i, Real c_j, Vec3<Real> w_j, Real dt, Vec3<Real>& s) {
+    Vec3<Real> dv, Real c_i, Vec3<Real> w_i, Real c_j, Vec3<Real> w_j, Real dt, Vec3<Real> s) {
   const Real kn = hooke_kn(c, r_eff, m_eff);
-  return hooke_history_k<Real, HasTangential>(c, kn, hooke_gamma_n(c, m_eff, kn), delta, n, dv, c_i, w_i, c_j, w_j,
-                                              dt, s);
+  return hooke_history_k<Real, HasTangential>(c.mu, c.kt_over_kn, c.gammat_over_gamman, kn,
+                                              hooke_gamma_n(c, m_eff, kn), delta, n, dv, c_i, w_i, c_j, w_j, dt, s);
 }
 
 }  // namespace tumbler

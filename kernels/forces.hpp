@@ -85,54 +85,214 @@ void prepare_pairs(const Space& space, const ContactTable<Real>& table, const Pa
       });
 }
 
-// One listed pair (i, j) evaluated in canonical orientation (i_is_a: i has
-// the lower gid). Returns false if not touching (and drops the history). On
-// contact: the force on i (-f_i acts on j), the torques on i and on j, and
-// the overlap over the smaller radius (for the overlap guard).
+// Host backends vectorize the contact law across pairs: a thread takes a
+// chunk of consecutive rows and streams their pairs, in row order, W at a
+// time (W = the CPU's simd width for Real: 8 doubles with AVX-512) through a
+// PairBatch: gather each pair's inputs into lane arrays, run the law once on
+// simd values (std::experimental::simd), then consume the lanes in order, so
+// every row is still summed pair by pair in its own order. IEEE add,
+// multiply, divide and square root give the same bits in a vector lane as in
+// a scalar register, so the forces are bitwise those of a GPU, where a
+// thread takes one row and W = 1.
+template <class Space, class Real>
+constexpr int lanes_of() {
+#ifdef TUMBLER_HOST_SIMD
+  if (Kokkos::SpaceAccessibility<Kokkos::HostSpace, typename Space::memory_space>::accessible)
+    return int(std::experimental::native_simd<Real>::size());
+#endif
+  return 1;
+}
+// Rows per thread: enough pairs that the last, partly filled batch of a chunk
+// wastes little (host); one row per thread on GPUs.
+template <int W>
+constexpr int rows_per_chunk() { return W == 1 ? 1 : 32; }
+
+// The number type of W lanes: Real itself for one, a simd value for more;
+// loads and stores between it and the lane arrays.
+template <class Real, int W, bool Simd = (W > 1)>
+struct Lanes {
+  using value = Real;
+  using mask = bool;
+  KOKKOS_FORCEINLINE_FUNCTION static value load(const Real* a) { return a[0]; }
+  KOKKOS_FORCEINLINE_FUNCTION static void store(value v, Real* a) { a[0] = v; }
+  KOKKOS_FORCEINLINE_FUNCTION static mask load_mask(const bool* a) { return a[0]; }
+  KOKKOS_FORCEINLINE_FUNCTION static void store_mask(mask m, bool* a) { a[0] = m; }
+};
+#ifdef TUMBLER_HOST_SIMD
+template <class Real, int W>
+struct Lanes<Real, W, true> {
+  using value = std::experimental::native_simd<Real>;
+  using mask = typename value::mask_type;
+  static_assert(int(value::size()) == W, "lanes_of() and the simd width disagree");
+  static value load(const Real* a) { return value(a, std::experimental::element_aligned); }
+  static void store(const value& v, Real* a) { v.copy_to(a, std::experimental::element_aligned); }
+  static mask load_mask(const bool* a) { return mask(a, std::experimental::element_aligned); }
+  static void store_mask(const mask& m, bool* a) { m.copy_to(a, std::experimental::element_aligned); }
+};
+#endif
+
+// Summation order, shared by both strategies so they agree bitwise: a row is
+// sorted by gid, so it splits into a lower part (neighbors with lower gids,
+// which are the canonical side) and an upper part (where i is). The force on
+// i is (m g + the lower part's contributions in order) + (the upper part's,
+// summed in order from zero); "once" can then keep the upper part in
+// registers. The largest overlap ratio is a plain max (order-free). A pair
+// that does not touch adds zeros, which leaves such a sum bitwise unchanged.
 template <class Real>
-struct PairOutcome {
-  Vec3<Real> f_i, t_i, t_j;
-  Real overlap_ratio;
+struct RowSum {
+  Vec3<Real> f{0, 0, 0}, t{0, 0, 0};
+  Real max_ratio = 0;
+  KOKKOS_FORCEINLINE_FUNCTION void add(Vec3<Real> fi, Vec3<Real> ti, Real ratio) {
+    f = f + fi;
+    t = t + ti;
+    if (ratio > max_ratio) max_ratio = ratio;
+  }
 };
 
-template <class Model, class Space, class Real>
-KOKKOS_FORCEINLINE_FUNCTION bool evaluate_pair(const ForceParams<Real>& prm, const Particles<Real, Space>& p,
-                                               const NeighborList<Real, Space>& list, int i, int k, bool i_is_a,
-                                               PairOutcome<Real>& out) {
+// W listed pairs, one per lane, as plain arrays, so that the contact law runs
+// on all of them at once: load_pair gathers a pair's inputs in canonical
+// orientation ("a" has the lower gid), contact_lanes evaluates every lane
+// (branch-free), and the caller reads the outcomes lane by lane.
+template <class Real, int W>
+struct PairBatch {
+  // inputs
+  Real dx[W], dy[W], dz[W];      // x_a - x_b (periodic image applied)
+  Real ra[W], rb[W], ma[W], mb[W], kn[W];
+  Real dv[3][W], wa[3][W], wb[3][W];  // v_a - v_b, spins
+  Real s_old[3][W];              // tangential history before the step
+  Real damp[W], mu[W], kt_over_kn[W], gt_over_gn[W];
+  bool active[W];                // false: an unused lane (its inputs are stale)
+  bool i_is_a[W];                // the row's particle is "a"
+  // outcomes (all zero when not touching)
+  Real fa[3][W], ta[3][W], tb[3][W];  // force on a (-fa on b), torques on a and b
+  Real s_new[3][W];              // history after the step (zero: dropped)
+  Real overlap_ratio[W];         // overlap / smaller radius
+  bool touching[W];
+};
+
+// Lane l <- pair (i, list.nbr(k)); i is "a" when i_is_a.
+template <class Model, class Space, class Real, int W>
+KOKKOS_FORCEINLINE_FUNCTION void load_pair(const ForceParams<Real>& prm, const Particles<Real, Space>& p,
+                                           const NeighborList<Real, Space>& list, int i, int k, bool i_is_a,
+                                           PairBatch<Real, W>& b, int l) {
   const int j = list.nbr(k);
-  const int a = i_is_a ? i : j, b = i_is_a ? j : i;
-  const Real ra = p.radius(a), rb = p.radius(b);
-  const Real dx = (p.x(a, 0) - p.x(b, 0)) + Real(p.image(a) - p.image(b)) * prm.length;
-  const Real dy = p.x(a, 1) - p.x(b, 1), dz = p.x(a, 2) - p.x(b, 2);
-  const Real dist_sq = dx * dx + dy * dy + dz * dz;
-  const Real sum_r = ra + rb;
-  const auto& hist = list.hist;
-  if (dist_sq >= sum_r * sum_r) {
-    if constexpr (Model::has_tangential) {  // the contact ended (or never was): drop its history
-      if (hist(k, 0) != Real(0) || hist(k, 1) != Real(0) || hist(k, 2) != Real(0)) {
-        hist(k, 0) = 0; hist(k, 1) = 0; hist(k, 2) = 0;
-      }
-    }
-    return false;
+  const int a = i_is_a ? i : j, c = i_is_a ? j : i;
+  b.dx[l] = (p.x(a, 0) - p.x(c, 0)) + Real(p.image(a) - p.image(c)) * prm.length;
+  b.dy[l] = p.x(a, 1) - p.x(c, 1);
+  b.dz[l] = p.x(a, 2) - p.x(c, 2);
+  b.ra[l] = p.radius(a); b.rb[l] = p.radius(c);
+  b.ma[l] = p.mass(a); b.mb[l] = p.mass(c);
+  b.kn[l] = list.kn(k);
+  for (int d = 0; d < 3; ++d) {
+    b.dv[d][l] = p.v(a, d) - p.v(c, d);
+    b.wa[d][l] = p.w(a, d);
+    b.wb[d][l] = p.w(c, d);
+    b.s_old[d][l] = Model::has_tangential ? list.hist(k, d) : Real(0);
   }
-  const Real dist = tsqrt(dist_sq);
-  const Real delta = sum_r - dist;
-  const Real inv_dist = Real(1) / dist;
-  const Vec3<Real> n{dx * inv_dist, dy * inv_dist, dz * inv_dist};
-  Vec3<Real> s{0, 0, 0};
-  if constexpr (Model::has_tangential) s = load3(hist, k);
-  const ContactCoeffs<Real>& c = prm.table.pair[p.species(a)][p.species(b)];
-  const Real kn = list.kn(k);
-  const ContactResult<Real> res = hooke_history_k<Real, Model::has_tangential>(
-      c, kn, hooke_gamma_n(c, pair_mass(p.mass(a), p.mass(b)), kn), delta, n, load3(p.v, a) - load3(p.v, b),
-      ra - Real(0.5) * delta, load3(p.w, a), rb - Real(0.5) * delta, load3(p.w, b), prm.dt, s);
-  if constexpr (Model::has_tangential) store3(hist, k, s);
-  const Vec3<Real> minus_f = -res.force_i;
-  out.f_i = i_is_a ? res.force_i : minus_f;
-  out.t_i = i_is_a ? res.torque_i : res.torque_j;
-  out.t_j = i_is_a ? res.torque_j : res.torque_i;
-  out.overlap_ratio = delta / (ra < rb ? ra : rb);
-  return true;
+  const ContactCoeffs<Real>& cc = prm.table.pair[p.species(a)][p.species(c)];
+  b.damp[l] = cc.damp_factor; b.mu[l] = cc.mu;
+  b.kt_over_kn[l] = cc.kt_over_kn; b.gt_over_gn[l] = cc.gammat_over_gamman;
+  b.active[l] = true;
+  b.i_is_a[l] = i_is_a;
+}
+
+// The contact law on all lanes at once (physics.md section 3, through
+// hooke_history_k, branch-free).
+template <class Model, class Real, int W>
+KOKKOS_FORCEINLINE_FUNCTION void contact_lanes(PairBatch<Real, W>& b, Real dt) {
+  using L = Lanes<Real, W>;
+  using V = typename L::value;
+  const auto load3 = [](const Real (&a)[3][W]) { return Vec3<V>{L::load(a[0]), L::load(a[1]), L::load(a[2])}; };
+  const auto store3 = [](Vec3<V> v, Real (&a)[3][W]) { L::store(v.x, a[0]); L::store(v.y, a[1]); L::store(v.z, a[2]); };
+  const V dx = L::load(b.dx), dy = L::load(b.dy), dz = L::load(b.dz);
+  const V dist_sq = dx * dx + dy * dy + dz * dz;
+  const V ra = L::load(b.ra), rb = L::load(b.rb);
+  const V sum_r = ra + rb;
+  const auto touching = L::load_mask(b.active) && dist_sq < sum_r * sum_r;
+  const V dist = tsqrt(dist_sq);
+  const V delta = sum_r - dist;
+  const V inv_dist = V(Real(1)) / dist;
+  const Vec3<V> n{dx * inv_dist, dy * inv_dist, dz * inv_dist};
+  const V kn = L::load(b.kn);
+  const ContactResult<V> res = hooke_history_k<V, Model::has_tangential>(
+      L::load(b.mu), L::load(b.kt_over_kn), L::load(b.gt_over_gn), kn,
+      hooke_gamma_n(L::load(b.damp), pair_mass(L::load(b.ma), L::load(b.mb)), kn), delta, n, load3(b.dv),
+      ra - V(Real(0.5)) * delta, load3(b.wa), rb - V(Real(0.5)) * delta, load3(b.wb), V(dt), load3(b.s_old));
+  const V zero(Real(0));
+  const Vec3<V> zero3{zero, zero, zero};
+  store3(select(touching, res.force_i, zero3), b.fa);
+  store3(select(touching, res.torque_i, zero3), b.ta);
+  store3(select(touching, res.torque_j, zero3), b.tb);
+  store3(select(touching, res.history, zero3), b.s_new);
+  L::store(select(touching, delta / select(ra < rb, ra, rb), zero), b.overlap_ratio);
+  L::store_mask(touching, b.touching);
+}
+
+// What lane l's pair does to the row's particle i and to its partner.
+template <class Real, int W>
+struct LaneOutcome {
+  Vec3<Real> f_i, t_i, t_partner;
+  Real overlap_ratio;
+  bool touching;
+  KOKKOS_FORCEINLINE_FUNCTION LaneOutcome(const PairBatch<Real, W>& b, int l) {
+    const Vec3<Real> fa{b.fa[0][l], b.fa[1][l], b.fa[2][l]};
+    const Vec3<Real> ta{b.ta[0][l], b.ta[1][l], b.ta[2][l]}, tb{b.tb[0][l], b.tb[1][l], b.tb[2][l]};
+    f_i = b.i_is_a[l] ? fa : -fa;
+    t_i = b.i_is_a[l] ? ta : tb;
+    t_partner = b.i_is_a[l] ? tb : ta;
+    overlap_ratio = b.overlap_ratio[l];
+    touching = b.touching[l];
+  }
+};
+
+// Lane l's history back to slot k, only where it changes (a contact, or one
+// that just ended: a contact that is over drops its history).
+template <class Model, class Space, class Real, int W>
+KOKKOS_FORCEINLINE_FUNCTION void store_history(const NeighborList<Real, Space>& list, const PairBatch<Real, W>& b,
+                                               int l, int k) {
+  if constexpr (Model::has_tangential) {
+    if (b.touching[l] || b.s_old[0][l] != Real(0) || b.s_old[1][l] != Real(0) || b.s_old[2][l] != Real(0))
+      for (int d = 0; d < 3; ++d) list.hist(k, d) = b.s_new[d][l];
+  }
+}
+
+// Streams the pairs of rows [first, last) through W-lane batches in row order:
+// row r contributes its slots [from(r), to(r)); pair (r, k) is evaluated with
+// r as "a" when k >= split(r). consume(outcome, r, k) sees every pair in
+// order; end_row(r) is called once per row, in order, after its last pair.
+template <class Model, int W, class Space, class Real, class From, class To, class Consume, class EndRow>
+KOKKOS_FORCEINLINE_FUNCTION void stream_pairs(const ForceParams<Real>& prm, const Particles<Real, Space>& p,
+                                              const NeighborList<Real, Space>& list, int first, int last,
+                                              const From& from, const To& to, const Consume& consume,
+                                              const EndRow& end_row) {
+  PairBatch<Real, W> b{};
+  int lane_row[W], lane_slot[W];
+  int r = first, k = first < last ? from(first) : 0, k_end = first < last ? to(first) : 0;
+  int split = first < last ? list.split(first) : 0;
+  int next_to_end = first;  // rows before it are finished
+  for (;;) {
+    int fill = 0;
+    while (fill < W && r < last) {
+      if (k >= k_end) {
+        if (++r < last) { k = from(r); k_end = to(r); split = list.split(r); }
+        continue;
+      }
+      load_pair<Model>(prm, p, list, r, k, k >= split, b, fill);
+      lane_row[fill] = r;
+      lane_slot[fill] = k;
+      ++fill;
+      ++k;
+    }
+    if (fill == 0) break;
+    for (int l = fill; l < W; ++l) b.active[l] = false;
+    contact_lanes<Model>(b, prm.dt);
+    for (int l = 0; l < fill; ++l) {
+      while (next_to_end < lane_row[l]) end_row(next_to_end++);
+      store_history<Model>(list, b, l, lane_slot[l]);
+      consume(LaneOutcome<Real, W>(b, l), lane_row[l], lane_slot[l]);
+    }
+  }
+  while (next_to_end < last) end_row(next_to_end++);
 }
 
 // Walls and gravity for owned particle i, added to its pair sums; stores
@@ -173,49 +333,38 @@ KOKKOS_FORCEINLINE_FUNCTION void finish_particle(const ForceParams<Real>& prm, c
   p.overlap_ratio(i) = max_ratio;
 }
 
-// Summation order, shared by both strategies so they agree bitwise: a row is
-// sorted by gid, so it splits into a lower part (neighbors with lower gids,
-// which are the canonical side) and an upper part (where i is). The force on
-// i is (m g + the lower part's contributions in order) + (the upper part's,
-// summed in order from zero); "once" can then keep the upper part in
-// registers. The largest overlap ratio is a plain max (order-free).
-template <class Real>
-struct RowSum {
-  Vec3<Real> f{0, 0, 0}, t{0, 0, 0};
-  Real max_ratio = 0;
-  KOKKOS_FORCEINLINE_FUNCTION void add(Vec3<Real> fi, Vec3<Real> ti, Real ratio) {
-    f = f + fi;
-    t = t + ti;
-    if (ratio > max_ratio) max_ratio = ratio;
-  }
-};
-
-// Strategy "both": thread i evaluates every pair in its row (each owned pair
-// twice, once from each side), one kernel, nothing stored per slot. Suits GPUs.
-template <class Model, class Space, class Real>
+// Strategy "both": every pair in each row is evaluated from the row's side
+// (each owned pair twice, once from each side), one kernel, nothing stored
+// per slot. Suits GPUs.
+template <class Model, class Space, class Real, int W = lanes_of<Space, Real>()>
 void compute_forces_per_particle(const Space& space, const ForceParams<Real>& prm, const Particles<Real, Space>& p,
                                  const NeighborList<Real, Space>& list) {
+  constexpr int R = rows_per_chunk<W>();
+  const int n = p.n_local;
   Kokkos::parallel_for(
-      "tumbler::forces", Kokkos::RangePolicy<Space>(space, 0, p.n_local), KOKKOS_LAMBDA(int i) {
-        const int split = list.split(i);
+      "tumbler::forces", Kokkos::RangePolicy<Space>(space, 0, (n + R - 1) / R), KOKKOS_LAMBDA(int chunk) {
+        const int first = chunk * R, last = first + R < n ? first + R : n;
         RowSum<Real> lower, upper;
-        lower.f = p.mass(i) * prm.gravity;
-        for (int k = list.offsets(i); k < split; ++k) {
-          PairOutcome<Real> o;
-          if (evaluate_pair<Model>(prm, p, list, i, k, false, o)) lower.add(o.f_i, o.t_i, o.overlap_ratio);
-        }
-        for (int k = split; k < list.offsets(i + 1); ++k) {
-          PairOutcome<Real> o;
-          if (evaluate_pair<Model>(prm, p, list, i, k, true, o)) upper.add(o.f_i, o.t_i, o.overlap_ratio);
-        }
-        lower.add(upper.f, upper.t, upper.max_ratio);
-        finish_particle<Model>(prm, p, i, lower.f, lower.t, lower.max_ratio);
+        lower.f = p.mass(first) * prm.gravity;
+        stream_pairs<Model, W>(
+            prm, p, list, first, last, [&](int r) { return list.offsets(r); }, [&](int r) { return list.offsets(r + 1); },
+            [&](const LaneOutcome<Real, W>& o, int r, int k) {
+              if (k < list.split(r)) lower.add(o.f_i, o.t_i, o.overlap_ratio);
+              else upper.add(o.f_i, o.t_i, o.overlap_ratio);
+            },
+            [&](int r) {
+              lower.add(upper.f, upper.t, upper.max_ratio);
+              finish_particle<Model>(prm, p, r, lower.f, lower.t, lower.max_ratio);
+              lower = RowSum<Real>();
+              upper = RowSum<Real>();
+              if (r + 1 < last) lower.f = p.mass(r + 1) * prm.gravity;
+            });
       });
 }
 
 // Strategy "once": a pair of owned particles is evaluated only by its
-// canonical side (lower gid). That thread sums the upper part of its row (see
-// RowSum) in registers and writes the force and torque on the partner, with
+// canonical side (lower gid). That side sums the upper part of its row (see
+// RowSum) as it goes and writes the force and torque on the partner, with
 // the overlap ratio, into the partner's slot (the mirror), so every slot is
 // written by exactly one thread and no atomics are needed. Ghost pairs are
 // evaluated from the owned side; those in the lower part go to the row's own
@@ -224,45 +373,51 @@ void compute_forces_per_particle(const Space& space, const ForceParams<Real>& pr
 // contact evaluations, and half of each row streamed back. Only the canonical
 // slot's history is kept current; sync_mirror_history copies it to the
 // partner's slot before anything reads the list's histories.
-template <class Model, class Space, class Real>
+template <class Model, class Space, class Real, int W = lanes_of<Space, Real>()>
 void compute_forces_per_pair(const Space& space, const ForceParams<Real>& prm, const Particles<Real, Space>& p,
                              const NeighborList<Real, Space>& list) {
+  constexpr int R = rows_per_chunk<W>();
+  const int n = p.n_local;
   const auto out = list.pair_out;
   const auto upper_sum = list.row_out;
   Kokkos::parallel_for(
-      "tumbler::forces::pairs", Kokkos::RangePolicy<Space>(space, 0, p.n_local), KOKKOS_LAMBDA(int i) {
-        const int split = list.split(i);
-        for (int k = list.offsets(i); k < split; ++k) {
-          if (list.mirror(k) >= 0) continue;  // the partner's thread does this pair
-          PairOutcome<Real> o;  // a ghost with a lower gid: evaluated here, summed by the second kernel
-          if (!evaluate_pair<Model>(prm, p, list, i, k, false, o)) {
-            out(k, 6) = 0;
-            continue;
+      "tumbler::forces::pairs", Kokkos::RangePolicy<Space>(space, 0, (n + R - 1) / R), KOKKOS_LAMBDA(int chunk) {
+        const int first = chunk * R, last = first + R < n ? first + R : n;
+        // ghosts with a lower gid (few: at the periodic seam or a slab face),
+        // one at a time; summed by the second kernel from the row's own slot
+        for (int r = first; r < last; ++r)
+          for (int k = list.offsets(r); k < list.split(r); ++k) {
+            if (list.mirror(k) >= 0) continue;  // the partner's thread does this pair
+            PairBatch<Real, 1> g{};
+            load_pair<Model>(prm, p, list, r, k, false, g, 0);
+            contact_lanes<Model>(g, prm.dt);
+            store_history<Model>(list, g, 0, k);
+            const LaneOutcome<Real, 1> o(g, 0);
+            out(k, 0) = o.f_i.x; out(k, 1) = o.f_i.y; out(k, 2) = o.f_i.z;
+            out(k, 3) = o.t_i.x; out(k, 4) = o.t_i.y; out(k, 5) = o.t_i.z;
+            out(k, 6) = o.overlap_ratio;
           }
-          out(k, 0) = o.f_i.x; out(k, 1) = o.f_i.y; out(k, 2) = o.f_i.z;
-          out(k, 3) = o.t_i.x; out(k, 4) = o.t_i.y; out(k, 5) = o.t_i.z;
-          out(k, 6) = o.overlap_ratio;
-        }
         RowSum<Real> upper;
-        for (int k = split; k < list.offsets(i + 1); ++k) {
-          const int m = list.mirror(k);
-          PairOutcome<Real> o;
-          if (!evaluate_pair<Model>(prm, p, list, i, k, true, o)) {
-            if (m >= 0) out(m, 6) = 0;
-            continue;
-          }
-          upper.add(o.f_i, o.t_i, o.overlap_ratio);
-          if (m < 0) continue;
-          out(m, 0) = -o.f_i.x; out(m, 1) = -o.f_i.y; out(m, 2) = -o.f_i.z;
-          out(m, 3) = o.t_j.x; out(m, 4) = o.t_j.y; out(m, 5) = o.t_j.z;
-          out(m, 6) = o.overlap_ratio;
-        }
-        upper_sum(i, 0) = upper.f.x; upper_sum(i, 1) = upper.f.y; upper_sum(i, 2) = upper.f.z;
-        upper_sum(i, 3) = upper.t.x; upper_sum(i, 4) = upper.t.y; upper_sum(i, 5) = upper.t.z;
-        upper_sum(i, 6) = upper.max_ratio;
+        stream_pairs<Model, W>(
+            prm, p, list, first, last, [&](int r) { return list.split(r); }, [&](int r) { return list.offsets(r + 1); },
+            [&](const LaneOutcome<Real, W>& o, int, int k) {
+              upper.add(o.f_i, o.t_i, o.overlap_ratio);
+              const int m = list.mirror(k);
+              if (m < 0) return;  // a ghost partner: its owner computes its force
+              out(m, 6) = o.overlap_ratio;  // 0: not touching, the sum kernel skips the slot
+              if (!o.touching) return;
+              out(m, 0) = -o.f_i.x; out(m, 1) = -o.f_i.y; out(m, 2) = -o.f_i.z;
+              out(m, 3) = o.t_partner.x; out(m, 4) = o.t_partner.y; out(m, 5) = o.t_partner.z;
+            },
+            [&](int r) {
+              upper_sum(r, 0) = upper.f.x; upper_sum(r, 1) = upper.f.y; upper_sum(r, 2) = upper.f.z;
+              upper_sum(r, 3) = upper.t.x; upper_sum(r, 4) = upper.t.y; upper_sum(r, 5) = upper.t.z;
+              upper_sum(r, 6) = upper.max_ratio;
+              upper = RowSum<Real>();
+            });
       });
   Kokkos::parallel_for(
-      "tumbler::forces::sum", Kokkos::RangePolicy<Space>(space, 0, p.n_local), KOKKOS_LAMBDA(int i) {
+      "tumbler::forces::sum", Kokkos::RangePolicy<Space>(space, 0, n), KOKKOS_LAMBDA(int i) {
         RowSum<Real> lower;
         lower.f = p.mass(i) * prm.gravity;
         const int split = list.split(i);

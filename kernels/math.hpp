@@ -5,6 +5,18 @@
 #pragma once
 #include <Kokkos_Core.hpp>
 #include <cmath>
+#include <type_traits>
+
+// Host SIMD lanes for the pair kernels (kernels/forces.hpp): the contact law
+// is a template on its number type, so it also runs on std::experimental::simd
+// values, several pairs at once. Used where the standard library has it and
+// the code is not compiled for a GPU; -DTUMBLER_HOST_LANES=1 turns it off.
+#if !defined(TUMBLER_HOST_LANES) && !defined(__CUDACC__) && !defined(__HIPCC__) && defined(__has_include)
+#if __has_include(<experimental/simd>)
+#define TUMBLER_HOST_SIMD 1
+#include <experimental/simd>
+#endif
+#endif
 
 namespace tumbler {
 
@@ -39,6 +51,31 @@ KOKKOS_INLINE_FUNCTION Real dot(Vec3<Real> a, Vec3<Real> b) { return a.x * b.x +
 template <class Real>
 KOKKOS_INLINE_FUNCTION Vec3<Real> cross(Vec3<Real> a, Vec3<Real> b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+
+// a ? b : c, also lane by lane (a a mask, b and c simd values), so that the
+// contact law has no branches.
+template <class Real>
+KOKKOS_INLINE_FUNCTION std::enable_if_t<std::is_arithmetic_v<Real>, Real> select(bool a, Real b, Real c) {
+  return a ? b : c;
+}
+#ifdef TUMBLER_HOST_SIMD
+template <class T, class Abi>
+inline std::experimental::simd<T, Abi> tsqrt(const std::experimental::simd<T, Abi>& a) { return std::experimental::sqrt(a); }
+template <class T, class Abi>
+inline std::experimental::simd<T, Abi> tfabs(const std::experimental::simd<T, Abi>& a) { return std::experimental::abs(a); }
+template <class T, class Abi>
+inline std::experimental::simd<T, Abi> select(const std::experimental::simd_mask<T, Abi>& a,
+                                              const std::experimental::simd<T, Abi>& b,
+                                              const std::experimental::simd<T, Abi>& c) {
+  std::experimental::simd<T, Abi> r = c;
+  std::experimental::where(a, r) = b;
+  return r;
+}
+#endif
+template <class Mask, class Real>
+KOKKOS_INLINE_FUNCTION Vec3<Real> select(const Mask& a, Vec3<Real> b, Vec3<Real> c) {
+  return {select(a, b.x, c.x), select(a, b.y, c.y), select(a, b.z, c.z)};
 }
 
 // Row i of an N x 3 view as a Vec3, and back.

@@ -37,6 +37,7 @@ KOKKOS_FORCEINLINE_FUNCTION WallContact<Real> cylinder_contact(const ContactCoef
   const Real arm = r - Real(0.5) * delta;
   const ContactResult<Real> res = hooke_history<Real, HasTangential>(
       c, r, m, delta, n, v - v_wall, arm, w, Real(0), Vec3<Real>{0, 0, 0}, dt, s);
+  s = res.history;
   out.force = res.force_i;
   out.torque = res.torque_i;
   out.overlap_ratio = delta / r;
@@ -61,6 +62,7 @@ KOKKOS_INLINE_FUNCTION WallContact<Real> plate_contact(const ContactCoeffs<Real>
   const Real arm = r - Real(0.5) * delta;
   const ContactResult<Real> res = hooke_history<Real, HasTangential>(
       c, r, m, delta, n, v, arm, w, Real(0), Vec3<Real>{0, 0, 0}, dt, s);
+  s = res.history;
   out.force = res.force_i;
   out.torque = res.torque_i;
   out.overlap_ratio = delta / r;

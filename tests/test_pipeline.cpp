@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <map>
+#include <sstream>
 
 #include "helpers.hpp"
 
@@ -155,3 +156,55 @@ TEMPLATE_LIST_TEST_CASE("Kokkos Kernels' CRS row sort gives bitwise the lists an
   CHECK(histories(a.snapshot()) == histories(b.snapshot()));
 }
 #endif
+
+namespace {
+// f, t and the list's histories after one force evaluation with W lanes,
+// from the simulation's current state (all histories restored afterwards).
+template <int W, class Model, class Space>
+std::vector<double> forces_with_lanes(const Simulation<double, Space>& sim) {
+  const auto& p = sim.particles();
+  const auto& list = sim.neighbor_list();
+  // the evaluation advances every tangential history: keep them to restore
+  std::vector<Kokkos::View<double* [3], typename Space::memory_space>> histories = {list.hist, p.hist_cyl,
+                                                                                    p.hist_end_lo, p.hist_end_hi};
+  std::vector<decltype(Kokkos::create_mirror(list.hist))> before;
+  for (const auto& h : histories) before.push_back(Kokkos::create_mirror(h));
+  for (std::size_t q = 0; q < histories.size(); ++q) Kokkos::deep_copy(before[q], histories[q]);
+  if (sim.scene().pairs_once) compute_forces_per_pair<Model, Space, double, W>(Space(), sim.force_params(), p, list);
+  else compute_forces_per_particle<Model, Space, double, W>(Space(), sim.force_params(), p, list);
+  Kokkos::fence();
+  std::vector<double> out;
+  const auto f = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.f);
+  const auto t = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.t);
+  const auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.hist);
+  for (int i = 0; i < p.n_local; ++i)
+    for (int d = 0; d < 3; ++d) out.insert(out.end(), {f(i, d), t(i, d)});
+  for (int k = 0; k < list.n_slots; ++k)
+    for (int d = 0; d < 3; ++d) out.push_back(h(k, d));
+  for (std::size_t q = 0; q < histories.size(); ++q) Kokkos::deep_copy(histories[q], before[q]);
+  return out;
+}
+}  // namespace
+
+TEMPLATE_LIST_TEST_CASE("simd lanes give bitwise the forces of one pair at a time", "[pipeline][lanes]",
+                        EnabledBackends) {
+  constexpr int lanes = lanes_of<TestType, double>();
+  INFO("lanes on this backend: " << lanes);
+  for (const char* pairs : {"once", "both"}) {
+    Simulation<double, TestType> sim(walled_bed({std::string("neighbor.evaluate_pairs=") + pairs}),
+                                     insert_particles(walled_bed()));
+    sim.run_steps(2000);
+    REQUIRE(sim.measure().n_contacts > 50);
+    using Model = ContactModel<true, true>;
+    INFO(pairs);
+    const auto one = forces_with_lanes<1, Model>(sim), many = forces_with_lanes<lanes, Model>(sim);
+    REQUIRE(one.size() == many.size());
+    std::size_t first_diff = one.size(), n_diff = 0;
+    for (std::size_t q = 0; q < one.size(); ++q)
+      if (one[q] != many[q]) { if (first_diff == one.size()) first_diff = q; ++n_diff; }
+    std::ostringstream first;
+    if (first_diff < one.size()) first << std::hexfloat << one[first_diff] << " vs " << many[first_diff];
+    INFO("values " << one.size() << ", differing " << n_diff << ", first at " << first_diff << ": " << first.str());
+    CHECK(n_diff == 0);
+  }
+}

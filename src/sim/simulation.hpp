@@ -75,6 +75,7 @@ class Simulation {
   const StageTimes& stage_times() const { return times_; }
   const Particles<Real, Space>& particles() const { return p_; }
   const NeighborList<Real, Space>& neighbor_list() const { return list_; }
+  const ForceParams<Real>& force_params() const { return params_; }  // as of the last force evaluation
   const Scene& scene() const { return scene_; }
   // Rebuild now (tests: forced rebuild must not change the trajectory).
   void force_rebuild() { rebuild(true, true, Real(scene_.skin)); }
