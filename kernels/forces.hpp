@@ -170,17 +170,42 @@ struct PairBatch {
   bool touching[W];
 };
 
-// Lane l <- pair (i, list.nbr(k)); i is "a" when i_is_a.
+// Where the two spheres of slot k stand: the canonical displacement x_a - x_b
+// (periodic image applied) and the radii; `touching` is decided exactly as
+// contact_lanes decides it, so pairs that are apart can skip the batch.
+template <class Real>
+struct PairGeometry {
+  int a, b;
+  Real dx, dy, dz, ra, rb;
+  bool touching;
+};
+template <class Space, class Real>
+KOKKOS_FORCEINLINE_FUNCTION PairGeometry<Real> pair_geometry(const ForceParams<Real>& prm,
+                                                             const Particles<Real, Space>& p,
+                                                             const NeighborList<Real, Space>& list, int i, int k,
+                                                             bool i_is_a) {
+  PairGeometry<Real> g;
+  const int j = list.nbr(k);
+  g.a = i_is_a ? i : j;
+  g.b = i_is_a ? j : i;
+  g.dx = (p.x(g.a, 0) - p.x(g.b, 0)) + Real(p.image(g.a) - p.image(g.b)) * prm.length;
+  g.dy = p.x(g.a, 1) - p.x(g.b, 1);
+  g.dz = p.x(g.a, 2) - p.x(g.b, 2);
+  g.ra = p.radius(g.a);
+  g.rb = p.radius(g.b);
+  const Real sum_r = g.ra + g.rb;
+  g.touching = g.dx * g.dx + g.dy * g.dy + g.dz * g.dz < sum_r * sum_r;
+  return g;
+}
+
+// Lane l <- the rest of the inputs of the pair at slot k (geometry g).
 template <class Model, class Space, class Real, int W>
 KOKKOS_FORCEINLINE_FUNCTION void load_pair(const ForceParams<Real>& prm, const Particles<Real, Space>& p,
-                                           const NeighborList<Real, Space>& list, int i, int k, bool i_is_a,
-                                           PairBatch<Real, W>& b, int l) {
-  const int j = list.nbr(k);
-  const int a = i_is_a ? i : j, c = i_is_a ? j : i;
-  b.dx[l] = (p.x(a, 0) - p.x(c, 0)) + Real(p.image(a) - p.image(c)) * prm.length;
-  b.dy[l] = p.x(a, 1) - p.x(c, 1);
-  b.dz[l] = p.x(a, 2) - p.x(c, 2);
-  b.ra[l] = p.radius(a); b.rb[l] = p.radius(c);
+                                           const NeighborList<Real, Space>& list, const PairGeometry<Real>& g,
+                                           int k, bool i_is_a, PairBatch<Real, W>& b, int l) {
+  const int a = g.a, c = g.b;
+  b.dx[l] = g.dx; b.dy[l] = g.dy; b.dz[l] = g.dz;
+  b.ra[l] = g.ra; b.rb[l] = g.rb;
   b.ma[l] = p.mass(a); b.mb[l] = p.mass(c);
   b.kn[l] = list.kn(k);
   for (int d = 0; d < 3; ++d) {
@@ -194,6 +219,15 @@ KOKKOS_FORCEINLINE_FUNCTION void load_pair(const ForceParams<Real>& prm, const P
   b.kt_over_kn[l] = cc.kt_over_kn; b.gt_over_gn[l] = cc.gammat_over_gamman;
   b.active[l] = true;
   b.i_is_a[l] = i_is_a;
+}
+
+// A pair that is apart: it contributes nothing, and a contact that just
+// ended drops its history.
+template <class Model, class Space, class Real>
+KOKKOS_FORCEINLINE_FUNCTION void drop_history(const NeighborList<Real, Space>& list, int k) {
+  if constexpr (Model::has_tangential)
+    if (list.hist(k, 0) != Real(0) || list.hist(k, 1) != Real(0) || list.hist(k, 2) != Real(0))
+      for (int d = 0; d < 3; ++d) list.hist(k, d) = 0;
 }
 
 // The contact law on all lanes at once (physics.md section 3, through
@@ -258,13 +292,16 @@ KOKKOS_FORCEINLINE_FUNCTION void store_history(const NeighborList<Real, Space>& 
 
 // Streams the pairs of rows [first, last) through W-lane batches in row order:
 // row r contributes its slots [from(r), to(r)); pair (r, k) is evaluated with
-// r as "a" when k >= split(r). consume(outcome, r, k) sees every pair in
-// order; end_row(r) is called once per row, in order, after its last pair.
-template <class Model, int W, class Space, class Real, class From, class To, class Consume, class EndRow>
+// r as "a" when k >= split(r). Only touching pairs fill lanes: apart(r, k)
+// sees the others (their contribution is zero, so skipping them leaves every
+// sum bitwise as it was), consume(outcome, r, k) the touching ones in order,
+// and end_row(r) is called once per row, in order, after its last pair.
+template <class Model, int W, class Space, class Real, class From, class To, class Apart, class Consume,
+          class EndRow>
 KOKKOS_FORCEINLINE_FUNCTION void stream_pairs(const ForceParams<Real>& prm, const Particles<Real, Space>& p,
                                               const NeighborList<Real, Space>& list, int first, int last,
-                                              const From& from, const To& to, const Consume& consume,
-                                              const EndRow& end_row) {
+                                              const From& from, const To& to, const Apart& apart,
+                                              const Consume& consume, const EndRow& end_row) {
   PairBatch<Real, W> b{};
   int lane_row[W], lane_slot[W];
   int r = first, k = first < last ? from(first) : 0, k_end = first < last ? to(first) : 0;
@@ -277,10 +314,16 @@ KOKKOS_FORCEINLINE_FUNCTION void stream_pairs(const ForceParams<Real>& prm, cons
         if (++r < last) { k = from(r); k_end = to(r); split = list.split(r); }
         continue;
       }
-      load_pair<Model>(prm, p, list, r, k, k >= split, b, fill);
-      lane_row[fill] = r;
-      lane_slot[fill] = k;
-      ++fill;
+      const PairGeometry<Real> g = pair_geometry(prm, p, list, r, k, k >= split);
+      if (g.touching) {
+        load_pair<Model>(prm, p, list, g, k, k >= split, b, fill);
+        lane_row[fill] = r;
+        lane_slot[fill] = k;
+        ++fill;
+      } else {
+        drop_history<Model>(list, k);
+        apart(r, k);
+      }
       ++k;
     }
     if (fill == 0) break;
@@ -348,6 +391,7 @@ void compute_forces_per_particle(const Space& space, const ForceParams<Real>& pr
         lower.f = p.mass(first) * prm.gravity;
         stream_pairs<Model, W>(
             prm, p, list, first, last, [&](int r) { return list.offsets(r); }, [&](int r) { return list.offsets(r + 1); },
+            [](int, int) {},
             [&](const LaneOutcome<Real, W>& o, int r, int k) {
               if (k < list.split(r)) lower.add(o.f_i, o.t_i, o.overlap_ratio);
               else upper.add(o.f_i, o.t_i, o.overlap_ratio);
@@ -389,7 +433,7 @@ void compute_forces_per_pair(const Space& space, const ForceParams<Real>& prm, c
           for (int k = list.offsets(r); k < list.split(r); ++k) {
             if (list.mirror(k) >= 0) continue;  // the partner's thread does this pair
             PairBatch<Real, 1> g{};
-            load_pair<Model>(prm, p, list, r, k, false, g, 0);
+            load_pair<Model>(prm, p, list, pair_geometry(prm, p, list, r, k, false), k, false, g, 0);
             contact_lanes<Model>(g, prm.dt);
             store_history<Model>(list, g, 0, k);
             const LaneOutcome<Real, 1> o(g, 0);
@@ -400,6 +444,10 @@ void compute_forces_per_pair(const Space& space, const ForceParams<Real>& prm, c
         RowSum<Real> upper;
         stream_pairs<Model, W>(
             prm, p, list, first, last, [&](int r) { return list.split(r); }, [&](int r) { return list.offsets(r + 1); },
+            [&](int, int k) {
+              const int m = list.mirror(k);
+              if (m >= 0) out(m, 6) = 0;  // not touching: the sum kernel skips the slot
+            },
             [&](const LaneOutcome<Real, W>& o, int, int k) {
               upper.add(o.f_i, o.t_i, o.overlap_ratio);
               const int m = list.mirror(k);
