@@ -46,15 +46,19 @@ void prepare_pairs(const Space& space, const ContactTable<Real>& table, const Pa
     list.mirror = Kokkos::View<int*, Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::mirror"), cap);
     list.pair_out = Kokkos::View<Real* [7], Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::pair_out"), cap);
   }
-  if (pairs_once && int(list.row_out.extent(0)) < list.n_rows)
+  if (pairs_once && int(list.row_out.extent(0)) < list.n_rows) {
     list.row_out = Kokkos::View<Real* [7], Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::row_out"),
                                                 list.offsets.extent(0));
+    list.lower_ghosts = Kokkos::View<int*, Mem>(
+        Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::lower_ghosts"), list.offsets.extent(0));
+  }
   const auto offsets = list.offsets;
   const auto nbr = list.nbr;
   const auto nbr_gid = list.nbr_gid;
   const auto kn = list.kn;
   const auto split = list.split;
   const auto mirror = list.mirror;
+  const auto lower_ghosts = list.lower_ghosts;
   const int n_local = p.n_local;
   Kokkos::parallel_for(
       "tumbler::forces::prepare_pairs", Kokkos::RangePolicy<Space>(space, 0, list.n_rows), KOKKOS_LAMBDA(int i) {
@@ -62,6 +66,7 @@ void prepare_pairs(const Space& space, const ContactTable<Real>& table, const Pa
         int first_higher = offsets(i + 1);
         for (int k = offsets(i + 1) - 1; k >= offsets(i) && nbr_gid(k) > gi; --k) first_higher = k;
         split(i) = first_higher;
+        int n_lower_ghosts = 0;
         for (int k = offsets(i); k < offsets(i + 1); ++k) {
           const int j = nbr(k);
           const bool i_is_a = k >= first_higher;
@@ -81,7 +86,9 @@ void prepare_pairs(const Space& space, const ContactTable<Real>& table, const Pa
             }
           }
           mirror(k) = m;
+          if (m < 0 && !i_is_a) ++n_lower_ghosts;
         }
+        if (pairs_once) lower_ghosts(i) = n_lower_ghosts;
       });
 }
 
@@ -430,7 +437,7 @@ void compute_forces_per_pair(const Space& space, const ForceParams<Real>& prm, c
         // ghosts with a lower gid (few: at the periodic seam or a slab face),
         // one at a time; summed by the second kernel from the row's own slot
         for (int r = first; r < last; ++r)
-          for (int k = list.offsets(r); k < list.split(r); ++k) {
+          for (int k = list.offsets(r); list.lower_ghosts(r) > 0 && k < list.split(r); ++k) {
             if (list.mirror(k) >= 0) continue;  // the partner's thread does this pair
             PairBatch<Real, 1> g{};
             load_pair<Model>(prm, p, list, pair_geometry(prm, p, list, r, k, false), k, false, g, 0);
@@ -444,18 +451,18 @@ void compute_forces_per_pair(const Space& space, const ForceParams<Real>& prm, c
         RowSum<Real> upper;
         stream_pairs<Model, W>(
             prm, p, list, first, last, [&](int r) { return list.split(r); }, [&](int r) { return list.offsets(r + 1); },
-            [&](int, int k) {
+            [&](int, int k) {  // apart: the partner's slot gets zeros (the sum kernel adds every slot)
               const int m = list.mirror(k);
-              if (m >= 0) out(m, 6) = 0;  // not touching: the sum kernel skips the slot
+              if (m >= 0)
+                for (int c = 0; c < 7; ++c) out(m, c) = 0;
             },
             [&](const LaneOutcome<Real, W>& o, int, int k) {
               upper.add(o.f_i, o.t_i, o.overlap_ratio);
               const int m = list.mirror(k);
               if (m < 0) return;  // a ghost partner: its owner computes its force
-              out(m, 6) = o.overlap_ratio;  // 0: not touching, the sum kernel skips the slot
-              if (!o.touching) return;
               out(m, 0) = -o.f_i.x; out(m, 1) = -o.f_i.y; out(m, 2) = -o.f_i.z;
               out(m, 3) = o.t_partner.x; out(m, 4) = o.t_partner.y; out(m, 5) = o.t_partner.z;
+              out(m, 6) = o.overlap_ratio;
             },
             [&](int r) {
               upper_sum(r, 0) = upper.f.x; upper_sum(r, 1) = upper.f.y; upper_sum(r, 2) = upper.f.z;
@@ -469,8 +476,8 @@ void compute_forces_per_pair(const Space& space, const ForceParams<Real>& prm, c
         RowSum<Real> lower;
         lower.f = p.mass(i) * prm.gravity;
         const int split = list.split(i);
-        for (int k = list.offsets(i); k < split; ++k)
-          if (out(k, 6) > Real(0)) lower.add({out(k, 0), out(k, 1), out(k, 2)}, {out(k, 3), out(k, 4), out(k, 5)}, out(k, 6));
+        for (int k = list.offsets(i); k < split; ++k)  // zeros where apart: no branch
+          lower.add({out(k, 0), out(k, 1), out(k, 2)}, {out(k, 3), out(k, 4), out(k, 5)}, out(k, 6));
         lower.add({upper_sum(i, 0), upper_sum(i, 1), upper_sum(i, 2)}, {upper_sum(i, 3), upper_sum(i, 4), upper_sum(i, 5)},
                   upper_sum(i, 6));
         finish_particle<Model>(prm, p, i, lower.f, lower.t, lower.max_ratio);

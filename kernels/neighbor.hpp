@@ -24,6 +24,7 @@ struct NeighborList {
   Kokkos::View<int*, Mem> split;          // per row: its first slot whose neighbor has a higher gid (prepare_pairs)
   // evaluate_pairs = "once" only (allocated and filled by prepare_pairs):
   Kokkos::View<int*, Mem> mirror;         // slot of the reverse pair in the neighbor's row, -1 for ghosts
+  Kokkos::View<int*, Mem> lower_ghosts;   // per row: how many of its lower-gid neighbors are ghosts
   Kokkos::View<Real* [7], Mem> pair_out;  // per slot: force and torque on the row's particle, overlap / smaller radius
   Kokkos::View<Real* [7], Mem> row_out;   // per row: the same over the neighbors with higher gids (sums, max)
   int n_rows = 0;
