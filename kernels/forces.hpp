@@ -112,7 +112,7 @@ constexpr int lanes_of() {
 // Rows per thread: enough pairs that the last, partly filled batch of a chunk
 // wastes little (host); one row per thread on GPUs.
 template <int W>
-constexpr int rows_per_chunk() { return W == 1 ? 1 : 32; }
+constexpr int rows_per_chunk() { return W == 1 ? 1 : 128; }
 
 // The number type of W lanes: Real itself for one, a simd value for more;
 // loads and stores between it and the lane arrays.
