@@ -9,9 +9,12 @@ with the drum turning (--settle seconds); from that state (positions,
 velocities, spins) both codes run the same number of steps with the same
 contact model, wall, time step and skin: tumbler on all cores (OpenMP),
 LIGGGHTS on --np MPI ranks (perf/liggghts/run.py, meshed rotating wall).
-Each is run --repeat times and the fastest is kept (the machine is shared).
-A tumbler run with --profile gives the per-kernel split. Results go to
-OUT/bench.csv (appended, one row per code and scene) and OUT/bench.md.
+The two codes take turns (tumbler, LIGGGHTS, tumbler, ... --repeat rounds),
+so that the shared machine's slow and fast periods hit both alike; the
+fastest run of each is kept, and the ratio within each round is reported
+too (its median and range). A tumbler run with --profile gives the
+per-kernel split. Results go to OUT/bench.csv (appended, one row per code
+and scene) and OUT/bench.md.
 Timings are loop times: tumbler's time inside the step loop, LIGGGHTS'
 "Loop time".
 """
@@ -19,6 +22,7 @@ import argparse
 import csv
 import datetime
 import os
+import statistics
 
 from common import ROOT, machine, restart_run, run, settle_bed
 
@@ -51,26 +55,33 @@ def main():
         name = os.path.splitext(os.path.basename(scene))[0]
         settled = os.path.join(a.work, name + "-settled")
         settle_bed(scene, settled, a.settle, dict(os.environ, OMP_PROC_BIND="spread", OMP_PLACES="threads"), tag="bench")
-        best = None
+        best, best_lg, round_ratios = None, None, []
         for k in range(a.repeat):
             r = tumbler_run(scene, settled, a.steps, os.path.join(a.work, name + "-t"), False, a.set)
             best = r if best is None or r[1] < best[1] else best
+            lg = run(["/usr/bin/python3", os.path.join(ROOT, "perf", "liggghts", "run.py"), scene,
+                      os.path.join(settled, "tumbler.h5"), "--snapshot", "last", "--steps", str(a.steps),
+                      "--np", str(a.np)])
+            line = [l for l in lg.splitlines() if l.startswith("liggghts,")][-1].split(",")
+            best_lg = line if best_lg is None or float(line[4]) > float(best_lg[4]) else best_lg
+            round_ratios.append(r[2] / float(line[4]))
+            print(f"[bench] {name} round {k + 1}/{a.repeat}: tumbler {r[2]:.4g}, LIGGGHTS {float(line[4]):.4g} "
+                  f"particle-steps/s ({round_ratios[-1]:.2f}x)", flush=True)
         n, secs, rate, nbrs, _ = best
         _, _, _, _, stages = tumbler_run(scene, settled, a.steps, os.path.join(a.work, name + "-p"), True, a.set)
         total = sum(stages.values()) or 1.0
         split = " ".join(f"{k}={100 * v / total:.0f}%" for k, v in sorted(stages.items(), key=lambda kv: -kv[1]))
+        rounds = (f"round ratios median {statistics.median(round_ratios):.2f}x, "
+                  f"range {min(round_ratios):.2f}-{max(round_ratios):.2f}x")
         rows.append(dict(date=stamp, machine=host, scene=name, code="tumbler", backend="OpenMP",
                          workers=os.cpu_count(), n_particles=n, steps=a.steps, seconds=f"{secs:.4f}",
-                         particle_steps_per_second=f"{rate:.4g}", note=f"{nbrs:.1f} neighbors/particle; {split}" + "".join(f"; {kv}" for kv in a.set)))
-        print(f"[bench] tumbler  {name}: {rate:.4g} particle-steps/s", flush=True)
-        lg = run(["/usr/bin/python3", os.path.join(ROOT, "perf", "liggghts", "run.py"), scene,
-                  os.path.join(settled, "tumbler.h5"), "--snapshot", "last", "--steps", str(a.steps),
-                  "--np", str(a.np), "--repeat", str(a.repeat)])
-        line = [l for l in lg.splitlines() if l.startswith("liggghts,")][-1].split(",")
+                         particle_steps_per_second=f"{rate:.4g}",
+                         note=f"{nbrs:.1f} neighbors/particle; {split}; {rounds}" + "".join(f"; {kv}" for kv in a.set)))
         rows.append(dict(date=stamp, machine=host, scene=name, code="liggghts-3.8", backend="MPI",
-                         workers=a.np, n_particles=int(line[1]), steps=int(line[2]), seconds=line[3],
-                         particle_steps_per_second=line[4], note="meshed rotating wall (surface_ang_vel)"))
-        print(f"[bench] liggghts {name}: {float(line[4]):.4g} particle-steps/s", flush=True)
+                         workers=a.np, n_particles=int(best_lg[1]), steps=int(best_lg[2]), seconds=best_lg[3],
+                         particle_steps_per_second=best_lg[4], note="meshed rotating wall (surface_ang_vel)"))
+        print(f"[bench] {name}: tumbler {rate:.4g}, LIGGGHTS {float(best_lg[4]):.4g} particle-steps/s (best of "
+              f"{a.repeat}); {rounds}", flush=True)
     path = os.path.join(a.out, "bench.csv")
     new = not os.path.exists(path)
     with open(path, "a", newline="") as f:
@@ -79,12 +90,15 @@ def main():
             w.writeheader()
         w.writerows(rows)
     with open(os.path.join(a.out, "bench.md"), "w") as f:
-        f.write(f"Measured {stamp} on {host}; {a.steps} steps from a bed settled {a.settle} s; fastest of {a.repeat}.\n\n")
-        f.write("| scene | particles | tumbler (OpenMP, all cores) | LIGGGHTS 3.8 (%d ranks) | ratio |\n|---|---|---|---|---|\n" % a.np)
+        f.write(f"Measured {stamp} on {host}; {a.steps} steps from a bed settled {a.settle} s; "
+                f"{a.repeat} alternating rounds, fastest of each code.\n\n")
+        f.write("| scene | particles | tumbler (OpenMP, all cores) | LIGGGHTS 3.8 (%d ranks) | ratio of fastest | "
+                "ratio per round |\n|---|---|---|---|---|---|\n" % a.np)
         for t, l in zip(rows[0::2], rows[1::2]):
             ratio = float(t["particle_steps_per_second"]) / float(l["particle_steps_per_second"])
+            per_round = t["note"].split("round ratios ")[1].split(";")[0]
             f.write(f"| {t['scene']} | {t['n_particles']} | {float(t['particle_steps_per_second']):.3g} | "
-                    f"{float(l['particle_steps_per_second']):.3g} | {ratio:.2f}x |\n")
+                    f"{float(l['particle_steps_per_second']):.3g} | {ratio:.2f}x | {per_round} |\n")
         f.write("\nKernel split (tumbler, fenced): " + "; ".join(f"{t['scene']}: {t['note']}" for t in rows[0::2]) + "\n")
     print(open(os.path.join(a.out, "bench.md")).read())
 
