@@ -17,6 +17,12 @@ endif()
 find_package(Kokkos 3.4 REQUIRED)
 
 set(TUMBLER_WARNINGS -Wall -Wextra)
+# GCC 12's AVX-512 intrinsics (_mm512_sqrt_pd, used by std::experimental::simd
+# in the force kernels) raise a false -Wmaybe-uninitialized (GCC bug 105593,
+# fixed in GCC 13).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  list(APPEND TUMBLER_WARNINGS -Wno-maybe-uninitialized)
+endif()
 
 # Code for this machine's CPU (AVX2/AVX-512 where it has them): 15 % faster
 # steps on the 2-core test machine (perf/ab.py, README Performance). Floating-point

@@ -1,5 +1,6 @@
 #include "build_config.hpp"
 #include "info.hpp"
+#include "forces.hpp"
 
 #include <Kokkos_Core.hpp>
 #include <hdf5.h>
@@ -35,6 +36,13 @@ std::string build_info() {
   o << "Kokkos Kernels: no\n";
 #endif
   o << "CPU code: " << TUMBLER_CPU_CODE << "\n";
+  using Host = Kokkos::DefaultHostExecutionSpace;
+  o << "contact law on the host: " << lanes_of<Host, double>() << " pairs at a time in double, "
+    << lanes_of<Host, float>() << " in float"
+#ifdef TUMBLER_HOST_SIMD
+    << " (std::experimental::simd)"
+#endif
+    << "\n";
   char mpi_version[MPI_MAX_LIBRARY_VERSION_STRING];
   int len = 0;
   MPI_Get_library_version(mpi_version, &len);
