@@ -110,9 +110,10 @@ constexpr int lanes_of() {
   return 1;
 }
 // Rows per thread: enough pairs that the last, partly filled batch of a chunk
-// wastes little (host); one row per thread on GPUs.
+// wastes little, few enough that a small bed still feeds many cores (host;
+// 128 measured the same as 32 here); one row per thread on GPUs.
 template <int W>
-constexpr int rows_per_chunk() { return W == 1 ? 1 : 128; }
+constexpr int rows_per_chunk() { return W == 1 ? 1 : 32; }
 
 // The number type of W lanes: Real itself for one, a simd value for more;
 // loads and stores between it and the lane arrays.
