@@ -1,6 +1,7 @@
-// Contact forces: thread i walks its own neighbor row and writes only f(i),
-// t(i) (no atomics); with "once", also its pairs' shares into the partners'
-// slots, each slot having a single writer. Each pair is
+// Contact forces: the thread of a row (on the host, of a chunk of rows, whose
+// pairs go through simd lanes) writes only its particles' f and t (no
+// atomics); with "once", also its pairs' shares into the partners' slots,
+// each slot having a single writer. Each pair is
 // evaluated in canonical orientation (lower global id as "a") from raw
 // positions and images, so both partners compute bitwise the same force,
 // the two history copies stay identical, and the row (gid-sorted) is summed
