@@ -121,22 +121,16 @@ constexpr int rows_per_chunk() { return W == 1 ? 1 : 32; }
 template <class Real, int W, bool Simd = (W > 1)>
 struct Lanes {
   using value = Real;
-  using mask = bool;
   KOKKOS_FORCEINLINE_FUNCTION static value load(const Real* a) { return a[0]; }
   KOKKOS_FORCEINLINE_FUNCTION static void store(value v, Real* a) { a[0] = v; }
-  KOKKOS_FORCEINLINE_FUNCTION static mask load_mask(const bool* a) { return a[0]; }
-  KOKKOS_FORCEINLINE_FUNCTION static void store_mask(mask m, bool* a) { a[0] = m; }
 };
 #ifdef TUMBLER_HOST_SIMD
 template <class Real, int W>
 struct Lanes<Real, W, true> {
   using value = std::experimental::native_simd<Real>;
-  using mask = typename value::mask_type;
   static_assert(int(value::size()) == W, "lanes_of() and the simd width disagree");
   static value load(const Real* a) { return value(a, std::experimental::element_aligned); }
   static void store(const value& v, Real* a) { v.copy_to(a, std::experimental::element_aligned); }
-  static mask load_mask(const bool* a) { return mask(a, std::experimental::element_aligned); }
-  static void store_mask(const mask& m, bool* a) { m.copy_to(a, std::experimental::element_aligned); }
 };
 #endif
 
@@ -145,8 +139,9 @@ struct Lanes<Real, W, true> {
 // which are the canonical side) and an upper part (where i is). The force on
 // i is (m g + the lower part's contributions in order) + (the upper part's,
 // summed in order from zero); "once" can then keep the upper part in
-// registers. The largest overlap ratio is a plain max (order-free). A pair
-// that does not touch adds zeros, which leaves such a sum bitwise unchanged.
+// registers. The largest overlap ratio is a plain max (order-free). Pairs
+// that do not touch are skipped (or, in "once"'s sum kernel, add zeros):
+// either leaves such a sum bitwise unchanged.
 template <class Real>
 struct RowSum {
   Vec3<Real> f{0, 0, 0}, t{0, 0, 0};
@@ -158,10 +153,11 @@ struct RowSum {
   }
 };
 
-// W listed pairs, one per lane, as plain arrays, so that the contact law runs
-// on all of them at once: load_pair gathers a pair's inputs in canonical
+// W touching pairs, one per lane, as plain arrays, so that the contact law
+// runs on all of them at once: load_pair gathers a pair's inputs in canonical
 // orientation ("a" has the lower gid), contact_lanes evaluates every lane
-// (branch-free), and the caller reads the outcomes lane by lane.
+// (branch-free), and the caller reads the outcomes of the lanes it filled
+// (the others hold stale inputs and are ignored).
 template <class Real, int W>
 struct PairBatch {
   // inputs
@@ -170,18 +166,16 @@ struct PairBatch {
   Real dv[3][W], wa[3][W], wb[3][W];  // v_a - v_b, spins
   Real s_old[3][W];              // tangential history before the step
   Real damp[W], mu[W], kt_over_kn[W], gt_over_gn[W];
-  bool active[W];                // false: an unused lane (its inputs are stale)
   bool i_is_a[W];                // the row's particle is "a"
-  // outcomes (all zero when not touching)
+  // outcomes
   Real fa[3][W], ta[3][W], tb[3][W];  // force on a (-fa on b), torques on a and b
-  Real s_new[3][W];              // history after the step (zero: dropped)
+  Real s_new[3][W];              // history after the step
   Real overlap_ratio[W];         // overlap / smaller radius
-  bool touching[W];
 };
 
 // Where the two spheres of slot k stand: the canonical displacement x_a - x_b
-// (periodic image applied) and the radii; `touching` is decided exactly as
-// contact_lanes decides it, so pairs that are apart can skip the batch.
+// (periodic image applied), the radii, and whether they touch; only touching
+// pairs go through the contact law.
 template <class Real>
 struct PairGeometry {
   int a, b;
@@ -226,7 +220,6 @@ KOKKOS_FORCEINLINE_FUNCTION void load_pair(const ForceParams<Real>& prm, const P
   const ContactCoeffs<Real>& cc = prm.table.pair[p.species(a)][p.species(c)];
   b.damp[l] = cc.damp_factor; b.mu[l] = cc.mu;
   b.kt_over_kn[l] = cc.kt_over_kn; b.gt_over_gn[l] = cc.gammat_over_gamman;
-  b.active[l] = true;
   b.i_is_a[l] = i_is_a;
 }
 
@@ -240,7 +233,7 @@ KOKKOS_FORCEINLINE_FUNCTION void drop_history(const NeighborList<Real, Space>& l
 }
 
 // The contact law on all lanes at once (physics.md section 3, through
-// hooke_history_k, branch-free).
+// hooke_history_k, branch-free), for pairs that touch.
 template <class Model, class Real, int W>
 KOKKOS_FORCEINLINE_FUNCTION void contact_lanes(PairBatch<Real, W>& b, Real dt) {
   using L = Lanes<Real, W>;
@@ -251,7 +244,6 @@ KOKKOS_FORCEINLINE_FUNCTION void contact_lanes(PairBatch<Real, W>& b, Real dt) {
   const V dist_sq = dx * dx + dy * dy + dz * dz;
   const V ra = L::load(b.ra), rb = L::load(b.rb);
   const V sum_r = ra + rb;
-  const auto touching = L::load_mask(b.active) && dist_sq < sum_r * sum_r;
   const V dist = tsqrt(dist_sq);
   const V delta = sum_r - dist;
   const V inv_dist = V(Real(1)) / dist;
@@ -261,14 +253,11 @@ KOKKOS_FORCEINLINE_FUNCTION void contact_lanes(PairBatch<Real, W>& b, Real dt) {
       L::load(b.mu), L::load(b.kt_over_kn), L::load(b.gt_over_gn), kn,
       hooke_gamma_n(L::load(b.damp), pair_mass(L::load(b.ma), L::load(b.mb)), kn), delta, n, load3(b.dv),
       ra - V(Real(0.5)) * delta, load3(b.wa), rb - V(Real(0.5)) * delta, load3(b.wb), V(dt), load3(b.s_old));
-  const V zero(Real(0));
-  const Vec3<V> zero3{zero, zero, zero};
-  store3(select(touching, res.force_i, zero3), b.fa);
-  store3(select(touching, res.torque_i, zero3), b.ta);
-  store3(select(touching, res.torque_j, zero3), b.tb);
-  store3(select(touching, res.history, zero3), b.s_new);
-  L::store(select(touching, delta / select(ra < rb, ra, rb), zero), b.overlap_ratio);
-  L::store_mask(touching, b.touching);
+  store3(res.force_i, b.fa);
+  store3(res.torque_i, b.ta);
+  store3(res.torque_j, b.tb);
+  store3(res.history, b.s_new);
+  L::store(delta / select(ra < rb, ra, rb), b.overlap_ratio);
 }
 
 // What lane l's pair does to the row's particle i and to its partner.
@@ -276,7 +265,7 @@ template <class Real, int W>
 struct LaneOutcome {
   Vec3<Real> f_i, t_i, t_partner;
   Real overlap_ratio;
-  bool touching;
+  bool i_is_a;  // the pair is in the upper part of the row (see RowSum)
   KOKKOS_FORCEINLINE_FUNCTION LaneOutcome(const PairBatch<Real, W>& b, int l) {
     const Vec3<Real> fa{b.fa[0][l], b.fa[1][l], b.fa[2][l]};
     const Vec3<Real> ta{b.ta[0][l], b.ta[1][l], b.ta[2][l]}, tb{b.tb[0][l], b.tb[1][l], b.tb[2][l]};
@@ -284,19 +273,16 @@ struct LaneOutcome {
     t_i = b.i_is_a[l] ? ta : tb;
     t_partner = b.i_is_a[l] ? tb : ta;
     overlap_ratio = b.overlap_ratio[l];
-    touching = b.touching[l];
+    i_is_a = b.i_is_a[l];
   }
 };
 
-// Lane l's history back to slot k, only where it changes (a contact, or one
-// that just ended: a contact that is over drops its history).
+// Lane l's history back to slot k.
 template <class Model, class Space, class Real, int W>
 KOKKOS_FORCEINLINE_FUNCTION void store_history(const NeighborList<Real, Space>& list, const PairBatch<Real, W>& b,
                                                int l, int k) {
-  if constexpr (Model::has_tangential) {
-    if (b.touching[l] || b.s_old[0][l] != Real(0) || b.s_old[1][l] != Real(0) || b.s_old[2][l] != Real(0))
-      for (int d = 0; d < 3; ++d) list.hist(k, d) = b.s_new[d][l];
-  }
+  if constexpr (Model::has_tangential)
+    for (int d = 0; d < 3; ++d) list.hist(k, d) = b.s_new[d][l];
 }
 
 // Streams the pairs of rows [first, last) through W-lane batches in row order:
@@ -336,7 +322,6 @@ KOKKOS_FORCEINLINE_FUNCTION void stream_pairs(const ForceParams<Real>& prm, cons
       ++k;
     }
     if (fill == 0) break;
-    for (int l = fill; l < W; ++l) b.active[l] = false;
     contact_lanes<Model>(b, prm.dt);
     for (int l = 0; l < fill; ++l) {
       while (next_to_end < lane_row[l]) end_row(next_to_end++);
@@ -401,9 +386,9 @@ void compute_forces_per_particle(const Space& space, const ForceParams<Real>& pr
         stream_pairs<Model, W>(
             prm, p, list, first, last, [&](int r) { return list.offsets(r); }, [&](int r) { return list.offsets(r + 1); },
             [](int, int) {},
-            [&](const LaneOutcome<Real, W>& o, int r, int k) {
-              if (k < list.split(r)) lower.add(o.f_i, o.t_i, o.overlap_ratio);
-              else upper.add(o.f_i, o.t_i, o.overlap_ratio);
+            [&](const LaneOutcome<Real, W>& o, int, int) {
+              if (o.i_is_a) upper.add(o.f_i, o.t_i, o.overlap_ratio);
+              else lower.add(o.f_i, o.t_i, o.overlap_ratio);
             },
             [&](int r) {
               lower.add(upper.f, upper.t, upper.max_ratio);
@@ -441,8 +426,14 @@ void compute_forces_per_pair(const Space& space, const ForceParams<Real>& prm, c
         for (int r = first; r < last; ++r)
           for (int k = list.offsets(r); list.lower_ghosts(r) > 0 && k < list.split(r); ++k) {
             if (list.mirror(k) >= 0) continue;  // the partner's thread does this pair
+            const PairGeometry<Real> geo = pair_geometry(prm, p, list, r, k, false);
+            if (!geo.touching) {
+              drop_history<Model>(list, k);
+              for (int c = 0; c < 7; ++c) out(k, c) = 0;
+              continue;
+            }
             PairBatch<Real, 1> g{};
-            load_pair<Model>(prm, p, list, pair_geometry(prm, p, list, r, k, false), k, false, g, 0);
+            load_pair<Model>(prm, p, list, geo, k, false, g, 0);
             contact_lanes<Model>(g, prm.dt);
             store_history<Model>(list, g, 0, k);
             const LaneOutcome<Real, 1> o(g, 0);
