@@ -15,7 +15,7 @@ import argparse
 import os
 import statistics
 
-from common import ROOT, TUMBLER, machine, restart_run, settle_bed
+from common import OMP_ENV, ROOT, TUMBLER, machine, restart_run, settled_bed_for
 
 
 def parse(spec):
@@ -34,10 +34,8 @@ def main():
     ap.add_argument("--settle", type=float, default=0.25)
     ap.add_argument("--work", default=os.path.join(ROOT, "runs", "perf"))
     a = ap.parse_args()
-    env = dict(os.environ, OMP_PROC_BIND="spread", OMP_PLACES="threads")
-    name = os.path.splitext(os.path.basename(a.scene))[0]
-    settled = os.path.join(a.work, name + "-settled")
-    settle_bed(a.scene, settled, a.settle, env, tag="ab")
+    env = OMP_ENV
+    name, settled = settled_bed_for(a.scene, a.work, a.settle, tag="ab")
     variants = [parse(v) for v in a.variants]
     rates = {v[0]: [] for v in variants}
     for _ in range(a.rounds):

@@ -27,7 +27,7 @@ import subprocess
 import h5py
 import numpy as np
 
-from common import ROOT, TUMBLER, machine
+from common import OMP_ENV, ROOT, TUMBLER, machine
 
 OBSERVABLES = [("wall_torque", "drive torque"), ("repose_angle_deg", "repose angle"),
                ("surface_speed", "surface speed"), ("kinetic_energy", "kinetic energy")]
@@ -39,8 +39,7 @@ def one_run(scene, dt, precision, seed, duration, window, work):
            "--set", f"seed={seed}", "--set", f"time.duration={duration}", "--set", "output.series_every=0.01",
            "--set", "output.snapshot_every=0", "--set", "output.checkpoint_every=0",
            "--set", "output.checkpoint_wall_seconds=0"]
-    env = dict(os.environ, OMP_PROC_BIND="spread", OMP_PLACES="threads")
-    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
+    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=OMP_ENV)
     row = dict(dt=dt, precision=precision, seed=seed, status="ok" if p.returncode == 0 else "failed")
     m = re.search(r"stepping: ([0-9.]+) s", p.stdout)
     row["wall_per_sim_s"] = float(m.group(1)) / duration if m else float("nan")

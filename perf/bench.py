@@ -24,13 +24,12 @@ import datetime
 import os
 import statistics
 
-from common import ROOT, machine, restart_run, run, settle_bed
+from common import OMP_ENV, ROOT, machine, restart_run, run, settled_bed_for
 
 
 def tumbler_run(scene, settled_dir, steps, out, profile, sets=()):
-    env = dict(os.environ, OMP_PROC_BIND="spread", OMP_PLACES="threads")
     extra = [a for kv in sets for a in ("--set", kv)]
-    r = restart_run(settled_dir, steps, out, extra, env=env, profile=profile)
+    r = restart_run(settled_dir, steps, out, extra, env=OMP_ENV, profile=profile)
     return r["n"], r["seconds"], r["rate"], r["neighbors"], r["stages"]
 
 
@@ -52,9 +51,7 @@ def main():
     host = machine()
     rows = []
     for scene in a.scenes:
-        name = os.path.splitext(os.path.basename(scene))[0]
-        settled = os.path.join(a.work, name + "-settled")
-        settle_bed(scene, settled, a.settle, dict(os.environ, OMP_PROC_BIND="spread", OMP_PLACES="threads"), tag="bench")
+        name, settled = settled_bed_for(scene, a.work, a.settle, tag="bench")
         best, best_lg, round_ratios = None, None, []
         for k in range(a.repeat):
             r = tumbler_run(scene, settled, a.steps, os.path.join(a.work, name + "-t"), False, a.set)

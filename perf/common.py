@@ -32,6 +32,18 @@ def machine():
     return f"{os.cpu_count()} cores, {cpu_model()}"
 
 
+# OpenMP placement for every timed run (one thread per core, spread).
+OMP_ENV = dict(os.environ, OMP_PROC_BIND="spread", OMP_PLACES="threads")
+
+
+def settled_bed_for(scene, work, seconds, tag):
+    """The scene's name and its settled bed WORK/NAME-settled (settled now if missing)."""
+    name = os.path.splitext(os.path.basename(scene))[0]
+    settled = os.path.join(work, name + "-settled")
+    settle_bed(scene, settled, seconds, OMP_ENV, tag=tag)
+    return name, settled
+
+
 def settle_bed(scene, out, seconds, env=None, extra=(), tag="perf"):
     """Insert the scene's particles and run `seconds` (drum turning), unless
     `out` already holds such a bed: the start of every timed restart_run."""

@@ -21,7 +21,7 @@ import statistics
 
 import h5py
 
-from common import ROOT, machine, restart_run, settle_bed
+from common import OMP_ENV, ROOT, machine, restart_run, settled_bed_for
 
 
 def rebuilds_at(settled):
@@ -40,10 +40,8 @@ def main():
     ap.add_argument("--out", default=os.path.join(ROOT, "perf", "results"))
     ap.add_argument("--work", default=os.path.join(ROOT, "runs", "perf"))
     a = ap.parse_args()
-    env = dict(os.environ, OMP_PROC_BIND="spread", OMP_PLACES="threads")
-    name = os.path.splitext(os.path.basename(a.scene))[0]
-    settled = os.path.join(a.work, name + "-settled")
-    settle_bed(a.scene, settled, a.settle, env, tag="row_sort")
+    env = OMP_ENV
+    name, settled = settled_bed_for(a.scene, a.work, a.settle, tag="row_sort")
     before = rebuilds_at(settled)
     per_build = {"fused": [], "kokkos-kernels": []}
     rate = {"fused": [], "kokkos-kernels": []}
@@ -61,6 +59,7 @@ def main():
     host = machine()
     med = {k: statistics.median(v) for k, v in per_build.items()}
     med_rate = {k: statistics.median(v) for k, v in rate.items()}
+    os.makedirs(a.out, exist_ok=True)
     path = os.path.join(a.out, "row_sort.csv")
     new = not os.path.exists(path)
     with open(path, "a", newline="") as f:
