@@ -30,14 +30,67 @@ struct ForceParams {
   Vec3<Real> gravity; // body acceleration now (m/s^2)
 };
 
+// "once": the canonical pairs packed row by row (CanonicalPairs), with their
+// current histories and, for owned partners, where in the packed lower slots
+// (pair_out) the partner's share goes. Needs split and mirror.
+template <class Space, class Real>
+void pack_canonical_pairs(const Space& space, NeighborList<Real, Space>& list) {
+  using Mem = typename Space::memory_space;
+  auto& c = list.canonical;
+  const auto offsets = list.offsets;
+  const auto split = list.split;
+  const auto c_offsets = c.offsets;
+  const int n_rows = list.n_rows;
+  int n_pairs = 0;
+  Kokkos::parallel_scan(
+      "tumbler::forces::count_canonical", Kokkos::RangePolicy<Space>(space, 0, n_rows + 1),
+      KOKKOS_LAMBDA(int i, int& sum, bool final) {
+        if (final) c_offsets(i) = sum;
+        if (i < n_rows) sum += offsets(i + 1) - split(i);
+      },
+      n_pairs);
+  c.n_pairs = n_pairs;
+  const int n_lower = list.n_slots - n_pairs;
+  if (int(c.nbr.extent(0)) < n_pairs) {
+    const int cap = n_pairs + n_pairs / 4 + 64;
+    c.nbr = Kokkos::View<int*, Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::canonical::nbr"), cap);
+    c.kn = Kokkos::View<Real*, Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::canonical::kn"), cap);
+    c.hist = Kokkos::View<Real* [3], Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::canonical::hist"), cap);
+    c.target = Kokkos::View<int*, Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::canonical::target"), cap);
+  }
+  if (int(list.pair_out.extent(0)) < n_lower)
+    list.pair_out = Kokkos::View<Real* [7], Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::pair_out"),
+                                                n_lower + n_lower / 4 + 64);
+  const auto nbr = list.nbr;
+  const auto kn = list.kn;
+  const auto hist = list.hist;
+  const auto mirror = list.mirror;
+  const auto c_nbr = c.nbr;
+  const auto c_kn = c.kn;
+  const auto c_hist = c.hist;
+  const auto c_target = c.target;
+  const bool has_hist = hist.extent(0) > 0;
+  Kokkos::parallel_for(
+      "tumbler::forces::pack_canonical", Kokkos::RangePolicy<Space>(space, 0, n_rows), KOKKOS_LAMBDA(int i) {
+        for (int k = split(i), h = c_offsets(i); k < offsets(i + 1); ++k, ++h) {
+          const int j = nbr(k), m = mirror(k);
+          c_nbr(h) = j;
+          c_kn(h) = kn(k);
+          for (int d = 0; d < 3; ++d) c_hist(h, d) = has_hist ? hist(k, d) : Real(0);
+          c_target(h) = m >= 0 ? m - c_offsets(j) : -1;  // j's lower slot m, packed
+        }
+      });
+}
+
 // Per-slot constants of a new neighbor list: kn (it depends only on the two
 // radii and masses, so one pow() per pair per build instead of per contact
 // per step; same formula, same pair orientation as the forces), and per row
 // the split between neighbors with lower and higher gids (the row is sorted
 // by gid), which tells the force kernels which side is canonical without
 // reading the gids. For the "once" strategy also, per owned neighbor, the slot
-// of the reverse pair in its row (-1 for a ghost), and room for the per-slot
-// results: "both" needs neither, so it allocates and searches nothing for them.
+// of the reverse pair in its row (-1 for a ghost), the packed canonical pairs
+// and room for the per-slot results: "both" needs none of them, so it
+// allocates and searches nothing for them.
 template <class Space, class Real>
 void prepare_pairs(const Space& space, const ContactTable<Real>& table, const Particles<Real, Space>& p,
                    NeighborList<Real, Space>& list, bool pairs_once) {
@@ -45,13 +98,15 @@ void prepare_pairs(const Space& space, const ContactTable<Real>& table, const Pa
   if (pairs_once && int(list.mirror.extent(0)) < list.n_slots) {
     const int cap = int(list.nbr.extent(0));
     list.mirror = Kokkos::View<int*, Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::mirror"), cap);
-    list.pair_out = Kokkos::View<Real* [7], Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::pair_out"), cap);
   }
   if (pairs_once && int(list.row_out.extent(0)) < list.n_rows) {
     list.row_out = Kokkos::View<Real* [7], Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::row_out"),
                                                 list.offsets.extent(0));
     list.lower_ghosts = Kokkos::View<int*, Mem>(
         Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::lower_ghosts"), list.offsets.extent(0));
+    list.canonical.offsets = Kokkos::View<int*, Mem>(
+        Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::canonical::offsets"), list.offsets.extent(0));
+    list.canonical.split = list.canonical.offsets;
   }
   const auto offsets = list.offsets;
   const auto nbr = list.nbr;
@@ -91,6 +146,7 @@ void prepare_pairs(const Space& space, const ContactTable<Real>& table, const Pa
         }
         if (pairs_once) lower_ghosts(i) = n_lower_ghosts;
       });
+  if (pairs_once) pack_canonical_pairs(space, list);
 }
 
 // Host backends vectorize the contact law across pairs: a thread takes a
@@ -182,11 +238,10 @@ struct PairGeometry {
   Real dx, dy, dz, ra, rb;
   bool touching;
 };
-template <class Space, class Real>
+template <class Space, class Real, class List>
 KOKKOS_FORCEINLINE_FUNCTION PairGeometry<Real> pair_geometry(const ForceParams<Real>& prm,
-                                                             const Particles<Real, Space>& p,
-                                                             const NeighborList<Real, Space>& list, int i, int k,
-                                                             bool i_is_a) {
+                                                             const Particles<Real, Space>& p, const List& list,
+                                                             int i, int k, bool i_is_a) {
   PairGeometry<Real> g;
   const int j = list.nbr(k);
   g.a = i_is_a ? i : j;
@@ -202,9 +257,9 @@ KOKKOS_FORCEINLINE_FUNCTION PairGeometry<Real> pair_geometry(const ForceParams<R
 }
 
 // Lane l <- the rest of the inputs of the pair at slot k (geometry g).
-template <class Model, class Space, class Real, int W>
+template <class Model, class Space, class Real, class List, int W>
 KOKKOS_FORCEINLINE_FUNCTION void load_pair(const ForceParams<Real>& prm, const Particles<Real, Space>& p,
-                                           const NeighborList<Real, Space>& list, const PairGeometry<Real>& g,
+                                           const List& list, const PairGeometry<Real>& g,
                                            int k, bool i_is_a, PairBatch<Real, W>& b, int l) {
   const int a = g.a, c = g.b;
   b.dx[l] = g.dx; b.dy[l] = g.dy; b.dz[l] = g.dz;
@@ -225,8 +280,9 @@ KOKKOS_FORCEINLINE_FUNCTION void load_pair(const ForceParams<Real>& prm, const P
 
 // A pair that is apart: it contributes nothing, and a contact that just
 // ended drops its history.
-template <class Model, class Space, class Real>
-KOKKOS_FORCEINLINE_FUNCTION void drop_history(const NeighborList<Real, Space>& list, int k) {
+template <class Model, class List>
+KOKKOS_FORCEINLINE_FUNCTION void drop_history(const List& list, int k) {
+  using Real = typename decltype(list.hist)::value_type;
   if constexpr (Model::has_tangential)
     if (list.hist(k, 0) != Real(0) || list.hist(k, 1) != Real(0) || list.hist(k, 2) != Real(0))
       for (int d = 0; d < 3; ++d) list.hist(k, d) = 0;
@@ -278,8 +334,8 @@ struct LaneOutcome {
 };
 
 // Lane l's history back to slot k.
-template <class Model, class Space, class Real, int W>
-KOKKOS_FORCEINLINE_FUNCTION void store_history(const NeighborList<Real, Space>& list, const PairBatch<Real, W>& b,
+template <class Model, class List, class Real, int W>
+KOKKOS_FORCEINLINE_FUNCTION void store_history(const List& list, const PairBatch<Real, W>& b,
                                                int l, int k) {
   if constexpr (Model::has_tangential)
     for (int d = 0; d < 3; ++d) list.hist(k, d) = b.s_new[d][l];
@@ -291,10 +347,10 @@ KOKKOS_FORCEINLINE_FUNCTION void store_history(const NeighborList<Real, Space>& 
 // sees the others (their contribution is zero, so skipping them leaves every
 // sum bitwise as it was), consume(outcome, r, k) the touching ones in order,
 // and end_row(r) is called once per row, in order, after its last pair.
-template <class Model, int W, class Space, class Real, class From, class To, class Apart, class Consume,
+template <class Model, int W, class Space, class Real, class List, class From, class To, class Apart, class Consume,
           class EndRow>
 KOKKOS_FORCEINLINE_FUNCTION void stream_pairs(const ForceParams<Real>& prm, const Particles<Real, Space>& p,
-                                              const NeighborList<Real, Space>& list, int first, int last,
+                                              const List& list, int first, int last,
                                               const From& from, const To& to, const Apart& apart,
                                               const Consume& consume, const EndRow& end_row) {
   PairBatch<Real, W> b{};
@@ -401,16 +457,17 @@ void compute_forces_per_particle(const Space& space, const ForceParams<Real>& pr
 }
 
 // Strategy "once": a pair of owned particles is evaluated only by its
-// canonical side (lower gid). That side sums the upper part of its row (see
-// RowSum) as it goes and writes the force and torque on the partner, with
-// the overlap ratio, into the partner's slot (the mirror), so every slot is
-// written by exactly one thread and no atomics are needed. Ghost pairs are
-// evaluated from the owned side; those in the lower part go to the row's own
-// slot. A second kernel sums the lower part of each row from its slots and
-// adds the upper part: bitwise the same forces as "both" with half the
-// contact evaluations, and half of each row streamed back. Only the canonical
-// slot's history is kept current; sync_mirror_history copies it to the
-// partner's slot before anything reads the list's histories.
+// canonical side (lower gid), streamed from the packed CanonicalPairs. That
+// side sums the upper part of its row (see RowSum) as it goes and writes the
+// force and torque on the partner, with the overlap ratio, into the
+// partner's packed lower slot (pair_out), so every slot is written by exactly
+// one thread and no atomics are needed. Ghost pairs are evaluated from the
+// owned side; those in the lower part go to the row's own slot. A second
+// kernel sums the lower part of each row from its slots and adds the upper
+// part: bitwise the same forces as "both" with half the contact evaluations,
+// and only half of each row streamed per step. The canonical histories live
+// in CanonicalPairs; sync_list_history copies them to both of the list's
+// slots before anything reads the list's histories.
 template <class Model, class Space, class Real, int W = lanes_of<Space, Real>()>
 void compute_forces_per_pair(const Space& space, const ForceParams<Real>& prm, const Particles<Real, Space>& p,
                              const NeighborList<Real, Space>& list) {
@@ -418,18 +475,21 @@ void compute_forces_per_pair(const Space& space, const ForceParams<Real>& prm, c
   const int n = p.n_local;
   const auto out = list.pair_out;
   const auto upper_sum = list.row_out;
+  const CanonicalPairs<Real, Space> pairs = list.canonical;
   Kokkos::parallel_for(
       "tumbler::forces::pairs", Kokkos::RangePolicy<Space>(space, 0, (n + R - 1) / R), KOKKOS_LAMBDA(int chunk) {
         const int first = chunk * R, last = first + R < n ? first + R : n;
         // ghosts with a lower gid (few: at the periodic seam or a slab face),
-        // one at a time; summed by the second kernel from the row's own slot
+        // one at a time from the full list; summed by the second kernel from
+        // the row's own slot
         for (int r = first; r < last; ++r)
           for (int k = list.offsets(r); list.lower_ghosts(r) > 0 && k < list.split(r); ++k) {
             if (list.mirror(k) >= 0) continue;  // the partner's thread does this pair
+            const int slot = k - pairs.offsets(r);
             const PairGeometry<Real> geo = pair_geometry(prm, p, list, r, k, false);
             if (!geo.touching) {
               drop_history<Model>(list, k);
-              for (int c = 0; c < 7; ++c) out(k, c) = 0;
+              for (int c = 0; c < 7; ++c) out(slot, c) = 0;
               continue;
             }
             PairBatch<Real, 1> g{};
@@ -437,21 +497,21 @@ void compute_forces_per_pair(const Space& space, const ForceParams<Real>& prm, c
             contact_lanes<Model>(g, prm.dt);
             store_history<Model>(list, g, 0, k);
             const LaneOutcome<Real, 1> o(g, 0);
-            out(k, 0) = o.f_i.x; out(k, 1) = o.f_i.y; out(k, 2) = o.f_i.z;
-            out(k, 3) = o.t_i.x; out(k, 4) = o.t_i.y; out(k, 5) = o.t_i.z;
-            out(k, 6) = o.overlap_ratio;
+            out(slot, 0) = o.f_i.x; out(slot, 1) = o.f_i.y; out(slot, 2) = o.f_i.z;
+            out(slot, 3) = o.t_i.x; out(slot, 4) = o.t_i.y; out(slot, 5) = o.t_i.z;
+            out(slot, 6) = o.overlap_ratio;
           }
         RowSum<Real> upper;
         stream_pairs<Model, W>(
-            prm, p, list, first, last, [&](int r) { return list.split(r); }, [&](int r) { return list.offsets(r + 1); },
-            [&](int, int k) {  // apart: the partner's slot gets zeros (the sum kernel adds every slot)
-              const int m = list.mirror(k);
+            prm, p, pairs, first, last, [&](int r) { return pairs.offsets(r); }, [&](int r) { return pairs.offsets(r + 1); },
+            [&](int, int h) {  // apart: the partner's slot gets zeros (the sum kernel adds every slot)
+              const int m = pairs.target(h);
               if (m >= 0)
                 for (int c = 0; c < 7; ++c) out(m, c) = 0;
             },
-            [&](const LaneOutcome<Real, W>& o, int, int k) {
+            [&](const LaneOutcome<Real, W>& o, int, int h) {
               upper.add(o.f_i, o.t_i, o.overlap_ratio);
-              const int m = list.mirror(k);
+              const int m = pairs.target(h);
               if (m < 0) return;  // a ghost partner: its owner computes its force
               out(m, 0) = -o.f_i.x; out(m, 1) = -o.f_i.y; out(m, 2) = -o.f_i.z;
               out(m, 3) = o.t_partner.x; out(m, 4) = o.t_partner.y; out(m, 5) = o.t_partner.z;
@@ -468,8 +528,8 @@ void compute_forces_per_pair(const Space& space, const ForceParams<Real>& prm, c
       "tumbler::forces::sum", Kokkos::RangePolicy<Space>(space, 0, n), KOKKOS_LAMBDA(int i) {
         RowSum<Real> lower;
         lower.f = p.mass(i) * prm.gravity;
-        const int split = list.split(i);
-        for (int k = list.offsets(i); k < split; ++k)  // zeros where apart: no branch
+        const int packed = pairs.offsets(i);  // lower slot k sits at k - packed
+        for (int k = list.offsets(i) - packed, end = list.split(i) - packed; k < end; ++k)  // zeros where apart
           lower.add({out(k, 0), out(k, 1), out(k, 2)}, {out(k, 3), out(k, 4), out(k, 5)}, out(k, 6));
         lower.add({upper_sum(i, 0), upper_sum(i, 1), upper_sum(i, 2)}, {upper_sum(i, 3), upper_sum(i, 4), upper_sum(i, 5)},
                   upper_sum(i, 6));
@@ -477,19 +537,22 @@ void compute_forces_per_pair(const Space& space, const ForceParams<Real>& prm, c
       });
 }
 
-// After "once" steps, the non-canonical slot of an owned pair holds a stale
-// history: copy the canonical one over (before a rebuild carries histories,
-// or a snapshot saves them).
+// After "once" steps the list's histories are stale: copy each canonical
+// pair's history to its slot and, for an owned partner, to the reverse slot
+// (before a rebuild carries histories, or a snapshot saves them). Lower-gid
+// ghost pairs keep theirs in the list itself.
 template <class Space, class Real>
-void sync_mirror_history(const Space& space, const Particles<Real, Space>& p, const NeighborList<Real, Space>& list) {
-  if (list.n_rows == 0 || list.hist.extent(0) == 0 || list.mirror.extent(0) == 0) return;
+void sync_list_history(const Space& space, const NeighborList<Real, Space>& list) {
+  if (list.n_rows == 0 || list.hist.extent(0) == 0 || list.canonical.hist.extent(0) == 0) return;
+  const CanonicalPairs<Real, Space> pairs = list.canonical;
   Kokkos::parallel_for(
-      "tumbler::forces::sync_mirror_history", Kokkos::RangePolicy<Space>(space, 0, list.n_rows), KOKKOS_LAMBDA(int i) {
-        const GlobalId gi = p.gid(i);
-        for (int k = list.offsets(i); k < list.offsets(i + 1); ++k) {
+      "tumbler::forces::sync_list_history", Kokkos::RangePolicy<Space>(space, 0, list.n_rows), KOKKOS_LAMBDA(int i) {
+        for (int k = list.split(i), h = pairs.offsets(i); k < list.offsets(i + 1); ++k, ++h) {
           const int m = list.mirror(k);
-          if (m >= 0 && gi > list.nbr_gid(k))
-            for (int d = 0; d < 3; ++d) list.hist(k, d) = list.hist(m, d);
+          for (int d = 0; d < 3; ++d) {
+            list.hist(k, d) = pairs.hist(h, d);
+            if (m >= 0) list.hist(m, d) = pairs.hist(h, d);
+          }
         }
       });
 }

@@ -165,8 +165,9 @@ std::vector<double> forces_with_lanes(const Simulation<double, Space>& sim) {
   const auto& p = sim.particles();
   const auto& list = sim.neighbor_list();
   // the evaluation advances every tangential history: keep them to restore
-  std::vector<Kokkos::View<double* [3], typename Space::memory_space>> histories = {list.hist, p.hist_cyl,
-                                                                                    p.hist_end_lo, p.hist_end_hi};
+  std::vector<Kokkos::View<double* [3], typename Space::memory_space>> histories = {
+      list.hist, p.hist_cyl, p.hist_end_lo, p.hist_end_hi};
+  if (sim.scene().pairs_once) histories.push_back(list.canonical.hist);  // "once" keeps them there
   std::vector<decltype(Kokkos::create_mirror(list.hist))> before;
   for (const auto& h : histories) before.push_back(Kokkos::create_mirror(h));
   for (std::size_t q = 0; q < histories.size(); ++q) Kokkos::deep_copy(before[q], histories[q]);
@@ -176,11 +177,14 @@ std::vector<double> forces_with_lanes(const Simulation<double, Space>& sim) {
   std::vector<double> out;
   const auto f = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.f);
   const auto t = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.t);
-  const auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.hist);
   for (int i = 0; i < p.n_local; ++i)
     for (int d = 0; d < 3; ++d) out.insert(out.end(), {f(i, d), t(i, d)});
-  for (int k = 0; k < list.n_slots; ++k)
-    for (int d = 0; d < 3; ++d) out.push_back(h(k, d));
+  const int used[] = {list.n_slots, p.n_local, p.n_local, p.n_local, list.canonical.n_pairs};  // past them: capacity
+  for (std::size_t q = 0; q < histories.size(); ++q) {
+    const auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), histories[q]);
+    for (int k = 0; k < used[q] && std::size_t(k) < h.extent(0); ++k)
+      for (int d = 0; d < 3; ++d) out.push_back(h(k, d));
+  }
   for (std::size_t q = 0; q < histories.size(); ++q) Kokkos::deep_copy(histories[q], before[q]);
   return out;
 }

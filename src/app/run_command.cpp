@@ -54,8 +54,10 @@ double memory_estimate(const Scene& s, double n) {
   const double real = s.precision == "float" ? 4 : 8;
   const double per_particle = 30 * real + 24;
   const double slots = 40;  // typical full-list row length with the default skin
-  // neighbor index and gid, kn, history; "once" adds the mirror slot and per-slot results
-  const double per_slot = 4 + 8 + real + (s.tangential ? 3 * real : 0) + (s.pairs_once ? 4 + 7 * real : 0);
+  // neighbor index and gid, kn, history; "once" adds the mirror slot, and for half the slots a packed
+  // canonical copy (index, kn, history, target) or a result (7 Reals)
+  const double hist = s.tangential ? 3 * real : 0;
+  const double per_slot = 4 + 8 + real + hist + (s.pairs_once ? 4 + 0.5 * (4 + real + hist + 4) + 0.5 * 7 * real : 0);
   return n * (per_particle + slots * per_slot) * 1.3;  // growth margin and ghosts
 }
 

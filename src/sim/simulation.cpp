@@ -136,7 +136,7 @@ void Simulation<Real, ExecSpace>::rebuild(bool wrap, bool reset_build_positions,
   const Space space;
   const Real length = Real(scene_.length);
   const Real range = Real(2 * scene_.max_radius()) + build_skin;
-  if (scene_.pairs_once && scene_.tangential) sync_mirror_history(space, p_, list_);  // before rows move
+  if (scene_.pairs_once && scene_.tangential) sync_list_history(space, list_);  // before rows move
   timed("rebuild::wrap_reorder", [&] {
     if (wrap && scene_.periodic) wrap_axial(space, length, p_);
   });
@@ -320,7 +320,7 @@ StateSnapshot Simulation<Real, ExecSpace>::snapshot() const {
   s.wall_angle = wall_angle_;
   s.n_rebuilds = n_rebuilds_;
   const int n = p_.n_local;
-  if (scene_.pairs_once && scene_.tangential) sync_mirror_history(Space(), p_, list_);
+  if (scene_.pairs_once && scene_.tangential) sync_list_history(Space(), list_);
   auto& hp = s.particles;
   hp.x = to_host3(p_.x, n);
   hp.v = to_host3(p_.v, n);
