@@ -12,9 +12,14 @@ add_executable(tumbler_tests
   test_io.cpp
   test_diagnostics.cpp
   test_fields.cpp
-  test_mpi.cpp)
+  test_mpi.cpp
+  test_simd.cpp)
 target_link_libraries(tumbler_tests PRIVATE tumbler_core Catch2::Catch2)
 target_compile_options(tumbler_tests PRIVATE ${TUMBLER_WARNINGS})
+# GCC bug 105593 again (_mm512_undefined_pd inside _mm512_sqrt_pd), here as -Wuninitialized
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  set_source_files_properties(test_simd.cpp PROPERTIES COMPILE_OPTIONS -Wno-uninitialized)
+endif()
 target_compile_definitions(tumbler_tests PRIVATE TUMBLER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 set(TUMBLER_TEST_ENV "OMP_PROC_BIND=false;OMP_NUM_THREADS=2")
 catch_discover_tests(tumbler_tests PROPERTIES ENVIRONMENT "${TUMBLER_TEST_ENV}")

@@ -190,16 +190,18 @@ std::vector<double> forces_with_lanes(const Simulation<double, Space>& sim) {
 }
 }  // namespace
 
-TEMPLATE_LIST_TEST_CASE("simd lanes give bitwise the forces of one pair at a time", "[pipeline][lanes]",
-                        EnabledBackends) {
-  constexpr int lanes = lanes_of<TestType, double>();
+namespace {
+// W lanes against one pair at a time on a settled bed of `scene` (Model: its physics).
+template <class Model, class Space>
+void check_lanes_on(const Scene& scene) {
+  constexpr int lanes = lanes_of<Space, double>();
   INFO("lanes on this backend: " << lanes);
   for (const char* pairs : {"once", "both"}) {
-    Simulation<double, TestType> sim(walled_bed({std::string("neighbor.evaluate_pairs=") + pairs}),
-                                     insert_particles(walled_bed()));
+    Scene s = scene;
+    s.pairs_once = std::string(pairs) == "once";
+    Simulation<double, Space> sim(s, insert_particles(s));
     sim.run_steps(2000);
     REQUIRE(sim.measure().n_contacts > 50);
-    using Model = ContactModel<true, true>;
     INFO(pairs);
     const auto one = forces_with_lanes<1, Model>(sim), many = forces_with_lanes<lanes, Model>(sim);
     REQUIRE(one.size() == many.size());
@@ -210,5 +212,15 @@ TEMPLATE_LIST_TEST_CASE("simd lanes give bitwise the forces of one pair at a tim
     if (first_diff < one.size()) first << std::hexfloat << one[first_diff] << " vs " << many[first_diff];
     INFO("values " << one.size() << ", differing " << n_diff << ", first at " << first_diff << ": " << first.str());
     CHECK(n_diff == 0);
+  }
+}
+}  // namespace
+
+TEMPLATE_LIST_TEST_CASE("simd lanes give bitwise the forces of one pair at a time", "[pipeline][lanes]",
+                        EnabledBackends) {
+  SECTION("end walls") { check_lanes_on<ContactModel<true, true>, TestType>(walled_bed()); }
+  SECTION("periodic, with ghost pairs at the seam") {
+    check_lanes_on<ContactModel<true, false>, TestType>(
+        walled_bed({"tumbler.ends=periodic", "tumbler.length=0.024"}));
   }
 }
