@@ -18,6 +18,7 @@ import csv
 import datetime
 import os
 import statistics
+import sys
 
 import h5py
 
@@ -52,6 +53,9 @@ def main():
                             ["--set", f"neighbor.row_sort={sort}", "--set", f"neighbor.skin={a.skin}"], env=env,
                             profile=True)
             builds = r["rebuilds"] - before
+            if builds <= 0 or "rebuild::neighbor" not in r["stages"]:
+                sys.exit(f"row_sort: no neighbor rebuild in {a.steps} steps of {name} at skin {a.skin} m: "
+                         "nothing to time; raise --steps (the default 2000 rebuilds several times)")
             per_build[sort].append(r["stages"]["rebuild::neighbor"] / builds)
             rate[sort].append(r["rate"])
             n = r["n"]
