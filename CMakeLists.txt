@@ -121,6 +121,12 @@ target_link_libraries(tumbler PRIVATE tumbler_core)
 target_compile_options(tumbler PRIVATE ${TUMBLER_WARNINGS})
 set_target_properties(tumbler PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
+# Per-kernel times of any run through Kokkos' profiling hooks (perf/kernel_timer.cpp):
+# KOKKOS_PROFILE_LIBRARY=build/libtumbler_kernel_timer.so build/tumbler run ...
+add_library(tumbler_kernel_timer MODULE perf/kernel_timer.cpp)
+target_compile_options(tumbler_kernel_timer PRIVATE ${TUMBLER_WARNINGS})
+set_target_properties(tumbler_kernel_timer PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
 # configure-time summary
 message(STATUS "tumbler ${PROJECT_VERSION}: Kokkos ${Kokkos_VERSION} at ${Kokkos_DIR}")
 message(STATUS "tumbler: Kokkos devices: ${Kokkos_DEVICES}")
