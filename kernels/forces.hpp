@@ -61,23 +61,17 @@ void pack_canonical_pairs(const Space& space, NeighborList<Real, Space>& list) {
   if (int(list.pair_out.extent(0)) < n_lower)
     list.pair_out = Kokkos::View<Real* [7], Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::pair_out"),
                                                 n_lower + n_lower / 4 + 64);
-  const auto nbr = list.nbr;
-  const auto kn = list.kn;
-  const auto hist = list.hist;
-  const auto mirror = list.mirror;
-  const auto c_nbr = c.nbr;
-  const auto c_kn = c.kn;
-  const auto c_hist = c.hist;
-  const auto c_target = c.target;
-  const bool has_hist = hist.extent(0) > 0;
+  const NeighborList<Real, Space> full = list;
+  const CanonicalPairs<Real, Space> packed = c;
+  const bool has_hist = list.hist.extent(0) > 0;
   Kokkos::parallel_for(
       "tumbler::forces::pack_canonical", Kokkos::RangePolicy<Space>(space, 0, n_rows), KOKKOS_LAMBDA(int i) {
-        for (int k = split(i), h = c_offsets(i); k < offsets(i + 1); ++k, ++h) {
-          const int j = nbr(k), m = mirror(k);
-          c_nbr(h) = j;
-          c_kn(h) = kn(k);
-          for (int d = 0; d < 3; ++d) c_hist(h, d) = has_hist ? hist(k, d) : Real(0);
-          c_target(h) = m >= 0 ? m - c_offsets(j) : -1;  // j's lower slot m, packed
+        for (int k = full.split(i), h = packed.offsets(i); k < full.offsets(i + 1); ++k, ++h) {
+          const int j = full.nbr(k), m = full.mirror(k);
+          packed.nbr(h) = j;
+          packed.kn(h) = full.kn(k);
+          for (int d = 0; d < 3; ++d) packed.hist(h, d) = has_hist ? full.hist(k, d) : Real(0);
+          packed.target(h) = m >= 0 ? m - packed.offsets(j) : -1;  // j's lower slot m, packed
         }
       });
 }
