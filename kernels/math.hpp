@@ -70,7 +70,7 @@ inline std::experimental::simd<T, Abi> select(const std::experimental::simd_mask
                                               const std::experimental::simd<T, Abi>& c) {
 #if defined(__clang__)
   // Clang 14 with libstdc++ 12: where(mask, r) = b writes the wrong lanes
-  // with AVX-512 masks (test_math.cpp [simd]); lane by lane is right.
+  // with AVX-512 masks (tests/test_simd.cpp, [simd]); lane by lane is right.
   return std::experimental::simd<T, Abi>([&](auto l) { return a[l] ? b[l] : c[l]; });
 #else
   std::experimental::simd<T, Abi> r = c;
