@@ -13,13 +13,38 @@ struct CellGrid {
   Real cell_size[3];
   int n[3];
 
-  KOKKOS_INLINE_FUNCTION int n_cells() const { return n[0] * n[1] * n[2]; }
+  int bits[3] = {0, 0, 0};  // > 0: cells numbered along a Z-order (Morton) curve instead of row by row
+
+  KOKKOS_INLINE_FUNCTION int n_cells() const {
+    return bits[0] + bits[1] + bits[2] > 0 ? 1 << (bits[0] + bits[1] + bits[2]) : n[0] * n[1] * n[2];
+  }
   KOKKOS_INLINE_FUNCTION int coord(int d, Real pos) const {
     int c = int((pos - lo[d]) / cell_size[d]);
     return c < 0 ? 0 : (c >= n[d] ? n[d] - 1 : c);  // clamp: strays go to edge cells
   }
-  KOKKOS_INLINE_FUNCTION int index(int cx, int cy, int cz) const { return (cx * n[1] + cy) * n[2] + cz; }
+  KOKKOS_INLINE_FUNCTION int index(int cx, int cy, int cz) const {
+    if (bits[0] + bits[1] + bits[2] == 0) return (cx * n[1] + cy) * n[2] + cz;
+    const int c[3] = {cx, cy, cz};
+    int key = 0, out = 0;
+    for (int b = 0; b < 16; ++b)
+      for (int d = 2; d >= 0; --d)
+        if (b < bits[d]) key |= ((c[d] >> b) & 1) << out++;
+    return key;
+  }
 };
+
+// The same cells numbered along a Z-order curve, for the particle order at
+// a rebuild: a particle's neighbors end up closer in memory than with rows of
+// cells (demo 1.05x, bench_20k 1.00x: README Performance). Grids too large
+// for a 2^26-cell key keep the row order.
+template <class Real>
+CellGrid<Real> z_ordered(const CellGrid<Real>& grid) {
+  CellGrid<Real> g = grid;
+  for (int d = 0; d < 3; ++d)
+    while ((1 << g.bits[d]) < g.n[d]) ++g.bits[d];
+  if (g.bits[0] + g.bits[1] + g.bits[2] == 0) g.bits[2] = 1;
+  return g.bits[0] + g.bits[1] + g.bits[2] > 26 ? grid : g;
+}
 
 // Grid over [lo, hi] with cells no smaller than min_size.
 template <class Real>

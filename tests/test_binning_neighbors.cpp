@@ -1,5 +1,6 @@
-// Binning against Kokkos::BinSort, neighbor lists against an O(N^2) search
-// with periodic images, on every backend.
+// Binning against Kokkos::BinSort, the Z-order numbering of cells, and
+// neighbor lists against an O(N^2) search with periodic images, on every
+// backend.
 #include <catch2/catch.hpp>
 
 #include <Kokkos_Sort.hpp>
@@ -71,6 +72,25 @@ TEMPLATE_LIST_TEST_CASE("binning agrees with Kokkos::BinSort", "[binning]", Enab
     for (int a = off(c) + 1; a < off(c + 1); ++a) CHECK(ent(a - 1) < ent(a));
   }
   CHECK(mismatches == 0);
+}
+
+TEST_CASE("the Z-order numbering of cells gives every cell its own index", "[binning]") {
+  const double lo[3] = {-0.01, -0.04, -0.04}, hi[3] = {0.19, 0.04, 0.04};
+  const CellGrid<double> rows = make_grid(lo, hi, 0.00575), z = z_ordered(rows);
+  REQUIRE(rows.n[0] == 34);
+  REQUIRE(z.n_cells() >= rows.n_cells());
+  std::set<int> seen;
+  for (int cx = 0; cx < rows.n[0]; ++cx)
+    for (int cy = 0; cy < rows.n[1]; ++cy)
+      for (int cz = 0; cz < rows.n[2]; ++cz) {
+        const int k = z.index(cx, cy, cz);
+        CHECK(k >= 0);
+        CHECK(k < z.n_cells());
+        seen.insert(k);
+      }
+  CHECK(int(seen.size()) == rows.n_cells());
+  // 2 x 2 x 2 blocks of cells are contiguous
+  CHECK(z.index(1, 1, 1) - z.index(0, 0, 0) == 7);
 }
 
 TEMPLATE_LIST_TEST_CASE("neighbor list equals a brute-force search with periodic images", "[neighbor]",

@@ -166,7 +166,7 @@ void Simulation<Real, ExecSpace>::rebuild(bool wrap, bool reset_build_positions,
   timed("rebuild::wrap_reorder", [&] {
     if (scene_.reorder) {
       p_.n_ghost = 0;
-      bin_particles(space, grid, length, p_, n, order_bins_);
+      bin_particles(space, z_ordered(grid), length, p_, n, order_bins_);
       const Kokkos::View<const int*, Mem> perm = order_bins_.entries;  // new index -> old index (cell order)
       set_old_rows(space, perm, old_row_, n);
       permute_particles(space, p_, perm);
