@@ -164,13 +164,17 @@ template <int W, class Model, class Space>
 std::vector<double> forces_with_lanes(const Simulation<double, Space>& sim) {
   const auto& p = sim.particles();
   const auto& list = sim.neighbor_list();
-  // the evaluation advances every tangential history: keep them to restore
-  std::vector<Kokkos::View<double* [3], typename Space::memory_space>> histories = {
-      list.hist, p.hist_cyl, p.hist_end_lo, p.hist_end_hi};
-  if (sim.scene().pairs_once) histories.push_back(list.canonical.hist);  // "once" keeps them there
+  // the evaluation advances every tangential history: keep them to restore;
+  // each with how many of its entries are in use (past them: capacity)
+  using History = Kokkos::View<double* [3], typename Space::memory_space>;
+  std::vector<std::pair<History, int>> histories = {
+      {list.hist, list.n_slots}, {p.hist_cyl, p.n_local}, {p.hist_end_lo, p.n_local}, {p.hist_end_hi, p.n_local}};
+  if (sim.scene().pairs_once) histories.push_back({list.canonical.hist, list.canonical.n_pairs});  // "once" keeps them there
   std::vector<decltype(Kokkos::create_mirror(list.hist))> before;
-  for (const auto& h : histories) before.push_back(Kokkos::create_mirror(h));
-  for (std::size_t q = 0; q < histories.size(); ++q) Kokkos::deep_copy(before[q], histories[q]);
+  for (const auto& h : histories) {
+    before.push_back(Kokkos::create_mirror(h.first));
+    Kokkos::deep_copy(before.back(), h.first);
+  }
   if (sim.scene().pairs_once) compute_forces_per_pair<Model, Space, double, W>(Space(), sim.force_params(), p, list);
   else compute_forces_per_particle<Model, Space, double, W>(Space(), sim.force_params(), p, list);
   Kokkos::fence();
@@ -179,18 +183,15 @@ std::vector<double> forces_with_lanes(const Simulation<double, Space>& sim) {
   const auto t = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.t);
   for (int i = 0; i < p.n_local; ++i)
     for (int d = 0; d < 3; ++d) out.insert(out.end(), {f(i, d), t(i, d)});
-  const int used[] = {list.n_slots, p.n_local, p.n_local, p.n_local, list.canonical.n_pairs};  // past them: capacity
-  for (std::size_t q = 0; q < histories.size(); ++q) {
-    const auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), histories[q]);
-    for (int k = 0; k < used[q] && std::size_t(k) < h.extent(0); ++k)
+  for (const auto& [view, used] : histories) {
+    const auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), view);
+    for (int k = 0; k < used && std::size_t(k) < h.extent(0); ++k)
       for (int d = 0; d < 3; ++d) out.push_back(h(k, d));
   }
-  for (std::size_t q = 0; q < histories.size(); ++q) Kokkos::deep_copy(histories[q], before[q]);
+  for (std::size_t q = 0; q < histories.size(); ++q) Kokkos::deep_copy(histories[q].first, before[q]);
   return out;
 }
-}  // namespace
 
-namespace {
 // W lanes against one pair at a time on a settled bed of `scene` (Model: its physics).
 template <class Model, class Space>
 void check_lanes_on(const Scene& scene) {
