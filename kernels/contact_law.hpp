@@ -28,6 +28,10 @@ template <class Real>
 struct ContactTable {
   ContactCoeffs<Real> pair[kMaxSpecies][kMaxSpecies];
   ContactCoeffs<Real> wall[kMaxSpecies];
+  // Every pair entry equals pair[0][0] (one material for the scene): the
+  // pair kernels then read no species. Set by make_contact_table after
+  // comparing the entries; a table filled by hand keeps the lookups.
+  bool uniform_pairs = false;
 };
 
 // kn = 16/15 sqrt(R*) Y* (15 m* V^2 / (16 sqrt(R*) Y*))^(1/5)

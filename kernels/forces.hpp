@@ -266,9 +266,11 @@ KOKKOS_FORCEINLINE_FUNCTION void load_pair(const ForceParams<Real>& prm, const P
     b.wb[d][l] = p.w(c, d);
     b.s_old[d][l] = Model::has_tangential ? list.hist(k, d) : Real(0);
   }
-  const ContactCoeffs<Real>& cc = prm.table.pair[p.species(a)][p.species(c)];
-  b.damp[l] = cc.damp_factor; b.mu[l] = cc.mu;
-  b.kt_over_kn[l] = cc.kt_over_kn; b.gt_over_gn[l] = cc.gammat_over_gamman;
+  if (!prm.table.uniform_pairs) {  // else contact_lanes takes pair[0][0] for every lane
+    const ContactCoeffs<Real>& cc = prm.table.pair[p.species(a)][p.species(c)];
+    b.damp[l] = cc.damp_factor; b.mu[l] = cc.mu;
+    b.kt_over_kn[l] = cc.kt_over_kn; b.gt_over_gn[l] = cc.gammat_over_gamman;
+  }
   b.i_is_a[l] = i_is_a;
 }
 
@@ -285,7 +287,7 @@ KOKKOS_FORCEINLINE_FUNCTION void drop_history(const List& list, int k) {
 // The contact law on all lanes at once (physics.md section 3, through
 // hooke_history_k, branch-free), for pairs that touch.
 template <class Model, class Real, int W>
-KOKKOS_FORCEINLINE_FUNCTION void contact_lanes(PairBatch<Real, W>& b, Real dt) {
+KOKKOS_FORCEINLINE_FUNCTION void contact_lanes(PairBatch<Real, W>& b, const ForceParams<Real>& prm) {
   using L = Lanes<Real, W>;
   using V = typename L::value;
   const auto load3 = [](const Real (&a)[3][W]) { return Vec3<V>{L::load(a[0]), L::load(a[1]), L::load(a[2])}; };
@@ -299,10 +301,15 @@ KOKKOS_FORCEINLINE_FUNCTION void contact_lanes(PairBatch<Real, W>& b, Real dt) {
   const V inv_dist = V(Real(1)) / dist;
   const Vec3<V> n{dx * inv_dist, dy * inv_dist, dz * inv_dist};
   const V kn = L::load(b.kn);
+  const ContactCoeffs<Real>& one = prm.table.pair[0][0];
+  const bool uniform = prm.table.uniform_pairs;
+  const V mu = uniform ? V(one.mu) : L::load(b.mu), kt_over_kn = uniform ? V(one.kt_over_kn) : L::load(b.kt_over_kn);
+  const V gt_over_gn = uniform ? V(one.gammat_over_gamman) : L::load(b.gt_over_gn);
+  const V damp = uniform ? V(one.damp_factor) : L::load(b.damp);
   const ContactResult<V> res = hooke_history_k<V, Model::has_tangential>(
-      L::load(b.mu), L::load(b.kt_over_kn), L::load(b.gt_over_gn), kn,
-      hooke_gamma_n(L::load(b.damp), pair_mass(L::load(b.ma), L::load(b.mb)), kn), delta, n, load3(b.dv),
-      ra - V(Real(0.5)) * delta, load3(b.wa), rb - V(Real(0.5)) * delta, load3(b.wb), V(dt), load3(b.s_old));
+      mu, kt_over_kn, gt_over_gn, kn, hooke_gamma_n(damp, pair_mass(L::load(b.ma), L::load(b.mb)), kn), delta, n,
+      load3(b.dv), ra - V(Real(0.5)) * delta, load3(b.wa), rb - V(Real(0.5)) * delta, load3(b.wb), V(prm.dt),
+      load3(b.s_old));
   store3(res.force_i, b.fa);
   store3(res.torque_i, b.ta);
   store3(res.torque_j, b.tb);
@@ -341,6 +348,13 @@ KOKKOS_FORCEINLINE_FUNCTION void store_history(const List& list, const PairBatch
 // sees the others (their contribution is zero, so skipping them leaves every
 // sum bitwise as it was), consume(outcome, r, k) the touching ones in order,
 // and end_row(r) is called once per row, in order, after its last pair.
+//
+// With lanes (host), in two passes per block of pairs: first every pair's
+// distance test, without a branch, sorting the block into touching and apart
+// pairs; then the touching ones W at a time. Interleaving the test with the
+// lane filling put an unpredictable branch (half the pairs of a skin list
+// touch) between each partner's loads and the next, which cost 2.4x in a
+// standalone model of the kernel (bench_20k bed, one thread).
 template <class Model, int W, class Space, class Real, class List, class From, class To, class Apart, class Consume,
           class EndRow>
 KOKKOS_FORCEINLINE_FUNCTION void stream_pairs(const ForceParams<Real>& prm, const Particles<Real, Space>& p,
@@ -348,35 +362,65 @@ KOKKOS_FORCEINLINE_FUNCTION void stream_pairs(const ForceParams<Real>& prm, cons
                                               const From& from, const To& to, const Apart& apart,
                                               const Consume& consume, const EndRow& end_row) {
   PairBatch<Real, W> b{};
-  int lane_row[W], lane_slot[W];
   int r = first, k = first < last ? from(first) : 0, k_end = first < last ? to(first) : 0;
   int split = first < last ? list.split(first) : 0;
   int next_to_end = first;  // rows before it are finished
-  for (;;) {
-    int fill = 0;
-    while (fill < W && r < last) {
+  if constexpr (W == 1) {
+    for (; r < last; ++k) {
       if (k >= k_end) {
         if (++r < last) { k = from(r); k_end = to(r); split = list.split(r); }
+        --k;
         continue;
       }
       const PairGeometry<Real> g = pair_geometry(prm, p, list, r, k, k >= split);
-      if (g.touching) {
-        load_pair<Model>(prm, p, list, g, k, k >= split, b, fill);
-        lane_row[fill] = r;
-        lane_slot[fill] = k;
-        ++fill;
-      } else {
+      if (!g.touching) {
         drop_history<Model>(list, k);
         apart(r, k);
+        continue;
       }
-      ++k;
+      load_pair<Model>(prm, p, list, g, k, k >= split, b, 0);
+      contact_lanes<Model>(b, prm);
+      while (next_to_end < r) end_row(next_to_end++);
+      store_history<Model>(list, b, 0, k);
+      consume(LaneOutcome<Real, W>(b, 0), r, k);
     }
-    if (fill == 0) break;
-    contact_lanes<Model>(b, prm.dt);
-    for (int l = 0; l < fill; ++l) {
-      while (next_to_end < lane_row[l]) end_row(next_to_end++);
-      store_history<Model>(list, b, l, lane_slot[l]);
-      consume(LaneOutcome<Real, W>(b, l), lane_row[l], lane_slot[l]);
+  } else {
+    constexpr int B = 16 * W;  // pairs per block
+    int touch_row[B], touch_slot[B], apart_row[B], apart_slot[B];
+    while (r < last) {
+      int n_touch = 0, n_apart = 0;
+      while (n_touch + n_apart < B && r < last) {
+        if (k >= k_end) {
+          if (++r < last) { k = from(r); k_end = to(r); split = list.split(r); }
+          continue;
+        }
+        const PairGeometry<Real> g = pair_geometry(prm, p, list, r, k, k >= split);
+        touch_row[n_touch] = r; touch_slot[n_touch] = k;
+        apart_row[n_apart] = r; apart_slot[n_apart] = k;
+        n_touch += g.touching ? 1 : 0;
+        n_apart += g.touching ? 0 : 1;
+        ++k;
+      }
+      for (int q = 0; q < n_apart; ++q) {
+        if constexpr (Model::has_tangential)  // zeros without reading the history first: cheaper here
+          for (int d = 0; d < 3; ++d) list.hist(apart_slot[q], d) = 0;
+        apart(apart_row[q], apart_slot[q]);
+      }
+      for (int q0 = 0; q0 < n_touch; q0 += W) {
+        const int fill = n_touch - q0 < W ? n_touch - q0 : W;
+        for (int l = 0; l < fill; ++l) {
+          const int q = q0 + l, rq = touch_row[q], kq = touch_slot[q];
+          const bool i_is_a = kq >= list.split(rq);
+          load_pair<Model>(prm, p, list, pair_geometry(prm, p, list, rq, kq, i_is_a), kq, i_is_a, b, l);
+        }
+        contact_lanes<Model>(b, prm);
+        for (int l = 0; l < fill; ++l) {
+          const int q = q0 + l;
+          while (next_to_end < touch_row[q]) end_row(next_to_end++);
+          store_history<Model>(list, b, l, touch_slot[q]);
+          consume(LaneOutcome<Real, W>(b, l), touch_row[q], touch_slot[q]);
+        }
+      }
     }
   }
   while (next_to_end < last) end_row(next_to_end++);
@@ -488,7 +532,7 @@ void compute_forces_per_pair(const Space& space, const ForceParams<Real>& prm, c
             }
             PairBatch<Real, 1> g{};
             load_pair<Model>(prm, p, list, geo, k, false, g, 0);
-            contact_lanes<Model>(g, prm.dt);
+            contact_lanes<Model>(g, prm);
             store_history<Model>(list, g, 0, k);
             const LaneOutcome<Real, 1> o(g, 0);
             out(slot, 0) = o.f_i.x; out(slot, 1) = o.f_i.y; out(slot, 2) = o.f_i.z;

@@ -71,6 +71,13 @@ ContactTable<Real> make_contact_table(const Scene& s) {
     for (int b = 0; b < kMaxSpecies; ++b) t.pair[a][b] = cast(pair_coeffs(s));
     t.wall[a] = cast(wall_coeffs(s));
   }
+  const auto same = [](const ContactCoeffs<Real>& x, const ContactCoeffs<Real>& y) {
+    return x.y_eff == y.y_eff && x.v_char_sq == y.v_char_sq && x.damp_factor == y.damp_factor && x.mu == y.mu &&
+           x.kt_over_kn == y.kt_over_kn && x.gammat_over_gamman == y.gammat_over_gamman;
+  };
+  t.uniform_pairs = true;
+  for (int a = 0; a < kMaxSpecies; ++a)
+    for (int b = 0; b < kMaxSpecies; ++b) t.uniform_pairs = t.uniform_pairs && same(t.pair[a][b], t.pair[0][0]);
   return t;
 }
 template ContactTable<double> make_contact_table<double>(const Scene&);
