@@ -67,16 +67,33 @@ StateMeasures<Real> measure_state(const Space& space, const Particles<Real, Spac
         tq += p.wall_torque_x(i);
       },
       ke, torque);
+  // Each particle's largest overlap: its walls' (stored by the force kernel)
+  // and its pairs', measured here from the positions of the last force
+  // evaluation with the same operations in the same (canonical) orientation,
+  // so the same bits as the force kernel would give; the force kernels then
+  // carry no ratio per pair.
+  const auto offsets = list.offsets;
+  const auto nbr = list.nbr;
   Kokkos::MaxLoc<double, int>::value_type ml;
   Kokkos::parallel_reduce(
       "tumbler::checks::overlap", Kokkos::RangePolicy<Space>(space, 0, p.n_local),
       KOKKOS_LAMBDA(int i, Kokkos::MaxLoc<double, int>::value_type& acc) {
-        if (double(p.overlap_ratio(i)) > acc.val) { acc.val = p.overlap_ratio(i); acc.loc = i; }
+        Real worst = p.overlap_ratio(i);
+        for (int k = offsets(i); k < offsets(i + 1); ++k) {
+          const int j = nbr(k);
+          const int a = p.gid(i) < p.gid(j) ? i : j, b = a == i ? j : i;
+          const Real dx = (p.x(a, 0) - p.x(b, 0)) + Real(p.image(a) - p.image(b)) * length;
+          const Real dy = p.x(a, 1) - p.x(b, 1), dz = p.x(a, 2) - p.x(b, 2);
+          const Real ra = p.radius(a), rb = p.radius(b), sum_r = ra + rb;
+          const Real dist_sq = dx * dx + dy * dy + dz * dz;
+          if (!(dist_sq < sum_r * sum_r)) continue;
+          const Real ratio = (sum_r - tsqrt(dist_sq)) / (ra < rb ? ra : rb);
+          if (ratio > worst) worst = ratio;
+        }
+        if (double(worst) > acc.val) { acc.val = worst; acc.loc = i; }
       },
       Kokkos::MaxLoc<double, int>(ml));
   long contacts = 0;
-  const auto offsets = list.offsets;
-  const auto nbr = list.nbr;
   Kokkos::parallel_reduce(
       "tumbler::checks::contacts", Kokkos::RangePolicy<Space>(space, 0, p.n_local),
       KOKKOS_LAMBDA(int i, long& c) {

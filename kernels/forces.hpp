@@ -59,7 +59,7 @@ void pack_canonical_pairs(const Space& space, NeighborList<Real, Space>& list) {
     c.target = Kokkos::View<int*, Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::canonical::target"), cap);
   }
   if (int(list.pair_out.extent(0)) < n_lower)
-    list.pair_out = Kokkos::View<Real* [7], Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::pair_out"),
+    list.pair_out = Kokkos::View<Real* [6], Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::pair_out"),
                                                 n_lower + n_lower / 4 + 64);
   const NeighborList<Real, Space> full = list;
   const CanonicalPairs<Real, Space> packed = c;
@@ -94,7 +94,7 @@ void prepare_pairs(const Space& space, const ContactTable<Real>& table, const Pa
     list.mirror = Kokkos::View<int*, Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::mirror"), cap);
   }
   if (pairs_once && int(list.row_out.extent(0)) < list.n_rows) {
-    list.row_out = Kokkos::View<Real* [7], Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::row_out"),
+    list.row_out = Kokkos::View<Real* [6], Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::row_out"),
                                                 list.offsets.extent(0));
     list.lower_ghosts = Kokkos::View<int*, Mem>(
         Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::lower_ghosts"), list.offsets.extent(0));
@@ -189,17 +189,15 @@ struct Lanes<Real, W, true> {
 // which are the canonical side) and an upper part (where i is). The force on
 // i is (m g + the lower part's contributions in order) + (the upper part's,
 // summed in order from zero); "once" can then keep the upper part in
-// registers. The largest overlap ratio is a plain max (order-free). Pairs
-// that do not touch are skipped (or, in "once"'s sum kernel, add zeros):
-// either leaves such a sum bitwise unchanged.
+// registers. Pairs that do not touch are skipped (or, in "once"'s sum
+// kernel, add zeros): either leaves such a sum bitwise unchanged. (Pair
+// overlaps for the guard are measured when checked, by measure_state.)
 template <class Real>
 struct RowSum {
   Vec3<Real> f{0, 0, 0}, t{0, 0, 0};
-  Real max_ratio = 0;
-  KOKKOS_FORCEINLINE_FUNCTION void add(Vec3<Real> fi, Vec3<Real> ti, Real ratio) {
+  KOKKOS_FORCEINLINE_FUNCTION void add(Vec3<Real> fi, Vec3<Real> ti) {
     f = f + fi;
     t = t + ti;
-    if (ratio > max_ratio) max_ratio = ratio;
   }
 };
 
@@ -220,7 +218,6 @@ struct PairBatch {
   // outcomes
   Real fa[3][W], ta[3][W], tb[3][W];  // force on a (-fa on b), torques on a and b
   Real s_new[3][W];              // history after the step
-  Real overlap_ratio[W];         // overlap / smaller radius
 };
 
 // Where the two spheres of slot k stand: the canonical displacement x_a - x_b
@@ -314,14 +311,12 @@ KOKKOS_FORCEINLINE_FUNCTION void contact_lanes(PairBatch<Real, W>& b, const Forc
   store3(res.torque_i, b.ta);
   store3(res.torque_j, b.tb);
   store3(res.history, b.s_new);
-  L::store(delta / select(ra < rb, ra, rb), b.overlap_ratio);
 }
 
 // What lane l's pair does to the row's particle i and to its partner.
 template <class Real, int W>
 struct LaneOutcome {
   Vec3<Real> f_i, t_i, t_partner;
-  Real overlap_ratio;
   bool i_is_a;  // the pair is in the upper part of the row (see RowSum)
   KOKKOS_FORCEINLINE_FUNCTION LaneOutcome(const PairBatch<Real, W>& b, int l) {
     const Vec3<Real> fa{b.fa[0][l], b.fa[1][l], b.fa[2][l]};
@@ -329,7 +324,6 @@ struct LaneOutcome {
     f_i = b.i_is_a[l] ? fa : -fa;
     t_i = b.i_is_a[l] ? ta : tb;
     t_partner = b.i_is_a[l] ? tb : ta;
-    overlap_ratio = b.overlap_ratio[l];
     i_is_a = b.i_is_a[l];
   }
 };
@@ -427,10 +421,11 @@ KOKKOS_FORCEINLINE_FUNCTION void stream_pairs(const ForceParams<Real>& prm, cons
 }
 
 // Walls and gravity for owned particle i, added to its pair sums; stores
-// f, t, the overlap ratio and the wall torque.
+// f, t, the largest wall overlap ratio and the wall torque.
 template <class Model, class Space, class Real>
 KOKKOS_FORCEINLINE_FUNCTION void finish_particle(const ForceParams<Real>& prm, const Particles<Real, Space>& p, int i,
-                                                 Vec3<Real> f, Vec3<Real> t, Real max_ratio) {
+                                                 Vec3<Real> f, Vec3<Real> t) {
+  Real max_ratio = 0;
   const Real ri = p.radius(i), mi = p.mass(i);
   const int si = p.species(i);
   const Vec3<Real> xi = load3(p.x, i), vi = load3(p.v, i), wi = load3(p.w, i);
@@ -481,12 +476,12 @@ void compute_forces_per_particle(const Space& space, const ForceParams<Real>& pr
             prm, p, list, first, last, [&](int r) { return list.offsets(r); }, [&](int r) { return list.offsets(r + 1); },
             [](int, int) {},
             [&](const LaneOutcome<Real, W>& o, int, int) {
-              if (o.i_is_a) upper.add(o.f_i, o.t_i, o.overlap_ratio);
-              else lower.add(o.f_i, o.t_i, o.overlap_ratio);
+              if (o.i_is_a) upper.add(o.f_i, o.t_i);
+              else lower.add(o.f_i, o.t_i);
             },
             [&](int r) {
-              lower.add(upper.f, upper.t, upper.max_ratio);
-              finish_particle<Model>(prm, p, r, lower.f, lower.t, lower.max_ratio);
+              lower.add(upper.f, upper.t);
+              finish_particle<Model>(prm, p, r, lower.f, lower.t);
               lower = RowSum<Real>();
               upper = RowSum<Real>();
               if (r + 1 < last) lower.f = p.mass(r + 1) * prm.gravity;
@@ -497,7 +492,7 @@ void compute_forces_per_particle(const Space& space, const ForceParams<Real>& pr
 // Strategy "once": a pair of owned particles is evaluated only by its
 // canonical side (lower gid), streamed from the packed CanonicalPairs. That
 // side sums the upper part of its row (see RowSum) as it goes and writes the
-// force and torque on the partner, with the overlap ratio, into the
+// force and torque on the partner into the
 // partner's packed lower slot (pair_out), so every slot is written by exactly
 // one thread and no atomics are needed. Ghost pairs are evaluated from the
 // owned side; those in the lower part go to the row's own slot. A second
@@ -527,7 +522,7 @@ void compute_forces_per_pair(const Space& space, const ForceParams<Real>& prm, c
             const PairGeometry<Real> geo = pair_geometry(prm, p, list, r, k, false);
             if (!geo.touching) {
               drop_history<Model>(list, k);
-              for (int c = 0; c < 7; ++c) out(slot, c) = 0;
+              for (int c = 0; c < 6; ++c) out(slot, c) = 0;
               continue;
             }
             PairBatch<Real, 1> g{};
@@ -537,7 +532,6 @@ void compute_forces_per_pair(const Space& space, const ForceParams<Real>& prm, c
             const LaneOutcome<Real, 1> o(g, 0);
             out(slot, 0) = o.f_i.x; out(slot, 1) = o.f_i.y; out(slot, 2) = o.f_i.z;
             out(slot, 3) = o.t_i.x; out(slot, 4) = o.t_i.y; out(slot, 5) = o.t_i.z;
-            out(slot, 6) = o.overlap_ratio;
           }
         RowSum<Real> upper;
         stream_pairs<Model, W>(
@@ -545,20 +539,18 @@ void compute_forces_per_pair(const Space& space, const ForceParams<Real>& prm, c
             [&](int, int h) {  // apart: the partner's slot gets zeros (the sum kernel adds every slot)
               const int m = pairs.target(h);
               if (m >= 0)
-                for (int c = 0; c < 7; ++c) out(m, c) = 0;
+                for (int c = 0; c < 6; ++c) out(m, c) = 0;
             },
             [&](const LaneOutcome<Real, W>& o, int, int h) {
-              upper.add(o.f_i, o.t_i, o.overlap_ratio);
+              upper.add(o.f_i, o.t_i);
               const int m = pairs.target(h);
               if (m < 0) return;  // a ghost partner: its owner computes its force
               out(m, 0) = -o.f_i.x; out(m, 1) = -o.f_i.y; out(m, 2) = -o.f_i.z;
               out(m, 3) = o.t_partner.x; out(m, 4) = o.t_partner.y; out(m, 5) = o.t_partner.z;
-              out(m, 6) = o.overlap_ratio;
             },
             [&](int r) {
               upper_sum(r, 0) = upper.f.x; upper_sum(r, 1) = upper.f.y; upper_sum(r, 2) = upper.f.z;
               upper_sum(r, 3) = upper.t.x; upper_sum(r, 4) = upper.t.y; upper_sum(r, 5) = upper.t.z;
-              upper_sum(r, 6) = upper.max_ratio;
               upper = RowSum<Real>();
             });
       });
@@ -568,10 +560,9 @@ void compute_forces_per_pair(const Space& space, const ForceParams<Real>& prm, c
         lower.f = p.mass(i) * prm.gravity;
         const int packed = pairs.offsets(i);  // lower slot k sits at k - packed
         for (int k = list.offsets(i) - packed, end = list.split(i) - packed; k < end; ++k)  // zeros where apart
-          lower.add({out(k, 0), out(k, 1), out(k, 2)}, {out(k, 3), out(k, 4), out(k, 5)}, out(k, 6));
-        lower.add({upper_sum(i, 0), upper_sum(i, 1), upper_sum(i, 2)}, {upper_sum(i, 3), upper_sum(i, 4), upper_sum(i, 5)},
-                  upper_sum(i, 6));
-        finish_particle<Model>(prm, p, i, lower.f, lower.t, lower.max_ratio);
+          lower.add({out(k, 0), out(k, 1), out(k, 2)}, {out(k, 3), out(k, 4), out(k, 5)});
+        lower.add({upper_sum(i, 0), upper_sum(i, 1), upper_sum(i, 2)}, {upper_sum(i, 3), upper_sum(i, 4), upper_sum(i, 5)});
+        finish_particle<Model>(prm, p, i, lower.f, lower.t);
       });
 }
 

@@ -42,9 +42,9 @@ struct NeighborList {
   Kokkos::View<int*, Mem> mirror;         // slot of the reverse pair in the neighbor's row, -1 for ghosts
   Kokkos::View<int*, Mem> lower_ghosts;   // per row: how many of its lower-gid neighbors are ghosts
   CanonicalPairs<Real, Space> canonical;  // the pairs each row evaluates, packed
-  Kokkos::View<Real* [7], Mem> pair_out;  // per lower slot, packed (slot k of row i at k - canonical.offsets(i)):
-                                          // force and torque on the row's particle, overlap / smaller radius
-  Kokkos::View<Real* [7], Mem> row_out;   // per row: the same over the neighbors with higher gids (sums, max)
+  Kokkos::View<Real* [6], Mem> pair_out;  // per lower slot, packed (slot k of row i at k - canonical.offsets(i)):
+                                          // force and torque on the row's particle
+  Kokkos::View<Real* [6], Mem> row_out;   // per row: the same summed over the neighbors with higher gids
   int n_rows = 0;
   int n_slots = 0;
 };

@@ -32,7 +32,7 @@ struct Particles {
   View<Real* [3]> hist_cyl;      // tangential history against the cylinder
   View<Real* [3]> hist_end_lo, hist_end_hi;  // against the end plates (allocated only if used)
   View<Real*> wall_torque_x;     // axial torque the particle exerts on the cylinder
-  View<Real*> overlap_ratio;     // largest overlap / smaller radius this step
+  View<Real*> overlap_ratio;     // largest wall overlap / radius this step (pairs: measure_state)
 
   int n_local = 0;
   int n_ghost = 0;
