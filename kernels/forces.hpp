@@ -57,6 +57,8 @@ void pack_canonical_pairs(const Space& space, NeighborList<Real, Space>& list) {
     c.kn = Kokkos::View<Real*, Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::canonical::kn"), cap);
     c.hist = Kokkos::View<Real* [3], Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::canonical::hist"), cap);
     c.target = Kokkos::View<int*, Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::canonical::target"), cap);
+    c.touched = Kokkos::View<int*, Mem>(
+        Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::canonical::touched"), cap);
   }
   if (int(list.pair_out.extent(0)) < n_lower)
     list.pair_out = Kokkos::View<Real* [6], Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::pair_out"),
@@ -72,6 +74,7 @@ void pack_canonical_pairs(const Space& space, NeighborList<Real, Space>& list) {
           packed.kn(h) = full.kn(k);
           for (int d = 0; d < 3; ++d) packed.hist(h, d) = has_hist ? full.hist(k, d) : Real(0);
           packed.target(h) = m >= 0 ? m - packed.offsets(j) : -1;  // j's lower slot m, packed
+          packed.touched(h) = 1;  // new layout: the partner's slot holds nothing yet
         }
       });
 }
@@ -102,9 +105,13 @@ void prepare_pairs(const Space& space, const ContactTable<Real>& table, const Pa
         Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::canonical::offsets"), list.offsets.extent(0));
     list.canonical.split = list.canonical.offsets;
   }
+  if (int(list.touched.extent(0)) < list.n_slots)
+    list.touched = Kokkos::View<int*, Mem>(
+        Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::touched"), list.nbr.extent(0));
   const auto offsets = list.offsets;
   const auto nbr = list.nbr;
   const auto nbr_gid = list.nbr_gid;
+  const auto touched = list.touched;
   const auto kn = list.kn;
   const auto split = list.split;
   const auto mirror = list.mirror;
@@ -119,6 +126,7 @@ void prepare_pairs(const Space& space, const ContactTable<Real>& table, const Pa
         int n_lower_ghosts = 0;
         for (int k = offsets(i); k < offsets(i + 1); ++k) {
           const int j = nbr(k);
+          touched(k) = 1;  // a new list: whatever a pair left behind is cleared at its first apart step
           const bool i_is_a = k >= first_higher;
           const int a = i_is_a ? i : j, b = i_is_a ? j : i;
           const Real ra = p.radius(a), rb = p.radius(b);
@@ -271,14 +279,12 @@ KOKKOS_FORCEINLINE_FUNCTION void load_pair(const ForceParams<Real>& prm, const P
   b.i_is_a[l] = i_is_a;
 }
 
-// A pair that is apart: it contributes nothing, and a contact that just
-// ended drops its history.
+// A contact that just ended (or a pair of a new list found apart) drops its
+// history.
 template <class Model, class List>
 KOKKOS_FORCEINLINE_FUNCTION void drop_history(const List& list, int k) {
-  using Real = typename decltype(list.hist)::value_type;
   if constexpr (Model::has_tangential)
-    if (list.hist(k, 0) != Real(0) || list.hist(k, 1) != Real(0) || list.hist(k, 2) != Real(0))
-      for (int d = 0; d < 3; ++d) list.hist(k, d) = 0;
+    for (int d = 0; d < 3; ++d) list.hist(k, d) = 0;
 }
 
 // The contact law on all lanes at once (physics.md section 3, through
@@ -338,17 +344,21 @@ KOKKOS_FORCEINLINE_FUNCTION void store_history(const List& list, const PairBatch
 
 // Streams the pairs of rows [first, last) through W-lane batches in row order:
 // row r contributes its slots [from(r), to(r)); pair (r, k) is evaluated with
-// r as "a" when k >= split(r). Only touching pairs fill lanes: apart(r, k)
-// sees the others (their contribution is zero, so skipping them leaves every
-// sum bitwise as it was), consume(outcome, r, k) the touching ones in order,
-// and end_row(r) is called once per row, in order, after its last pair.
+// r as "a" when k >= split(r). Only touching pairs fill lanes, and
+// consume(outcome, r, k) sees them in order; end_row(r) is called once per
+// row, in order, after its last pair. A pair that is apart contributes
+// nothing, so skipping it leaves every sum bitwise as it was; only when it
+// has just stopped touching (list.touched, which a new list sets for every
+// slot) does it drop its history and reach apart(r, k), which clears what
+// the pair wrote elsewhere; that stays cleared until it touches again.
 //
 // With lanes (host), in two passes per block of pairs: first every pair's
-// distance test, without a branch, sorting the block into touching and apart
-// pairs; then the touching ones W at a time. Interleaving the test with the
-// lane filling put an unpredictable branch (half the pairs of a skin list
-// touch) between each partner's loads and the next, which cost 2.4x in a
-// standalone model of the kernel (bench_20k bed, one thread).
+// distance test, without a branch, sorting the block into touching and
+// just-separated pairs; then the touching ones W at a time. Interleaving
+// the test with the lane filling put an unpredictable branch (half the
+// pairs of a skin list touch) between each partner's loads and the next,
+// which cost 1.5x in a standalone model of the kernel (bench_20k bed, one
+// thread).
 template <class Model, int W, class Space, class Real, class List, class From, class To, class Apart, class Consume,
           class EndRow>
 KOKKOS_FORCEINLINE_FUNCTION void stream_pairs(const ForceParams<Real>& prm, const Particles<Real, Space>& p,
@@ -367,9 +377,13 @@ KOKKOS_FORCEINLINE_FUNCTION void stream_pairs(const ForceParams<Real>& prm, cons
         continue;
       }
       const PairGeometry<Real> g = pair_geometry(prm, p, list, r, k, k >= split);
+      const bool was_touching = list.touched(k);
+      if (g.touching != was_touching) list.touched(k) = g.touching;
       if (!g.touching) {
-        drop_history<Model>(list, k);
-        apart(r, k);
+        if (was_touching) {
+          drop_history<Model>(list, k);
+          apart(r, k);
+        }
         continue;
       }
       load_pair<Model>(prm, p, list, g, k, k >= split, b, 0);
@@ -389,16 +403,17 @@ KOKKOS_FORCEINLINE_FUNCTION void stream_pairs(const ForceParams<Real>& prm, cons
           continue;
         }
         const PairGeometry<Real> g = pair_geometry(prm, p, list, r, k, k >= split);
+        const bool was_touching = list.touched(k) != 0;  // written below, not here (cheaper)
         touch_row[n_touch] = r; touch_slot[n_touch] = k;
         apart_row[n_apart] = r; apart_slot[n_apart] = k;
         n_touch += g.touching ? 1 : 0;
-        n_apart += g.touching ? 0 : 1;
+        n_apart += int(!g.touching) & int(was_touching);  // no branch
         ++k;
       }
       for (int q = 0; q < n_apart; ++q) {
-        if constexpr (Model::has_tangential)  // zeros without reading the history first: cheaper here
-          for (int d = 0; d < 3; ++d) list.hist(apart_slot[q], d) = 0;
+        drop_history<Model>(list, apart_slot[q]);
         apart(apart_row[q], apart_slot[q]);
+        list.touched(apart_slot[q]) = 0;
       }
       for (int q0 = 0; q0 < n_touch; q0 += W) {
         const int fill = n_touch - q0 < W ? n_touch - q0 : W;
@@ -412,6 +427,7 @@ KOKKOS_FORCEINLINE_FUNCTION void stream_pairs(const ForceParams<Real>& prm, cons
           const int q = q0 + l;
           while (next_to_end < touch_row[q]) end_row(next_to_end++);
           store_history<Model>(list, b, l, touch_slot[q]);
+          list.touched(touch_slot[q]) = 1;
           consume(LaneOutcome<Real, W>(b, l), touch_row[q], touch_slot[q]);
         }
       }

@@ -26,6 +26,7 @@ struct CanonicalPairs {
   Kokkos::View<Real*, Mem> kn;        // normal stiffness of the pair
   Kokkos::View<Real* [3], Mem> hist;  // tangential history (the list's copies are synced from it)
   Kokkos::View<int*, Mem> target;     // index in pair_out of the partner's share, -1 for a ghost
+  Kokkos::View<int*, Mem> touched;       // as for NeighborList::touched
   int n_pairs = 0;
 };
 
@@ -38,6 +39,7 @@ struct NeighborList {
   Kokkos::View<Real* [3], Mem> hist;      // tangential history of the pair
   Kokkos::View<Real*, Mem> kn;            // normal stiffness of the pair (forces.hpp fills it)
   Kokkos::View<int*, Mem> split;          // per row: its first slot whose neighbor has a higher gid (prepare_pairs)
+  Kokkos::View<int*, Mem> touched;    // the pair touched at the last evaluation, or the list is new (1)
   // evaluate_pairs = "once" only (allocated and filled by prepare_pairs):
   Kokkos::View<int*, Mem> mirror;         // slot of the reverse pair in the neighbor's row, -1 for ghosts
   Kokkos::View<int*, Mem> lower_ghosts;   // per row: how many of its lower-gid neighbors are ghosts
