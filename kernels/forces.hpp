@@ -393,7 +393,7 @@ KOKKOS_FORCEINLINE_FUNCTION void stream_pairs(const ForceParams<Real>& prm, cons
       consume(LaneOutcome<Real, W>(b, 0), r, k);
     }
   } else {
-    constexpr int B = 16 * W;  // pairs per block
+    constexpr int B = 16 * W;  // pairs per block (8 W and 32 W measured the same)
     int touch_row[B], touch_slot[B], apart_row[B], apart_slot[B];
     while (r < last) {
       int n_touch = 0, n_apart = 0;
