@@ -127,6 +127,17 @@ add_library(tumbler_kernel_timer MODULE perf/kernel_timer.cpp)
 target_compile_options(tumbler_kernel_timer PRIVATE ${TUMBLER_WARNINGS})
 set_target_properties(tumbler_kernel_timer PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
+# A standalone model of the host pair kernel (perf/pair_model.cpp):
+# build/tumbler_pair_model runs/perf/bench_20k-settled/checkpoint-*.h5
+add_executable(tumbler_pair_model perf/pair_model.cpp)
+target_link_libraries(tumbler_pair_model PRIVATE tumbler_core)
+target_compile_options(tumbler_pair_model PRIVATE ${TUMBLER_WARNINGS})
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC bug 105593 (_mm512_undefined_pd inside _mm512_sqrt_pd), as in tests/test_simd.cpp
+  set_source_files_properties(perf/pair_model.cpp PROPERTIES COMPILE_OPTIONS -Wno-uninitialized)
+endif()
+set_target_properties(tumbler_pair_model PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
 # configure-time summary
 message(STATUS "tumbler ${PROJECT_VERSION}: Kokkos ${Kokkos_VERSION} at ${Kokkos_DIR}")
 message(STATUS "tumbler: Kokkos devices: ${Kokkos_DEVICES}")
