@@ -36,6 +36,8 @@ struct Bed {
 struct Pairs {  // canonical pairs in CSR rows (row i lists its j > i)
   std::vector<int> offsets, nbr;
   std::vector<int> target;       // the partner's packed lower slot (where tumbler puts its share)
+  std::vector<int> lower_first;  // per particle, its first packed lower slot (n + 1)
+  std::vector<int> source;       // per packed lower slot, the canonical pair it receives from
   std::vector<double> kn, hist;  // hist: 3 per pair
 };
 
@@ -80,6 +82,9 @@ Pairs list_pairs(const Bed& b, double skin, const ContactCoeffs<double>& c) {
   for (int j : p.nbr) ++lower_first[j + 1];
   std::partial_sum(lower_first.begin(), lower_first.end(), lower_first.begin());
   for (int j : p.nbr) p.target.push_back(lower_first[j] + filled[j]++);
+  p.source.assign(p.nbr.size(), 0);
+  for (int k = 0; k < int(p.nbr.size()); ++k) p.source[p.target[k]] = k;
+  p.lower_first = lower_first;
   return p;
 }
 
@@ -141,8 +146,8 @@ struct Model {
   }
   // tumbler's "once" bookkeeping: the row keeps its own sum, the partner's
   // force and torque go to the partner's packed lower slot
-  void share(const Lanes& b, int l, int k, double* row_sum) {
-    const int m = pairs.target[k];
+  void share(const Lanes& b, int l, int k, double* row_sum, bool in_pair_order) {
+    const int m = in_pair_order ? k : pairs.target[k];
     for (int d = 0; d < 3; ++d) {
       pairs.hist[3 * k + d] = b.s_new[d][l];
       row_sum[d] += b.fa[d][l]; row_sum[3 + d] += b.ta[d][l];
@@ -182,7 +187,7 @@ struct Model {
     return f[0];
   }
   // 4. two passes: the branch-free test compacts the touching pairs, then W at a time (session 6's kernel)
-  double two_pass(bool tumbler_bookkeeping) {
+  double two_pass(bool tumbler_bookkeeping, bool in_pair_order = false) {
     int n_touch = 0;
     for (int i = 0; i < bed.n; ++i)
       for (int k = pairs.offsets[i]; k < pairs.offsets[i + 1]; ++k) {
@@ -201,10 +206,26 @@ struct Model {
         if (!tumbler_bookkeeping) { scatter(b, l, row_of[q0 + l], slot_of[q0 + l]); continue; }
         for (; row < row_of[q0 + l]; ++row)
           for (int e = 0; e < 6; ++e) { row_sums[6 * row + e] = row_sum[e]; row_sum[e] = 0; }
-        share(b, l, slot_of[q0 + l], row_sum);
+        share(b, l, slot_of[q0 + l], row_sum, in_pair_order);
       }
     }
     return tumbler_bookkeeping ? shares[0] : f[0];
+  }
+  // the second kernel of "once": each particle adds its lower slots' shares
+  // (streamed, or gathered from where the pairs wrote them) and its row sum
+  double sum_shares(bool gathered) {
+    double total = 0;
+    for (int i = 0; i < bed.n; ++i) {
+      double acc[6] = {0, 0, 0, 0, 0, 0};
+      for (int s = pairs.lower_first[i]; s < pairs.lower_first[i + 1]; ++s) {
+        const int at = gathered ? pairs.source[s] : s;
+        for (int e = 0; e < 6; ++e) acc[e] += shares[6 * at + e];
+      }
+      for (int e = 0; e < 6; ++e) acc[e] += row_sums[6 * i + e];
+      for (int d = 0; d < 3; ++d) { f[3 * i + d] = acc[d]; t[3 * i + d] = acc[3 + d]; }
+      total += acc[0];
+    }
+    return total;
   }
   // 5. the scalar law, one pair at a time, direct scatter: the plain serial kernel
   double scalar() {
@@ -288,6 +309,10 @@ int main(int argc, char** argv) {
   row("test and lane filling in one loop, direct scatter", ns_per_particle_step(bed.n, repeats, [&] { return m.interleaved(); }));
   row("two passes (branch-free test, then lanes), direct scatter", ns_per_particle_step(bed.n, repeats, [&] { return m.two_pass(false); }));
   row("two passes, tumbler's row sums and partner shares", ns_per_particle_step(bed.n, repeats, [&] { return m.two_pass(true); }));
+  row("two passes with shares, then the sum kernel (shares in the partner's slots)",
+      ns_per_particle_step(bed.n, repeats, [&] { return m.two_pass(true) + m.sum_shares(false); }));
+  row("the same, shares written in pair order and gathered by the sum",
+      ns_per_particle_step(bed.n, repeats, [&] { return m.two_pass(true, true) + m.sum_shares(true); }));
   row("scalar law one pair at a time, direct scatter", ns_per_particle_step(bed.n, repeats, [&] { return m.scalar(); }));
   return 0;
 }
