@@ -105,7 +105,7 @@ void prepare_pairs(const Space& space, const ContactTable<Real>& table, const Pa
         Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::canonical::offsets"), list.offsets.extent(0));
     list.canonical.split = list.canonical.offsets;
   }
-  if (int(list.touched.extent(0)) < list.n_slots)
+  if (!pairs_once && int(list.touched.extent(0)) < list.n_slots)  // "once" streams the packed pairs' flags
     list.touched = Kokkos::View<int*, Mem>(
         Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::touched"), list.nbr.extent(0));
   const auto offsets = list.offsets;
@@ -126,7 +126,7 @@ void prepare_pairs(const Space& space, const ContactTable<Real>& table, const Pa
         int n_lower_ghosts = 0;
         for (int k = offsets(i); k < offsets(i + 1); ++k) {
           const int j = nbr(k);
-          touched(k) = 1;  // a new list: whatever a pair left behind is cleared at its first apart step
+          if (!pairs_once) touched(k) = 1;  // a new list: what a pair left behind is cleared at its first apart step
           const bool i_is_a = k >= first_higher;
           const int a = i_is_a ? i : j, b = i_is_a ? j : i;
           const Real ra = p.radius(a), rb = p.radius(b);
@@ -605,6 +605,9 @@ void sync_list_history(const Space& space, const NeighborList<Real, Space>& list
 template <class Model, class Space, class Real>
 void compute_forces(const Space& space, const ForceParams<Real>& prm, const Particles<Real, Space>& p,
                     const NeighborList<Real, Space>& list, bool pairs_once) {
+  if (int(pairs_once ? list.canonical.touched.extent(0) : list.touched.extent(0)) <
+      (pairs_once ? list.canonical.n_pairs : list.n_slots))
+    Kokkos::abort("tumbler::compute_forces: the list was prepared for the other evaluate_pairs strategy");
   if (pairs_once) compute_forces_per_pair<Model>(space, prm, p, list);
   else compute_forces_per_particle<Model>(space, prm, p, list);
 }

@@ -39,7 +39,7 @@ struct NeighborList {
   Kokkos::View<Real* [3], Mem> hist;      // tangential history of the pair
   Kokkos::View<Real*, Mem> kn;            // normal stiffness of the pair (forces.hpp fills it)
   Kokkos::View<int*, Mem> split;          // per row: its first slot whose neighbor has a higher gid (prepare_pairs)
-  Kokkos::View<int*, Mem> touched;    // the pair touched at the last evaluation, or the list is new (1)
+  Kokkos::View<int*, Mem> touched;    // "both": the pair touched at the last evaluation, or the list is new (1)
   // evaluate_pairs = "once" only (allocated and filled by prepare_pairs):
   Kokkos::View<int*, Mem> mirror;         // slot of the reverse pair in the neighbor's row, -1 for ghosts
   Kokkos::View<int*, Mem> lower_ghosts;   // per row: how many of its lower-gid neighbors are ghosts

@@ -136,11 +136,13 @@ void Simulation<Real, ExecSpace>::rebuild(bool wrap, bool reset_build_positions,
   const Space space;
   const Real length = Real(scene_.length);
   const Real range = Real(2 * scene_.max_radius()) + build_skin;
-  if (scene_.pairs_once && scene_.tangential) sync_list_history(space, list_);  // before rows move
+  const bool migrating = wrap && slabs_.distributed();
+  // before rows move (when migrating, snapshot() does it)
+  if (scene_.pairs_once && scene_.tangential && !migrating) sync_list_history(space, list_);
   timed("rebuild::wrap_reorder", [&] {
     if (wrap && scene_.periodic) wrap_axial(space, length, p_);
   });
-  if (wrap && slabs_.distributed()) {  // regular rebuild: particles move to their slab's rank
+  if (migrating) {  // regular rebuild: particles move to their slab's rank
     timed("rebuild::migrate", [&] {
       const StateSnapshot local = snapshot();
       const bool rebalance = needs_rebalance();
