@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "contact_law.hpp"
+#include "walls.hpp"
 #include "io/h5.hpp"
 
 #ifdef TUMBLER_HOST_SIMD
@@ -110,6 +111,7 @@ void law_on_lanes(Lanes& b, const ContactCoeffs<double>& c, double dt) {
 }
 
 struct Model {
+  Model(const Bed& b, Pairs& p, const ContactCoeffs<double>& cc) : bed(b), pairs(p), c(cc) {}
   const Bed& bed;
   Pairs& pairs;
   ContactCoeffs<double> c;
@@ -227,6 +229,75 @@ struct Model {
     }
     return total;
   }
+  // 6. what the program adds, one feature at a time: chunks of 32 rows (a
+  // thread's unit) with the batch zeroed per chunk and blocks of 128 pairs;
+  // the periodic image term and the touched flags; walls, gravity and the
+  // particle's stores in the sum
+  std::vector<int> image, touched;
+  std::vector<double> hist_cyl, wall_torque, wall_ratio;
+  double chunked(bool images_and_flags, bool walls) {
+    constexpr int R = 32, B = 16 * W;
+    const double length = 0.18;
+    for (int first = 0; first < bed.n; first += R) {
+      const int last = std::min(bed.n, first + R);
+      Lanes b{};
+      int touch_row[B], touch_slot[B];
+      double row_sum[6] = {0, 0, 0, 0, 0, 0};
+      int r = first, k = pairs.offsets[first], next_to_end = first;
+      while (r < last) {
+        int n_touch = 0, n_apart = 0;
+        while (n_touch + n_apart < B && r < last) {
+          if (k >= pairs.offsets[r + 1]) { ++r; continue; }
+          const int j = pairs.nbr[k];
+          double dx = bed.x[3 * r] - bed.x[3 * j];
+          if (images_and_flags) dx += double(image[r] - image[j]) * length;
+          const double dy = bed.x[3 * r + 1] - bed.x[3 * j + 1], dz = bed.x[3 * r + 2] - bed.x[3 * j + 2];
+          const double sr = bed.r[r] + bed.r[j];
+          const bool touch = dx * dx + dy * dy + dz * dz < sr * sr;
+          const bool was = images_and_flags ? touched[k] != 0 : false;
+          touch_row[n_touch] = r; touch_slot[n_touch] = k;
+          n_touch += touch ? 1 : 0;
+          n_apart += int(!touch) & int(was);
+          ++k;
+        }
+        for (int q0 = 0; q0 < n_touch; q0 += W) {
+          const int fill = std::min(W, n_touch - q0);
+          for (int l = 0; l < fill; ++l) load(b, l, touch_row[q0 + l], touch_slot[q0 + l]);
+          law_on_lanes(b, c, dt);
+          for (int l = 0; l < fill; ++l) {
+            for (; next_to_end < touch_row[q0 + l]; ++next_to_end)
+              for (int e = 0; e < 6; ++e) { row_sums[6 * next_to_end + e] = row_sum[e]; row_sum[e] = 0; }
+            share(b, l, touch_slot[q0 + l], row_sum, false);
+            if (images_and_flags) touched[touch_slot[q0 + l]] = 1;
+          }
+        }
+      }
+      for (; next_to_end < last; ++next_to_end)
+        for (int e = 0; e < 6; ++e) { row_sums[6 * next_to_end + e] = row_sum[e]; row_sum[e] = 0; }
+    }
+    if (!walls) return sum_shares(false);
+    const double cyl_radius = 0.03, omega = 15 * 2 * 3.14159265358979323846 / 60;
+    double total = 0;
+    for (int i = 0; i < bed.n; ++i) {
+      double acc[6] = {bed.m[i] * 0.0, bed.m[i] * 0.0, bed.m[i] * -9.81, 0, 0, 0};
+      for (int s2 = pairs.lower_first[i]; s2 < pairs.lower_first[i + 1]; ++s2)
+        for (int e = 0; e < 6; ++e) acc[e] += shares[6 * s2 + e];
+      for (int e = 0; e < 6; ++e) acc[e] += row_sums[6 * i + e];
+      Vec3<double> s_cyl{hist_cyl[3 * i], hist_cyl[3 * i + 1], hist_cyl[3 * i + 2]};
+      const WallContact<double> cyl = cylinder_contact<double, true>(
+          c, cyl_radius, omega, dt, {bed.x[3 * i], bed.x[3 * i + 1], bed.x[3 * i + 2]},
+          {bed.v[3 * i], bed.v[3 * i + 1], bed.v[3 * i + 2]}, {bed.w[3 * i], bed.w[3 * i + 1], bed.w[3 * i + 2]}, bed.r[i], bed.m[i], s_cyl);
+      if (cyl.touching || hist_cyl[3 * i] != 0 || hist_cyl[3 * i + 1] != 0 || hist_cyl[3 * i + 2] != 0) {
+        hist_cyl[3 * i] = s_cyl.x; hist_cyl[3 * i + 1] = s_cyl.y; hist_cyl[3 * i + 2] = s_cyl.z;
+      }
+      const double fw[3] = {cyl.force.x, cyl.force.y, cyl.force.z}, tw[3] = {cyl.torque.x, cyl.torque.y, cyl.torque.z};
+      for (int d = 0; d < 3; ++d) { f[3 * i + d] = acc[d] + fw[d]; t[3 * i + d] = acc[3 + d] + tw[d]; }
+      wall_ratio[i] = cyl.overlap_ratio;
+      wall_torque[i] = cyl.axial_torque_on_wall;
+      total += f[3 * i];
+    }
+    return total;
+  }
   // 5. the scalar law, one pair at a time, direct scatter: the plain serial kernel
   double scalar() {
     for (int i = 0; i < bed.n; ++i)
@@ -287,7 +358,7 @@ int main(int argc, char** argv) {
   bed.n = int(bed.r.size());
   const ContactCoeffs<double> c = material();
   Pairs pairs = list_pairs(bed, 0.0005, c);
-  Model m{bed, pairs, c, 5e-6, {}, {}, {}, {}, {}, {}};
+  Model m(bed, pairs, c);
   m.f.assign(3 * bed.n, 0.0); m.t.assign(3 * bed.n, 0.0);
   m.row_of.assign(pairs.nbr.size(), 0); m.slot_of.assign(pairs.nbr.size(), 0);
   m.shares.assign(6 * pairs.nbr.size(), 0.0); m.row_sums.assign(6 * bed.n, 0.0);
@@ -313,6 +384,14 @@ int main(int argc, char** argv) {
       ns_per_particle_step(bed.n, repeats, [&] { return m.two_pass(true) + m.sum_shares(false); }));
   row("the same, shares written in pair order and gathered by the sum",
       ns_per_particle_step(bed.n, repeats, [&] { return m.two_pass(true, true) + m.sum_shares(true); }));
+  m.image.assign(bed.n, 0); m.touched.assign(pairs.nbr.size(), 1);
+  m.hist_cyl.assign(3 * bed.n, 0.0); m.wall_torque.assign(bed.n, 0.0); m.wall_ratio.assign(bed.n, 0.0);
+  row("the same in the program's chunks of 32 rows and blocks of 128 pairs",
+      ns_per_particle_step(bed.n, repeats, [&] { return m.chunked(false, false); }));
+  row("... with the periodic image term and the touched flags",
+      ns_per_particle_step(bed.n, repeats, [&] { return m.chunked(true, false); }));
+  row("... and the cylinder wall, gravity and the particle's stores in the sum",
+      ns_per_particle_step(bed.n, repeats, [&] { return m.chunked(true, true); }));
   row("scalar law one pair at a time, direct scatter", ns_per_particle_step(bed.n, repeats, [&] { return m.scalar(); }));
   return 0;
 }

@@ -9,7 +9,7 @@ if ! "$MODEL" "$CKPT" 1 > model.log 2>&1; then
   grep -q "without a GPU backend" model.log && exit 0  # a GPU build has no host lanes to model
   fail "the model failed: $(tail -5 model.log)"
 fi
-rows=$(grep -Ec '^\| [a-z].* \| [0-9]+\.[0-9] \|$' model.log)
-[ "$rows" -eq 8 ] || fail "expected 8 timed variants, got $rows: $(cat model.log)"
+rows=$(grep -Ec '^\| [a-z.].* \| [0-9]+\.[0-9] \|$' model.log)
+[ "$rows" -eq 11 ] || fail "expected 11 timed variants, got $rows: $(cat model.log)"
 if "$MODEL" no-such-file.h5 > bad.log 2>&1; then fail "a missing checkpoint was accepted"; fi
 grep -q "no-such-file.h5" bad.log || fail "the error does not name the file: $(cat bad.log)"
