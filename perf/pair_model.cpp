@@ -298,6 +298,24 @@ struct Model {
     }
     return total;
   }
+  // what the program does between two force evaluations: the integrator's
+  // passes over the particle arrays (kick, drift, kick) and the halo copy,
+  // here a kick-drift pass over x, v, w, f, t that leaves the bed unchanged
+  // (the caches see the same traffic)
+  std::vector<double> x_build, scratch;
+  double integrator_like() {
+    double moved = 0;
+    for (int i = 0; i < bed.n; ++i)
+      for (int d = 0; d < 3; ++d) {
+        const double dv = 0 * f[3 * i + d], dw = 0 * t[3 * i + d];
+        scratch[9 * i + d] = bed.v[3 * i + d] + dv;
+        scratch[9 * i + 3 + d] = bed.w[3 * i + d] + dw;
+        scratch[9 * i + 6 + d] = bed.x[3 * i + d] + 0 * scratch[9 * i + d];
+        const double disp = scratch[9 * i + 6 + d] - x_build[3 * i + d];
+        moved = disp * disp > moved ? disp * disp : moved;
+      }
+    return moved;
+  }
   // 5. the scalar law, one pair at a time, direct scatter: the plain serial kernel
   double scalar() {
     for (int i = 0; i < bed.n; ++i)
@@ -392,6 +410,11 @@ int main(int argc, char** argv) {
       ns_per_particle_step(bed.n, repeats, [&] { return m.chunked(true, false); }));
   row("... and the cylinder wall, gravity and the particle's stores in the sum",
       ns_per_particle_step(bed.n, repeats, [&] { return m.chunked(true, true); }));
+  m.x_build = bed.x; m.scratch.assign(9 * bed.n, 0.0);
+  const double integ = ns_per_particle_step(bed.n, repeats, [&] { return m.integrator_like(); });
+  row("an integrator-like pass alone (x, v, w, f, t)", integ);
+  row("the full model with that pass between steps, less the pass alone",
+      ns_per_particle_step(bed.n, repeats, [&] { return m.chunked(true, true) + m.integrator_like(); }) - integ);
   row("scalar law one pair at a time, direct scatter", ns_per_particle_step(bed.n, repeats, [&] { return m.scalar(); }));
   return 0;
 }

@@ -10,6 +10,6 @@ if ! "$MODEL" "$CKPT" 1 > model.log 2>&1; then
   fail "the model failed: $(tail -5 model.log)"
 fi
 rows=$(grep -Ec '^\| [a-z.].* \| [0-9]+\.[0-9] \|$' model.log)
-[ "$rows" -eq 11 ] || fail "expected 11 timed variants, got $rows: $(cat model.log)"
+[ "$rows" -eq 13 ] || fail "expected 13 timed variants, got $rows: $(cat model.log)"
 if "$MODEL" no-such-file.h5 > bad.log 2>&1; then fail "a missing checkpoint was accepted"; fi
 grep -q "no-such-file.h5" bad.log || fail "the error does not name the file: $(cat bad.log)"
