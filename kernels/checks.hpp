@@ -80,14 +80,10 @@ StateMeasures<Real> measure_state(const Space& space, const Particles<Real, Spac
       KOKKOS_LAMBDA(int i, Kokkos::MaxLoc<double, int>::value_type& acc) {
         Real worst = p.overlap_ratio(i);
         for (int k = offsets(i); k < offsets(i + 1); ++k) {
-          const int j = nbr(k);
-          const int a = p.gid(i) < p.gid(j) ? i : j, b = a == i ? j : i;
-          const Real dx = (p.x(a, 0) - p.x(b, 0)) + Real(p.image(a) - p.image(b)) * length;
-          const Real dy = p.x(a, 1) - p.x(b, 1), dz = p.x(a, 2) - p.x(b, 2);
-          const Real ra = p.radius(a), rb = p.radius(b), sum_r = ra + rb;
-          const Real dist_sq = dx * dx + dy * dy + dz * dz;
-          if (!(dist_sq < sum_r * sum_r)) continue;
-          const Real ratio = (sum_r - tsqrt(dist_sq)) / (ra < rb ? ra : rb);
+          const PairGeometry<Real> g = pair_geometry(length, p, list, i, k, p.gid(i) < p.gid(nbr(k)));
+          if (!g.touching) continue;
+          const Real dist = tsqrt(g.dx * g.dx + g.dy * g.dy + g.dz * g.dz);
+          const Real ratio = ((g.ra + g.rb) - dist) / (g.ra < g.rb ? g.ra : g.rb);
           if (ratio > worst) worst = ratio;
         }
         if (double(worst) > acc.val) { acc.val = worst; acc.loc = i; }
@@ -98,12 +94,8 @@ StateMeasures<Real> measure_state(const Space& space, const Particles<Real, Spac
       "tumbler::checks::contacts", Kokkos::RangePolicy<Space>(space, 0, p.n_local),
       KOKKOS_LAMBDA(int i, long& c) {
         for (int k = offsets(i); k < offsets(i + 1); ++k) {
-          const int j = nbr(k);
-          if (p.gid(j) < p.gid(i)) continue;  // count each pair once
-          const Real dx = (p.x(i, 0) - p.x(j, 0)) + Real(p.image(i) - p.image(j)) * length;
-          const Real dy = p.x(i, 1) - p.x(j, 1), dz = p.x(i, 2) - p.x(j, 2);
-          const Real s = p.radius(i) + p.radius(j);
-          if (dx * dx + dy * dy + dz * dz < s * s) ++c;
+          if (p.gid(nbr(k)) < p.gid(i)) continue;  // count each pair once
+          if (pair_geometry(length, p, list, i, k, true).touching) ++c;
         }
       },
       contacts);

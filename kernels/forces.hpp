@@ -228,33 +228,6 @@ struct PairBatch {
   Real s_new[3][W];              // history after the step
 };
 
-// Where the two spheres of slot k stand: the canonical displacement x_a - x_b
-// (periodic image applied), the radii, and whether they touch; only touching
-// pairs go through the contact law.
-template <class Real>
-struct PairGeometry {
-  int a, b;
-  Real dx, dy, dz, ra, rb;
-  bool touching;
-};
-template <class Space, class Real, class List>
-KOKKOS_FORCEINLINE_FUNCTION PairGeometry<Real> pair_geometry(const ForceParams<Real>& prm,
-                                                             const Particles<Real, Space>& p, const List& list,
-                                                             int i, int k, bool i_is_a) {
-  PairGeometry<Real> g;
-  const int j = list.nbr(k);
-  g.a = i_is_a ? i : j;
-  g.b = i_is_a ? j : i;
-  g.dx = (p.x(g.a, 0) - p.x(g.b, 0)) + Real(p.image(g.a) - p.image(g.b)) * prm.length;
-  g.dy = p.x(g.a, 1) - p.x(g.b, 1);
-  g.dz = p.x(g.a, 2) - p.x(g.b, 2);
-  g.ra = p.radius(g.a);
-  g.rb = p.radius(g.b);
-  const Real sum_r = g.ra + g.rb;
-  g.touching = g.dx * g.dx + g.dy * g.dy + g.dz * g.dz < sum_r * sum_r;
-  return g;
-}
-
 // Lane l <- the rest of the inputs of the pair at slot k (geometry g).
 template <class Model, class Space, class Real, class List, int W>
 KOKKOS_FORCEINLINE_FUNCTION void load_pair(const ForceParams<Real>& prm, const Particles<Real, Space>& p,
@@ -370,27 +343,27 @@ KOKKOS_FORCEINLINE_FUNCTION void stream_pairs(const ForceParams<Real>& prm, cons
   int split = first < last ? list.split(first) : 0;
   int next_to_end = first;  // rows before it are finished
   if constexpr (W == 1) {
-    for (; r < last; ++k) {
+    while (r < last) {
       if (k >= k_end) {
         if (++r < last) { k = from(r); k_end = to(r); split = list.split(r); }
-        --k;
         continue;
       }
-      const PairGeometry<Real> g = pair_geometry(prm, p, list, r, k, k >= split);
-      const bool was_touching = list.touched(k);
-      if (g.touching != was_touching) list.touched(k) = g.touching;
+      const int kk = k++;
+      const PairGeometry<Real> g = pair_geometry(prm.length, p, list, r, kk, kk >= split);
+      const bool was_touching = list.touched(kk);
+      if (g.touching != was_touching) list.touched(kk) = g.touching;
       if (!g.touching) {
         if (was_touching) {
-          drop_history<Model>(list, k);
-          apart(r, k);
+          drop_history<Model>(list, kk);
+          apart(r, kk);
         }
         continue;
       }
-      load_pair<Model>(prm, p, list, g, k, k >= split, b, 0);
+      load_pair<Model>(prm, p, list, g, kk, kk >= split, b, 0);
       contact_lanes<Model>(b, prm);
       while (next_to_end < r) end_row(next_to_end++);
-      store_history<Model>(list, b, 0, k);
-      consume(LaneOutcome<Real, W>(b, 0), r, k);
+      store_history<Model>(list, b, 0, kk);
+      consume(LaneOutcome<Real, W>(b, 0), r, kk);
     }
   } else {
     constexpr int B = 16 * W;  // pairs per block (8 W and 32 W measured the same)
@@ -402,7 +375,7 @@ KOKKOS_FORCEINLINE_FUNCTION void stream_pairs(const ForceParams<Real>& prm, cons
           if (++r < last) { k = from(r); k_end = to(r); split = list.split(r); }
           continue;
         }
-        const PairGeometry<Real> g = pair_geometry(prm, p, list, r, k, k >= split);
+        const PairGeometry<Real> g = pair_geometry(prm.length, p, list, r, k, k >= split);
         const bool was_touching = list.touched(k) != 0;  // written below, not here (cheaper)
         touch_row[n_touch] = r; touch_slot[n_touch] = k;
         apart_row[n_apart] = r; apart_slot[n_apart] = k;
@@ -420,7 +393,7 @@ KOKKOS_FORCEINLINE_FUNCTION void stream_pairs(const ForceParams<Real>& prm, cons
         for (int l = 0; l < fill; ++l) {
           const int q = q0 + l, rq = touch_row[q], kq = touch_slot[q];
           const bool i_is_a = kq >= list.split(rq);
-          load_pair<Model>(prm, p, list, pair_geometry(prm, p, list, rq, kq, i_is_a), kq, i_is_a, b, l);
+          load_pair<Model>(prm, p, list, pair_geometry(prm.length, p, list, rq, kq, i_is_a), kq, i_is_a, b, l);
         }
         contact_lanes<Model>(b, prm);
         for (int l = 0; l < fill; ++l) {
@@ -535,7 +508,7 @@ void compute_forces_per_pair(const Space& space, const ForceParams<Real>& prm, c
           for (int k = list.offsets(r); list.lower_ghosts(r) > 0 && k < list.split(r); ++k) {
             if (list.mirror(k) >= 0) continue;  // the partner's thread does this pair
             const int slot = k - pairs.offsets(r);
-            const PairGeometry<Real> geo = pair_geometry(prm, p, list, r, k, false);
+            const PairGeometry<Real> geo = pair_geometry(prm.length, p, list, r, k, false);
             if (!geo.touching) {
               drop_history<Model>(list, k);
               for (int c = 0; c < 6; ++c) out(slot, c) = 0;

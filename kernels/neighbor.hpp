@@ -51,6 +51,33 @@ struct NeighborList {
   int n_slots = 0;
 };
 
+// Where the two spheres of slot k stand: the canonical displacement x_a - x_b
+// (periodic image applied), the radii, and whether they touch; only touching
+// pairs go through the contact law. The one definition of a pair's
+// displacement: force kernels and checks alike (length: the axial period).
+template <class Real>
+struct PairGeometry {
+  int a, b;
+  Real dx, dy, dz, ra, rb;
+  bool touching;
+};
+template <class Space, class Real, class List>
+KOKKOS_FORCEINLINE_FUNCTION PairGeometry<Real> pair_geometry(Real length, const Particles<Real, Space>& p,
+                                                             const List& list, int i, int k, bool i_is_a) {
+  PairGeometry<Real> g;
+  const int j = list.nbr(k);
+  g.a = i_is_a ? i : j;
+  g.b = i_is_a ? j : i;
+  g.dx = (p.x(g.a, 0) - p.x(g.b, 0)) + Real(p.image(g.a) - p.image(g.b)) * length;
+  g.dy = p.x(g.a, 1) - p.x(g.b, 1);
+  g.dz = p.x(g.a, 2) - p.x(g.b, 2);
+  g.ra = p.radius(g.a);
+  g.rb = p.radius(g.b);
+  const Real sum_r = g.ra + g.rb;
+  g.touching = g.dx * g.dx + g.dy * g.dy + g.dz * g.dz < sum_r * sum_r;
+  return g;
+}
+
 // Loop over the 27 cells around entry i's cell and call fn(j) for every
 // entry j != i inside the pair cutoff r_i + r_j + skin.
 template <class Real, class Space, class Fn>
