@@ -159,9 +159,13 @@ TEMPLATE_LIST_TEST_CASE("Kokkos Kernels' CRS row sort gives bitwise the lists an
 
 namespace {
 // f, t and the list's histories after one force evaluation with W lanes,
-// from the simulation's current state (all histories restored afterwards).
+// from the simulation's current state (all histories restored afterwards);
+// per_species: the lanes look the coefficients up by species even though
+// the scene has one material (the path of a table filled by hand).
 template <int W, class Model, class Space>
-std::vector<double> forces_with_lanes(const Simulation<double, Space>& sim) {
+std::vector<double> forces_with_lanes(const Simulation<double, Space>& sim, bool per_species = false) {
+  ForceParams<double> prm = sim.force_params();
+  if (per_species) prm.table.uniform_pairs = false;
   const auto& p = sim.particles();
   const auto& list = sim.neighbor_list();
   // the evaluation advances every tangential history: keep them to restore;
@@ -175,8 +179,8 @@ std::vector<double> forces_with_lanes(const Simulation<double, Space>& sim) {
     before.push_back(Kokkos::create_mirror(h.first));
     Kokkos::deep_copy(before.back(), h.first);
   }
-  if (sim.scene().pairs_once) compute_forces_per_pair<Model, Space, double, W>(Space(), sim.force_params(), p, list);
-  else compute_forces_per_particle<Model, Space, double, W>(Space(), sim.force_params(), p, list);
+  if (sim.scene().pairs_once) compute_forces_per_pair<Model, Space, double, W>(Space(), prm, p, list);
+  else compute_forces_per_particle<Model, Space, double, W>(Space(), prm, p, list);
   Kokkos::fence();
   std::vector<double> out;
   const auto f = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.f);
@@ -213,6 +217,8 @@ void check_lanes_on(const Scene& scene) {
     if (first_diff < one.size()) first << std::hexfloat << one[first_diff] << " vs " << many[first_diff];
     INFO("values " << one.size() << ", differing " << n_diff << ", first at " << first_diff << ": " << first.str());
     CHECK(n_diff == 0);
+    CHECK(sim.force_params().table.uniform_pairs);  // one material: the lanes skip the species lookups
+    CHECK(forces_with_lanes<lanes, Model>(sim, true) == many);  // and looking them up changes no bit
   }
 }
 }  // namespace
