@@ -10,6 +10,7 @@
 #pragma once
 #include "neighbor.hpp"
 #include "walls.hpp"
+#include <limits>
 
 namespace tumbler {
 
@@ -81,7 +82,8 @@ void pack_canonical_pairs(const Space& space, NeighborList<Real, Space>& list) {
 
 // Per-slot constants of a new neighbor list: kn (it depends only on the two
 // radii and masses, so one pow() per pair per build instead of per contact
-// per step; same formula, same pair orientation as the forces), and per row
+// per step; same formula, same pair orientation as the forces; with "once"
+// only where the pair is evaluated, NaN in the other slots), and per row
 // the split between neighbors with lower and higher gids (the row is sorted
 // by gid), which tells the force kernels which side is canonical without
 // reading the gids. For the "once" strategy also, per owned neighbor, the slot
@@ -117,6 +119,7 @@ void prepare_pairs(const Space& space, const ContactTable<Real>& table, const Pa
   const auto mirror = list.mirror;
   const auto lower_ghosts = list.lower_ghosts;
   const int n_local = p.n_local;
+  const Real not_read = std::numeric_limits<Real>::quiet_NaN();
   Kokkos::parallel_for(
       "tumbler::forces::prepare_pairs", Kokkos::RangePolicy<Space>(space, 0, list.n_rows), KOKKOS_LAMBDA(int i) {
         const GlobalId gi = p.gid(i);
@@ -128,13 +131,8 @@ void prepare_pairs(const Space& space, const ContactTable<Real>& table, const Pa
           const int j = nbr(k);
           if (!pairs_once) touched(k) = 1;  // a new list: what a pair left behind is cleared at its first apart step
           const bool i_is_a = k >= first_higher;
-          const int a = i_is_a ? i : j, b = i_is_a ? j : i;
-          const Real ra = p.radius(a), rb = p.radius(b);
-          const Real r_eff = ra * rb / (ra + rb);
-          kn(k) = hooke_kn(table.pair[p.species(a)][p.species(b)], r_eff, pair_mass(p.mass(a), p.mass(b)));
-          if (!pairs_once) continue;
           int m = -1;
-          if (j < n_local) {  // binary search for gid i in j's gid-sorted row
+          if (pairs_once && j < n_local) {  // binary search for gid i in j's gid-sorted row
             int lo = offsets(j), hi = offsets(j + 1) - 1;
             while (lo <= hi) {
               const int mid = (lo + hi) / 2;
@@ -143,8 +141,16 @@ void prepare_pairs(const Space& space, const ContactTable<Real>& table, const Pa
               else { m = mid; break; }
             }
           }
-          mirror(k) = m;
-          if (m < 0 && !i_is_a) ++n_lower_ghosts;
+          if (pairs_once) mirror(k) = m;
+          if (pairs_once && m < 0 && !i_is_a) ++n_lower_ghosts;
+          if (pairs_once && m >= 0 && !i_is_a) {  // "once" evaluates this pair from j's row: its kn is never read
+            kn(k) = not_read;
+            continue;
+          }
+          const int a = i_is_a ? i : j, b = i_is_a ? j : i;
+          const Real ra = p.radius(a), rb = p.radius(b);
+          const Real r_eff = ra * rb / (ra + rb);
+          kn(k) = hooke_kn(table.pair[p.species(a)][p.species(b)], r_eff, pair_mass(p.mass(a), p.mass(b)));
         }
         if (pairs_once) lower_ghosts(i) = n_lower_ghosts;
       });

@@ -7,6 +7,7 @@
 // carried to the new list by matching (owner, neighbor gid) pairs.
 #pragma once
 #include "bin.hpp"
+#include "math.hpp"
 #ifdef TUMBLER_HAVE_KOKKOS_KERNELS
 #include <KokkosKernels_SparseUtils.hpp>
 #endif
@@ -78,30 +79,47 @@ KOKKOS_FORCEINLINE_FUNCTION PairGeometry<Real> pair_geometry(Real length, const 
   return g;
 }
 
-// Loop over the 27 cells around entry i's cell and call fn(j) for every
-// entry j != i inside the pair cutoff r_i + r_j + skin.
+// Call fn(j) for every entry j != i inside the pair cutoff r_i + r_j + skin.
+// Scans the cells that overlap the ball of radius reach = r_i + r_max + skin
+// around i (r_max: the largest radius binned), skipping those whose box lies
+// wholly outside it; edge cells, which also hold the clamped strays, reach
+// to infinity outward. With cells finer than the largest cutoff (the
+// simulation's search grid) this scans a few times the ball's volume instead
+// of 27 cells sized for two large spheres: in a bidisperse bed a small
+// sphere's 27 coarse cells hold about 40 times its neighbors.
 template <class Real, class Space, class Fn>
 KOKKOS_INLINE_FUNCTION void for_each_candidate(const CellGrid<Real>& g, const Bins<Space>& bins,
                                                const Particles<Real, Space>& p, Real length,
-                                               Real skin, int i, Fn&& fn) {
+                                               Real skin, Real r_max, int i, Fn&& fn) {
   const Real xi = p.x(i, 0) + Real(p.image(i)) * length, yi = p.x(i, 1), zi = p.x(i, 2);
   const Real ri = p.radius(i);
-  const int cx = g.coord(0, xi), cy = g.coord(1, yi), cz = g.coord(2, zi);
-  for (int ax = cx - 1; ax <= cx + 1; ++ax) {
-    if (ax < 0 || ax >= g.n[0]) continue;
-    for (int ay = cy - 1; ay <= cy + 1; ++ay) {
-      if (ay < 0 || ay >= g.n[1]) continue;
-      for (int az = cz - 1; az <= cz + 1; ++az) {
-        if (az < 0 || az >= g.n[2]) continue;
-        const int c = g.index(ax, ay, az);
-        for (int a = bins.offsets(c); a < bins.offsets(c + 1); ++a) {
-          const int j = bins.entries(a);
-          if (j == i) continue;
-          const Real dx = xi - (p.x(j, 0) + Real(p.image(j)) * length);
-          const Real dy = yi - p.x(j, 1), dz = zi - p.x(j, 2);
-          const Real cut = ri + p.radius(j) + skin;
-          if (dx * dx + dy * dy + dz * dz < cut * cut) fn(j);
-        }
+  const Real pos[3] = {xi, yi, zi};
+  const Real reach = ri + r_max + skin;
+  const Real reach_sq = reach * reach * Real(1.0001);  // never skip a cell by a rounding
+  int c_lo[3], c_hi[3];
+  for (int d = 0; d < 3; ++d) { c_lo[d] = g.coord(d, pos[d] - reach); c_hi[d] = g.coord(d, pos[d] + reach); }
+  // squared distance from i to cell a's slab along axis d (0 inside it)
+  const auto gap_sq = [&](int d, int a) {
+    const Real lo = g.lo[d] + Real(a) * g.cell_size[d], hi = lo + g.cell_size[d];
+    const Real gap = (a > 0 && pos[d] < lo) ? lo - pos[d] : ((a < g.n[d] - 1 && pos[d] > hi) ? pos[d] - hi : Real(0));
+    return gap * gap;
+  };
+  for (int ax = c_lo[0]; ax <= c_hi[0]; ++ax) {
+    const Real gx = gap_sq(0, ax);
+    for (int ay = c_lo[1]; ay <= c_hi[1]; ++ay) {
+      const Real gxy = gx + gap_sq(1, ay);
+      if (gxy > reach_sq) continue;
+      // the column's cells along z that the ball reaches are consecutive
+      // (rows of cells: z fastest), so their entries are one run
+      const Real half = tsqrt(reach_sq - gxy);
+      const int z_lo = g.coord(2, zi - half), z_hi = g.coord(2, zi + half);
+      for (int a = bins.offsets(g.index(ax, ay, z_lo)), a_end = bins.offsets(g.index(ax, ay, z_hi) + 1); a < a_end; ++a) {
+        const int j = bins.entries(a);
+        if (j == i) continue;
+        const Real dx = xi - (p.x(j, 0) + Real(p.image(j)) * length);
+        const Real dy = yi - p.x(j, 1), dz = zi - p.x(j, 2);
+        const Real cut = ri + p.radius(j) + skin;
+        if (dx * dx + dy * dy + dz * dz < cut * cut) fn(j);
       }
     }
   }
@@ -140,10 +158,14 @@ void build_neighbor_list(const Space& space, const CellGrid<Real>& grid, const B
   if (int(out.offsets.extent(0)) < n + 1)
     out.offsets = Kokkos::View<int*, Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::offsets"), n + n / 4 + 16);
   auto offsets = out.offsets;
+  Real r_max = 0;
+  Kokkos::parallel_reduce(
+      "tumbler::neighbor::max_radius", Kokkos::RangePolicy<Space>(space, 0, p.n_total()),
+      KOKKOS_LAMBDA(int e, Real& m) { m = p.radius(e) > m ? p.radius(e) : m; }, Kokkos::Max<Real>(r_max));
   Kokkos::parallel_for(
       "tumbler::neighbor::count", Kokkos::RangePolicy<Space>(space, 0, n), KOKKOS_LAMBDA(int i) {
         int c = 0;
-        for_each_candidate(grid, bins, p, length, skin, i, [&](int) { ++c; });
+        for_each_candidate(grid, bins, p, length, skin, r_max, i, [&](int) { ++c; });
         offsets(i + 1) = c;
       });
   int total = 0;
@@ -176,7 +198,7 @@ void build_neighbor_list(const Space& space, const CellGrid<Real>& grid, const B
       "tumbler::neighbor::fill_sort_carry", Kokkos::RangePolicy<Space>(space, 0, n), KOKKOS_LAMBDA(int i) {
         const int begin = offsets(i);
         int k = begin;
-        for_each_candidate(grid, bins, p, length, skin, i, [&](int j) {
+        for_each_candidate(grid, bins, p, length, skin, r_max, i, [&](int j) {
           nbr(k) = j;
           nbr_gid(k) = p.gid(j);
           ++k;

@@ -104,8 +104,16 @@ TEMPLATE_LIST_TEST_CASE("neighbor list equals a brute-force search with periodic
   plan_periodic_halo(TestType(), length, range, p, halo);
   p.n_ghost = halo.n;
   refresh_self_halo(TestType(), halo, p, true);
-  const double lo[3] = {-2 * range, -big_r, -big_r}, hi[3] = {length + 2 * range, big_r, big_r};
-  const CellGrid<double> grid = make_grid(lo, hi, range);
+  // the grid ends inside the bed radially (particles reach 0.7 big_r, the grid 0.4 big_r), so
+  // some particles lie outside it and are clamped into the edge cells, as
+  // strays are in a run
+  const double lo[3] = {-2 * range, -0.4 * big_r, -0.4 * big_r}, hi[3] = {length + 2 * range, 0.4 * big_r, 0.4 * big_r};
+  // cells as the simulation makes them (the largest cutoff), and finer ones,
+  // where the search reaches over several cells and skips those outside
+  // each particle's ball
+  const double cells_per_range = GENERATE(1.0, 3.0);
+  CAPTURE(cells_per_range);
+  const CellGrid<double> grid = make_grid(lo, hi, range / cells_per_range);
   Bins<TestType> bins;
   bin_particles(TestType(), grid, length, p, p.n_total(), bins);
   NeighborList<double, TestType> none, list;
