@@ -10,6 +10,9 @@ A variant is NAME=[BINARY][:KEY=VALUE,KEY=VALUE...], e.g.
     native=build/tumbler  generic=build-generic/tumbler
 (an empty BINARY is build/tumbler). Prints each run's particle-steps/s and,
 per variant, the best and the mean; the first variant is the baseline.
+With --stage NAME (a stage of tumbler's --profile table, e.g.
+rebuild::neighbor) the runs are fenced and that stage's seconds are
+reported too (fastest and mean, and against the baseline).
 """
 import argparse
 import os
@@ -33,22 +36,33 @@ def main():
     ap.add_argument("--rounds", type=int, default=5)
     ap.add_argument("--settle", type=float, default=0.25)
     ap.add_argument("--work", default=os.path.join(ROOT, "runs", "perf"))
+    ap.add_argument("--stage", help="also report this fenced stage's seconds (runs with --profile)")
     a = ap.parse_args()
     env = OMP_ENV
     name, settled = settled_bed_for(a.scene, a.work, a.settle, tag="ab")
     variants = [parse(v) for v in a.variants]
     rates = {v[0]: [] for v in variants}
+    stage = {v[0]: [] for v in variants}
     for _ in range(a.rounds):
         for vname, binary, extra in variants:
-            r = restart_run(settled, a.steps, os.path.join(a.work, name + "-ab"), extra, env=env, binary=binary)
+            r = restart_run(settled, a.steps, os.path.join(a.work, name + "-ab"), extra, env=env, binary=binary,
+                            profile=bool(a.stage))
             rates[vname].append(r["rate"])
-            print(f"[ab] {vname}: {r['rate']:.4g} particle-steps/s", flush=True)
+            if a.stage:
+                stage[vname].append(r["stages"].get(a.stage, float("nan")))
+            print(f"[ab] {vname}: {r['rate']:.4g} particle-steps/s"
+                  + (f", {a.stage} {stage[vname][-1]:.4g} s" if a.stage else ""), flush=True)
     base = variants[0][0]
     print(f"\n{machine()}; {name}, {a.steps} steps from a bed settled {a.settle} s, {a.rounds} alternating rounds")
     for vname, _, _ in variants:
         best, mean = max(rates[vname]), statistics.mean(rates[vname])
         print(f"{vname:>12}: best {best:.4g}, mean {mean:.4g} particle-steps/s"
               f" ({best / max(rates[base]):.3f}x / {mean / statistics.mean(rates[base]):.3f}x {base})")
+    if a.stage:
+        for vname, _, _ in variants:
+            fast, mean = min(stage[vname]), statistics.mean(stage[vname])
+            print(f"{vname:>12}: {a.stage} fastest {fast:.4g} s, mean {mean:.4g} s"
+                  f" ({min(stage[base]) / fast:.3f}x / {statistics.mean(stage[base]) / mean:.3f}x {base}, as speed)")
 
 
 if __name__ == "__main__":
