@@ -7,7 +7,8 @@
 For each scene: tumbler inserts the particles and settles them under gravity
 with the drum turning (--settle seconds); from that state (positions,
 velocities, spins) both codes run the same number of steps with the same
-contact model, wall, time step and skin: tumbler on all cores (OpenMP),
+contact model, wall, time step and skin: tumbler on all cores (OpenMP;
+OMP_NUM_THREADS=1 with --np 1 compares one core each),
 LIGGGHTS on --np MPI ranks (perf/liggghts/run.py, meshed rotating wall).
 The two codes take turns (tumbler, LIGGGHTS, tumbler, ... --repeat rounds),
 so that the shared machine's slow and fast periods hit both alike; the
@@ -89,8 +90,9 @@ def main():
     with open(os.path.join(a.out, "bench.md"), "w") as f:
         f.write(f"Measured {stamp} on {host}; {a.steps} steps from a bed settled {a.settle} s; "
                 f"{a.repeat} alternating rounds, fastest of each code.\n\n")
-        f.write("| scene | particles | tumbler (OpenMP, all cores) | LIGGGHTS 3.8 (%d ranks) | ratio of fastest | "
-                "ratio per round |\n|---|---|---|---|---|---|\n" % a.np)
+        threads = os.environ["OMP_NUM_THREADS"] + " threads" if "OMP_NUM_THREADS" in os.environ else "all cores"
+        f.write("| scene | particles | tumbler (OpenMP, %s) | LIGGGHTS 3.8 (%d ranks) | ratio of fastest | "
+                "ratio per round |\n|---|---|---|---|---|---|\n" % (threads, a.np))
         for t, l in zip(rows[0::2], rows[1::2]):
             ratio = float(t["particle_steps_per_second"]) / float(l["particle_steps_per_second"])
             per_round = t["note"].split("round ratios ")[1].split(";")[0]
