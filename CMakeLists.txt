@@ -138,6 +138,13 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
 endif()
 set_target_properties(tumbler_pair_model PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
+# The cost of one small kernel, launch and join included (perf/launch_cost.cpp):
+# OMP_NUM_THREADS=2 build/tumbler_launch_cost [n] [repeats]
+add_executable(tumbler_launch_cost perf/launch_cost.cpp)
+target_link_libraries(tumbler_launch_cost PRIVATE Kokkos::kokkos)
+target_compile_options(tumbler_launch_cost PRIVATE ${TUMBLER_WARNINGS})
+set_target_properties(tumbler_launch_cost PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
 # configure-time summary
 message(STATUS "tumbler ${PROJECT_VERSION}: Kokkos ${Kokkos_VERSION} at ${Kokkos_DIR}")
 message(STATUS "tumbler: Kokkos devices: ${Kokkos_DEVICES}")
