@@ -6,7 +6,9 @@
 #     (GPU_CHECK_SCENES, GPU_CHECK_SETTLE, GPU_CHECK_1M=0 trim the rest, for a dry run)
 #  2. speed: bench_20k and bench_50k settled on the GPU (0.25 s), then 2000
 #     steps timed with evaluate_pairs = both and = once (--profile splits);
-#  3. scale: paper_1m (about 970k particles) inserted and run 1000 steps.
+#  3. scale: paper_1m (about 970k particles) inserted and run 1000 steps;
+#  and first, a kernel's launch cost at the demo's and bench_20k's sizes
+#  (tumbler_launch_cost, when the kit has it).
 # Logs and a summary go to $OUT (the device tool's folder) or runs/gpu-check.
 #
 # Here (no GPU needed):   TUMBLER_CUDA=1 scripts/test     (builds build-cuda/tumbler)
@@ -41,19 +43,30 @@ log() { echo "$*" | tee -a "$out/summary.txt"; }
 log "== $(date -u '+%F %T') $(nvidia-smi --query-gpu=name,driver_version --format=csv,noheader 2>/dev/null | head -1)"
 tum info 2>&1 | tee "$out/info.txt" | grep -E "^(tumbler|Kokkos|backends|default)" | tee -a "$out/summary.txt"
 
+# a kernel's launch and join against its work (perf/launch_cost.cpp)
+if [ -x "$kit/bin/tumbler_launch_cost" ]; then
+  for n in 3415 19322; do
+    "$kit/run" tumbler_launch_cost $n 20000 >"$work/launch.log" 2>&1
+    cat "$work/launch.log" >>"$out/launch_cost.log"
+    log "launch cost, n = $n (us per call): $(grep -E '^\| [a-z].*\| [0-9.]+ \|$' "$work/launch.log" | awk -F'|' '{printf "%s:%s;", $2, $3}')"
+  done
+fi
+
 # 1. parity with the OpenMP reference
 tum run inputs/ci.toml --out "$work/ci" --force --max-steps $ref_steps --set time.duration=1 \
   --set output.series_every=1 "${common[@]}" >"$out/ci.log" 2>&1
-python3 - "$kit/ref" "$work/ci" <<'PY' 2>&1 | tee -a "$out/summary.txt"
-import glob, sys, h5py, numpy as np
-def final(run):  # the end-of-run checkpoint, in global-id order
-    path = sorted(glob.glob(run + "/checkpoint-*.h5"))[-1]
-    f = h5py.File(path, "r"); order = np.argsort(f["gid"][:])
-    return {k: f[k][:][order] for k in ("x", "v", "w")}, path.rsplit("-", 1)[1].split(".")[0]
-a, sa = final(sys.argv[1]); b, sb = final(sys.argv[2])
-print(f"parity ci.toml step {int(sa)} (OpenMP) vs {int(sb)} (CUDA): " + ", ".join(
-    f"max |d{k}| = {np.abs(a[k] - b[k]).max():.3g}" for k in a) + f" (max |v| = {np.abs(a['v']).max():.3g} m/s)")
-PY
+# (the CUDA run's final state also goes to $OUT, so the comparison can be
+# made back here if the device machine has no Python with h5py)
+mkdir -p "$out/ci-final" && cp "$(ls "$work"/ci/checkpoint-*.h5 | tail -1)" "$out/ci-final/" 2>/dev/null
+py=""
+for candidate in /usr/bin/python3 python3; do
+  if "$candidate" -c "import h5py, numpy" 2>/dev/null; then py=$candidate; break; fi
+done
+if [ -n "$py" ]; then
+  "$py" perf/parity.py "$kit/ref" "$work/ci" 2>&1 | tee -a "$out/summary.txt"
+else
+  log "parity: no Python with h5py here; back on the build machine: perf/parity.py .gpu-kit/ref OUT/ci-final"
+fi
 
 # 2. speed, both strategies, from beds settled on the GPU
 for scene in $scenes; do
