@@ -26,9 +26,10 @@ million=${GPU_CHECK_1M:-1}
 common=(--set output.snapshot_every=0 --set output.checkpoint_every=0 --set output.checkpoint_wall_seconds=0)
 
 if [ "${1:-}" = "--reference" ]; then
-  [ -x build/tumbler ] || { echo "gpu_check: build/tumbler missing (scripts/build)" >&2; exit 1; }
+  ref_bin=${TUMBLER_REFERENCE_BINARY:-build/tumbler}  # the OpenMP build
+  [ -x "$ref_bin" ] || { echo "gpu_check: $ref_bin missing (scripts/build)" >&2; exit 1; }
   [ -d "$kit" ] || { echo "gpu_check: run scripts/gpu-kit first" >&2; exit 1; }
-  OMP_PROC_BIND=spread OMP_PLACES=threads build/tumbler run inputs/ci.toml --out "$kit/ref" --force \
+  OMP_PROC_BIND=spread OMP_PLACES=threads "$ref_bin" run inputs/ci.toml --out "$kit/ref" --force \
     --max-steps $ref_steps --set time.duration=1 --set output.series_every=1 "${common[@]}" | tail -2
   exit
 fi
