@@ -83,10 +83,11 @@ KOKKOS_FORCEINLINE_FUNCTION PairGeometry<Real> pair_geometry(Real length, const 
 // Scans the cells that overlap the ball of radius reach = r_i + r_max + skin
 // around i (r_max: the largest radius binned), skipping those whose box lies
 // wholly outside it; edge cells, which also hold the clamped strays, reach
-// to infinity outward. With cells finer than the largest cutoff (the
-// simulation's search grid) this scans a few times the ball's volume instead
-// of 27 cells sized for two large spheres: in a bidisperse bed a small
-// sphere's 27 coarse cells hold about 40 times its neighbors.
+// to infinity outward. The simulation's cells are as large as the largest
+// cutoff, so in a bidisperse bed a small sphere's 27 cells hold about 40
+// times its neighbors, and the ball prunes some of them; finer cells
+// measured slower (README Performance). Any grid works: with rows of cells
+// a column's cells along z are one run of entries, with Z-order cell by cell.
 template <class Real, class Space, class Fn>
 KOKKOS_INLINE_FUNCTION void for_each_candidate(const CellGrid<Real>& g, const Bins<Space>& bins,
                                                const Particles<Real, Space>& p, Real length,
@@ -109,18 +110,25 @@ KOKKOS_INLINE_FUNCTION void for_each_candidate(const CellGrid<Real>& g, const Bi
     for (int ay = c_lo[1]; ay <= c_hi[1]; ++ay) {
       const Real gxy = gx + gap_sq(1, ay);
       if (gxy > reach_sq) continue;
-      // the column's cells along z that the ball reaches are consecutive
-      // (rows of cells: z fastest), so their entries are one run
       const Real half = tsqrt(reach_sq - gxy);
       const int z_lo = g.coord(2, zi - half), z_hi = g.coord(2, zi + half);
-      for (int a = bins.offsets(g.index(ax, ay, z_lo)), a_end = bins.offsets(g.index(ax, ay, z_hi) + 1); a < a_end; ++a) {
-        const int j = bins.entries(a);
-        if (j == i) continue;
-        const Real dx = xi - (p.x(j, 0) + Real(p.image(j)) * length);
-        const Real dy = yi - p.x(j, 1), dz = zi - p.x(j, 2);
-        const Real cut = ri + p.radius(j) + skin;
-        if (dx * dx + dy * dy + dz * dz < cut * cut) fn(j);
-      }
+      const auto scan = [&](int a, int a_end) {
+        for (; a < a_end; ++a) {
+          const int j = bins.entries(a);
+          if (j == i) continue;
+          const Real dx = xi - (p.x(j, 0) + Real(p.image(j)) * length);
+          const Real dy = yi - p.x(j, 1), dz = zi - p.x(j, 2);
+          const Real cut = ri + p.radius(j) + skin;
+          if (dx * dx + dy * dy + dz * dz < cut * cut) fn(j);
+        }
+      };
+      if (g.bits[0] + g.bits[1] + g.bits[2] == 0)  // rows of cells, z fastest: the column's cells are consecutive
+        scan(bins.offsets(g.index(ax, ay, z_lo)), bins.offsets(g.index(ax, ay, z_hi) + 1));
+      else
+        for (int az = z_lo; az <= z_hi; ++az) {
+          const int c = g.index(ax, ay, az);
+          scan(bins.offsets(c), bins.offsets(c + 1));
+        }
     }
   }
 }

@@ -108,12 +108,15 @@ TEMPLATE_LIST_TEST_CASE("neighbor list equals a brute-force search with periodic
   // some particles lie outside it and are clamped into the edge cells, as
   // strays are in a run
   const double lo[3] = {-2 * range, -0.4 * big_r, -0.4 * big_r}, hi[3] = {length + 2 * range, 0.4 * big_r, 0.4 * big_r};
-  // cells as the simulation makes them (the largest cutoff), and finer ones,
-  // where the search reaches over several cells and skips those outside
-  // each particle's ball
+  // cells as the simulation makes them (the largest cutoff, in rows), finer
+  // ones, where the search reaches over several cells and skips those
+  // outside each particle's ball, and cells numbered in Z-order (no
+  // consecutive columns)
   const double cells_per_range = GENERATE(1.0, 3.0);
-  CAPTURE(cells_per_range);
-  const CellGrid<double> grid = make_grid(lo, hi, range / cells_per_range);
+  const bool z_order = GENERATE(false, true);
+  CAPTURE(cells_per_range, z_order);
+  const CellGrid<double> rows = make_grid(lo, hi, range / cells_per_range);
+  const CellGrid<double> grid = z_order ? z_ordered(rows) : rows;
   Bins<TestType> bins;
   bin_particles(TestType(), grid, length, p, p.n_total(), bins);
   NeighborList<double, TestType> none, list;
