@@ -129,23 +129,26 @@ void prepare_pairs(const Space& space, const ContactTable<Real>& table, const Pa
         int n_lower_ghosts = 0;
         for (int k = offsets(i); k < offsets(i + 1); ++k) {
           const int j = nbr(k);
-          if (!pairs_once) touched(k) = 1;  // a new list: what a pair left behind is cleared at its first apart step
           const bool i_is_a = k >= first_higher;
-          int m = -1;
-          if (pairs_once && j < n_local) {  // binary search for gid i in j's gid-sorted row
-            int lo = offsets(j), hi = offsets(j + 1) - 1;
-            while (lo <= hi) {
-              const int mid = (lo + hi) / 2;
-              if (nbr_gid(mid) < gi) lo = mid + 1;
-              else if (nbr_gid(mid) > gi) hi = mid - 1;
-              else { m = mid; break; }
+          if (pairs_once) {
+            int m = -1;
+            if (j < n_local) {  // binary search for gid i in j's gid-sorted row
+              int lo = offsets(j), hi = offsets(j + 1) - 1;
+              while (lo <= hi) {
+                const int mid = (lo + hi) / 2;
+                if (nbr_gid(mid) < gi) lo = mid + 1;
+                else if (nbr_gid(mid) > gi) hi = mid - 1;
+                else { m = mid; break; }
+              }
             }
-          }
-          if (pairs_once) mirror(k) = m;
-          if (pairs_once && m < 0 && !i_is_a) ++n_lower_ghosts;
-          if (pairs_once && m >= 0 && !i_is_a) {  // "once" evaluates this pair from j's row: its kn is never read
-            kn(k) = not_read;
-            continue;
+            mirror(k) = m;
+            if (!i_is_a && m < 0) ++n_lower_ghosts;
+            if (!i_is_a && m >= 0) {  // evaluated from j's row: this slot's kn is never read
+              kn(k) = not_read;
+              continue;
+            }
+          } else {
+            touched(k) = 1;  // a new list: what a pair left behind is cleared at its first apart step
           }
           const int a = i_is_a ? i : j, b = i_is_a ? j : i;
           const Real ra = p.radius(a), rb = p.radius(b);

@@ -157,6 +157,13 @@ struct Model {
     }
   }
 
+  // rows [row, upto) are finished: store the running row sum (then zeros)
+  // as their upper-part sums; returns the first unfinished row
+  int close_rows(int row, int upto, double* row_sum) {
+    for (; row < upto; ++row)
+      for (int e = 0; e < 6; ++e) { row_sums[6 * row + e] = row_sum[e]; row_sum[e] = 0; }
+    return row;
+  }
   // 1. the law alone, on inputs gathered once beforehand
   double law_only(std::vector<Lanes>& pre) {
     double sum = 0;
@@ -206,8 +213,7 @@ struct Model {
       law_on_lanes(b, c, dt);
       for (int l = 0; l < fill; ++l) {
         if (!tumbler_bookkeeping) { scatter(b, l, row_of[q0 + l], slot_of[q0 + l]); continue; }
-        for (; row < row_of[q0 + l]; ++row)
-          for (int e = 0; e < 6; ++e) { row_sums[6 * row + e] = row_sum[e]; row_sum[e] = 0; }
+        row = close_rows(row, row_of[q0 + l], row_sum);
         share(b, l, slot_of[q0 + l], row_sum, in_pair_order);
       }
     }
@@ -265,15 +271,13 @@ struct Model {
           for (int l = 0; l < fill; ++l) load(b, l, touch_row[q0 + l], touch_slot[q0 + l]);
           law_on_lanes(b, c, dt);
           for (int l = 0; l < fill; ++l) {
-            for (; next_to_end < touch_row[q0 + l]; ++next_to_end)
-              for (int e = 0; e < 6; ++e) { row_sums[6 * next_to_end + e] = row_sum[e]; row_sum[e] = 0; }
+            next_to_end = close_rows(next_to_end, touch_row[q0 + l], row_sum);
             share(b, l, touch_slot[q0 + l], row_sum, false);
             if (images_and_flags) touched[touch_slot[q0 + l]] = 1;
           }
         }
       }
-      for (; next_to_end < last; ++next_to_end)
-        for (int e = 0; e < 6; ++e) { row_sums[6 * next_to_end + e] = row_sum[e]; row_sum[e] = 0; }
+      close_rows(next_to_end, last, row_sum);
     }
     if (!walls) return sum_shares(false);
     const double cyl_radius = 0.03, omega = 15 * 2 * 3.14159265358979323846 / 60;
