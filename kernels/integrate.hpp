@@ -9,21 +9,34 @@ namespace tumbler {
 
 // First half kick + drift over owned particles. Returns the largest squared
 // displacement since the last neighbor build (drives the rebuild decision).
-template <class Space, class Real>
-Real integrate_first_half(const Space& space, Real dt, const Particles<Real, Space>& p) {
+// With last_kick_pending, the previous step's second half kick (same forces)
+// comes first in the same pass: the same operations in the same order as
+// integrate_second_half followed by this kernel, so bitwise the split
+// sequence, with one pass over the particles instead of two.
+template <bool LastKickPending, class Space, class Real>
+Real kick_drift(const Space& space, Real dt, const Particles<Real, Space>& p) {
   const Real half_dt = Real(0.5) * dt;
   Real max_disp_sq = 0;
   Kokkos::parallel_reduce(
-      "tumbler::integrate::first_half", Kokkos::RangePolicy<Space>(space, 0, p.n_local),
+      LastKickPending ? "tumbler::integrate::both_halves" : "tumbler::integrate::first_half",
+      Kokkos::RangePolicy<Space>(space, 0, p.n_local),
       KOKKOS_LAMBDA(int i, Real& acc) {
         const Real m = p.mass(i), r = p.radius(i);
         const Real kick = half_dt / m;
         const Real kick_rot = half_dt / (Real(0.4) * m * r * r);
         Real disp_sq = 0;
         for (int d = 0; d < 3; ++d) {
-          p.v(i, d) += kick * p.f(i, d);
-          p.w(i, d) += kick_rot * p.t(i, d);
-          p.x(i, d) += dt * p.v(i, d);
+          Real v = p.v(i, d), w = p.w(i, d);
+          const Real f = p.f(i, d), t = p.t(i, d);
+          if (LastKickPending) {
+            v += kick * f;
+            w += kick_rot * t;
+          }
+          v += kick * f;
+          w += kick_rot * t;
+          p.v(i, d) = v;
+          p.w(i, d) = w;
+          p.x(i, d) += dt * v;
           const Real u = p.x(i, d) - p.x_build(i, d);
           disp_sq += u * u;
         }
@@ -31,6 +44,11 @@ Real integrate_first_half(const Space& space, Real dt, const Particles<Real, Spa
       },
       Kokkos::Max<Real>(max_disp_sq));
   return max_disp_sq;
+}
+
+template <class Space, class Real>
+Real integrate_first_half(const Space& space, Real dt, const Particles<Real, Space>& p, bool last_kick_pending = false) {
+  return last_kick_pending ? kick_drift<true>(space, dt, p) : kick_drift<false>(space, dt, p);
 }
 
 template <class Space, class Real>

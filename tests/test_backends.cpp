@@ -26,6 +26,43 @@ TEMPLATE_LIST_TEST_CASE("a Kokkos kernel runs on every backend", "[backend]", En
   CHECK(disp_sq == Approx(3 * 0.25 * 0.25));         // x += dt v = 0.25 per axis
 }
 
+TEMPLATE_LIST_TEST_CASE("the fused second half + first half kick is bitwise the two kernels in turn", "[backend][bitwise]",
+                        EnabledBackends) {
+  const int n = 257;
+  Particles<double, TestType> split, fused;
+  for (auto* p : {&split, &fused}) { p->reserve(n, false); p->n_local = n; }
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  auto fill = [&](auto view, double scale, double offset) {
+    auto h = Kokkos::create_mirror_view(view);
+    for (std::size_t i = 0; i < h.extent(0); ++i)
+      for (std::size_t d = 0; d < h.extent(1); ++d) h(i, d) = offset + scale * u(rng);
+    Kokkos::deep_copy(view, h);
+  };
+  fill(split.x, 0.01, 0.05); fill(split.x_build, 0.01, 0.05); fill(split.v, 0.3, 0);
+  fill(split.w, 30, 0); fill(split.f, 1e-2, 0); fill(split.t, 1e-5, 0);
+  auto hm = Kokkos::create_mirror_view(split.mass);
+  auto hr = Kokkos::create_mirror_view(split.radius);
+  for (int i = 0; i < n; ++i) { hr(i) = 1e-3 * (1.5 + u(rng)); hm(i) = 2500 * 4.18879 * hr(i) * hr(i) * hr(i); }
+  Kokkos::deep_copy(split.mass, hm); Kokkos::deep_copy(split.radius, hr);
+  for (auto pair : {std::make_pair(fused.x, split.x), std::make_pair(fused.x_build, split.x_build),
+                    std::make_pair(fused.v, split.v), std::make_pair(fused.w, split.w),
+                    std::make_pair(fused.f, split.f), std::make_pair(fused.t, split.t)})
+    Kokkos::deep_copy(pair.first, pair.second);
+  Kokkos::deep_copy(fused.mass, split.mass); Kokkos::deep_copy(fused.radius, split.radius);
+  const double dt = 2e-6;
+  integrate_second_half(TestType(), dt, split);
+  const double d_split = integrate_first_half(TestType(), dt, split);
+  const double d_fused = integrate_first_half(TestType(), dt, fused, true);
+  CHECK(d_split == d_fused);
+  for (auto pair : {std::make_pair(fused.x, split.x), std::make_pair(fused.v, split.v), std::make_pair(fused.w, split.w)}) {
+    auto a = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), pair.first);
+    auto b = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), pair.second);
+    for (int i = 0; i < n; ++i)
+      for (int d = 0; d < 3; ++d) REQUIRE(a(i, d) == b(i, d));
+  }
+}
+
 namespace {
 Scene small_tumbler() {
   return make_scene({"seed=3", "tumbler.diameter=0.04", "tumbler.length=0.03", "tumbler.rpm=30.0", "tumbler.fill=0.3",

@@ -117,6 +117,25 @@ TEST_CASE("a float build of the pipeline runs", "[pipeline][float]") {
   CHECK(worst < 1e-3);  // same physics, differences from chaos and rounding only
 }
 
+TEMPLATE_LIST_TEST_CASE("a step's second half kick left pending for the next step gives bitwise the trajectory of one "
+                        "applied at once", "[pipeline][integrate]", EnabledBackends) {
+  const Scene s = walled_bed({"tumbler.ends=periodic", "tumbler.length=0.024"});
+  const HostParticles initial = insert_particles(s);
+  Simulation<double, TestType> pending(s, initial), finished(s, initial);
+  for (int k = 0; k < 1500; ++k) {
+    pending.step();
+    finished.step();
+    finished.finish_step();  // the state complete after every step: no fused passes
+  }
+  const auto pa = pending.particles_by_gid(), pb = finished.particles_by_gid();
+  CHECK(pending.measure().n_contacts > 50);
+  CHECK(pending.n_rebuilds() > 1);
+  CHECK(pa.x == pb.x);
+  CHECK(pa.v == pb.v);
+  CHECK(pa.w == pb.w);
+  CHECK(histories(pending.snapshot()) == histories(finished.snapshot()));
+}
+
 TEMPLATE_LIST_TEST_CASE("evaluating each pair once gives bitwise the forces of evaluating it from both sides",
                         "[pipeline][strategy]", EnabledBackends) {
   for (const char* ends : {"walls", "periodic"}) {

@@ -223,7 +223,8 @@ void Simulation<Real, ExecSpace>::step() {
   const Space space;
   const Real dt = Real(scene_.dt);
   Real max_disp_sq = 0;
-  timed("integrate", [&] { max_disp_sq = integrate_first_half(space, dt, p_); });
+  timed("integrate", [&] { max_disp_sq = integrate_first_half(space, dt, p_, last_kick_pending_); });
+  last_kick_pending_ = false;
   if (slabs_.distributed()) {  // every rank rebuilds at the same steps
     double local = max_disp_sq, global = 0;
     MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_MAX, slabs_.comm);
@@ -240,11 +241,19 @@ void Simulation<Real, ExecSpace>::step() {
   wall_angle_ += omega_at(time()) * scene_.dt;  // rotation over this step
   ++step_;
   compute_forces_now();
-  timed("integrate", [&] { integrate_second_half(space, dt, p_); });
+  last_kick_pending_ = true;  // the second half kick rides on the next step's first pass
+}
+
+template <class Real, class ExecSpace>
+void Simulation<Real, ExecSpace>::finish_step() const {
+  if (!last_kick_pending_) return;
+  integrate_second_half(Space(), Real(scene_.dt), p_);
+  last_kick_pending_ = false;
 }
 
 template <class Real, class ExecSpace>
 void Simulation<Real, ExecSpace>::check_state() {
+  finish_step();
   const Space space;
   const FaultReport fault = find_fault(space, p_, Real(scene_.cyl_radius()), Real(scene_.length), !scene_.periodic);
   auto describe = [&](int i) {
@@ -280,6 +289,7 @@ void Simulation<Real, ExecSpace>::check_state() {
 
 template <class Real, class ExecSpace>
 StateMeasures<Real> Simulation<Real, ExecSpace>::measure() const {
+  finish_step();
   StateMeasures<Real> m = measure_state(Space(), p_, list_, Real(scene_.length));
   if (slabs_.distributed()) {
     double sums[2] = {m.kinetic_energy, m.wall_torque}, gsums[2];
@@ -317,6 +327,7 @@ StateSnapshot Simulation<Real, ExecSpace>::global_snapshot() const {
 
 template <class Real, class ExecSpace>
 StateSnapshot Simulation<Real, ExecSpace>::snapshot() const {
+  finish_step();
   StateSnapshot s;
   s.step = step_;
   s.wall_angle = wall_angle_;

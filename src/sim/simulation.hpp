@@ -5,7 +5,9 @@
 //      bin, rebuild the neighbor list and carry histories over
 //      otherwise refresh the ghost copies
 //   3. contact forces, walls, gravity (kernels/forces.hpp)
-//   4. second half kick
+//   4. second half kick: left pending and done by the next step's first
+//      kernel in the same pass (bitwise the same), or by finish_step(),
+//      which every accessor of the state calls first
 // Real is float or double; everything is on Kokkos' default execution space.
 #pragma once
 #include <map>
@@ -50,6 +52,9 @@ class Simulation {
 
   void step();
   void run_steps(long n) { for (long k = 0; k < n; ++k) step(); }
+  // Apply the last step's pending second half kick now (the accessors below
+  // do; const because it completes the step the state already stands for).
+  void finish_step() const;
 
   long step_count() const { return step_; }
   double time() const { return double(step_) * scene_.dt; }
@@ -73,12 +78,12 @@ class Simulation {
 
   void set_profiling(bool on) { profile_ = on; }
   const StageTimes& stage_times() const { return times_; }
-  const Particles<Real, Space>& particles() const { return p_; }
+  const Particles<Real, Space>& particles() const { finish_step(); return p_; }
   const NeighborList<Real, Space>& neighbor_list() const { return list_; }
   const ForceParams<Real>& force_params() const { return params_; }  // as of the last force evaluation
   const Scene& scene() const { return scene_; }
   // Rebuild now (tests: forced rebuild must not change the trajectory).
-  void force_rebuild() { rebuild(true, true, Real(scene_.skin)); }
+  void force_rebuild() { finish_step(); rebuild(true, true, Real(scene_.skin)); }
 
  private:
   void upload(const HostParticles& hp);
@@ -99,6 +104,7 @@ class Simulation {
   NeighborList<Real, Space> list_, spare_;
   Kokkos::View<int*, typename Space::memory_space> old_row_;
   long step_ = 0;
+  mutable bool last_kick_pending_ = false;  // step 4 not yet applied (see finish_step)
   long n_rebuilds_ = 0;
   double wall_angle_ = 0;
   bool profile_ = false;
