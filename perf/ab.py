@@ -18,7 +18,7 @@ import argparse
 import os
 import statistics
 
-from common import OMP_ENV, ROOT, TUMBLER, machine, restart_run, settled_bed_for
+from common import set_up, OMP_ENV, ROOT, TUMBLER, machine, restart_run, settled_bed_for
 
 
 def parse(spec):
@@ -38,6 +38,7 @@ def main():
     ap.add_argument("--work", default=os.path.join(ROOT, "runs", "perf"))
     ap.add_argument("--stage", help="also report this fenced stage's seconds (runs with --profile)")
     a = ap.parse_args()
+    set_up(peers=False)
     env = OMP_ENV
     name, settled = settled_bed_for(a.scene, a.work, a.settle, tag="ab")
     variants = [parse(v) for v in a.variants]

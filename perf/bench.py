@@ -25,7 +25,7 @@ import datetime
 import os
 import statistics
 
-from common import OMP_ENV, ROOT, machine, restart_run, run, settled_bed_for
+from common import set_up, OMP_ENV, ROOT, machine, restart_run, run, settled_bed_for
 
 
 def tumbler_run(scene, settled_dir, steps, out, profile, sets=()):
@@ -46,6 +46,7 @@ def main():
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                     help="scene override for the tumbler runs (e.g. neighbor.evaluate_pairs=once); repeatable")
     a = ap.parse_args()
+    set_up(peers=True)
     os.makedirs(a.out, exist_ok=True)
     os.makedirs(a.work, exist_ok=True)
     stamp = datetime.datetime.now().strftime("%Y-%m-%d %H:%M")

@@ -32,6 +32,16 @@ def machine():
     return f"{os.cpu_count()} cores, {cpu_model()}"
 
 
+def set_up(peers=False):
+    """What the benchmarks run, set up as the README's commands do it
+    (scripts/setup, scripts/build: each skipped when done); with peers also
+    the codes they compare against (Debian's liggghts)."""
+    for cmd in (["bash", os.path.join(ROOT, "scripts", "setup")] + (["--peers"] if peers else []),
+                ["bash", os.path.join(ROOT, "scripts", "build")]):
+        if subprocess.run(cmd).returncode != 0:
+            sys.exit(f"perf: set-up failed: {' '.join(cmd)}")
+
+
 # OpenMP placement for every timed run (one thread per core, spread).
 OMP_ENV = dict(os.environ, OMP_PROC_BIND="spread", OMP_PLACES="threads")
 

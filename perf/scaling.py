@@ -15,7 +15,7 @@ import argparse
 import datetime
 import os
 
-from common import ROOT, machine, restart_run, settle_bed
+from common import set_up, ROOT, machine, restart_run, settle_bed
 
 
 def settle(scene, out, seconds, extra):
@@ -36,6 +36,7 @@ def main():
     ap.add_argument("--out", default=os.path.join(ROOT, "perf", "results"))
     ap.add_argument("--work", default=os.path.join(ROOT, "runs", "perf"))
     a = ap.parse_args()
+    set_up(peers=False)
     os.makedirs(a.out, exist_ok=True)
     rows = []
     strong = os.path.join(a.work, "bench_20k-settled")

@@ -129,7 +129,7 @@ def main():
 
     exe = a.liggghts or shutil.which("liggghts") or shutil.which("lmp_auto")
     if not exe:
-        fail("no LIGGGHTS executable: install Debian's package (apt-get install liggghts) "
+        fail("no LIGGGHTS executable: install Debian's package (scripts/setup --peers, or apt-get install liggghts) "
              "or pass --liggghts")
     mpirun = shutil.which(a.mpirun)
     if not mpirun:
