@@ -33,6 +33,7 @@ struct Particles {
   View<Real* [3]> hist_end_lo, hist_end_hi;  // against the end plates (allocated only if used)
   View<Real*> wall_torque_x;     // axial torque the particle exerts on the cylinder
   View<Real*> overlap_ratio;     // largest wall overlap / radius this step (pairs: measure_state)
+  View<Real*> wall_kn;           // stiffness against a wall (set_wall_stiffness, at every rebuild)
 
   int n_local = 0;
   int n_ghost = 0;
@@ -52,7 +53,7 @@ struct Particles {
     Kokkos::resize(f, cap); Kokkos::resize(t, cap); Kokkos::resize(x_build, cap);
     Kokkos::resize(hist_cyl, cap);
     if (end_walls) { Kokkos::resize(hist_end_lo, cap); Kokkos::resize(hist_end_hi, cap); }
-    Kokkos::resize(wall_torque_x, cap); Kokkos::resize(overlap_ratio, cap);
+    Kokkos::resize(wall_torque_x, cap); Kokkos::resize(overlap_ratio, cap); Kokkos::resize(wall_kn, cap);
   }
 
  private:
@@ -71,6 +72,7 @@ struct Particles {
     }
     wall_torque_x = View<Real*>("tumbler::wall_torque_x", cap);
     overlap_ratio = View<Real*>("tumbler::overlap_ratio", cap);
+    wall_kn = View<Real*>("tumbler::wall_kn", cap);
   }
 };
 

@@ -3,9 +3,13 @@
 // p on the wall surface), and optional static flat end plates at x = 0 and
 // x = L. Same hooke + history law as pairs with R* = R_i, m* = m_i and the
 // wall's side of the contact arm zero (physics.md section 3). Each returns
-// the force and torque on the particle and updates its wall history.
+// the force and torque on the particle and updates its wall history. kn is
+// the particle's wall stiffness, hooke_kn(c, R_i, m_i): it depends only on
+// the particle, so callers keep it per particle (wall_stiffness) instead of
+// a pow() per contact per step.
 #pragma once
 #include "contact_law.hpp"
+#include "particles.hpp"
 
 namespace tumbler {
 
@@ -19,7 +23,7 @@ struct WallContact {
 };
 
 template <class Real, bool HasTangential>
-KOKKOS_FORCEINLINE_FUNCTION WallContact<Real> cylinder_contact(const ContactCoeffs<Real>& c, Real cyl_radius,
+KOKKOS_FORCEINLINE_FUNCTION WallContact<Real> cylinder_contact(const ContactCoeffs<Real>& c, Real kn, Real cyl_radius,
                                                           Real omega, Real dt, Vec3<Real> x, Vec3<Real> v,
                                                           Vec3<Real> w, Real r, Real m, Vec3<Real>& s) {
   WallContact<Real> out;
@@ -35,8 +39,9 @@ KOKKOS_FORCEINLINE_FUNCTION WallContact<Real> cylinder_contact(const ContactCoef
   const Vec3<Real> p{x.x, cyl_radius * e_r.y, cyl_radius * e_r.z};  // contact point on the wall
   const Vec3<Real> v_wall{0, -omega * p.z, omega * p.y};      // (omega, 0, 0) x p
   const Real arm = r - Real(0.5) * delta;
-  const ContactResult<Real> res = hooke_history<Real, HasTangential>(
-      c, r, m, delta, n, v - v_wall, arm, w, Real(0), Vec3<Real>{0, 0, 0}, dt, s);
+  const ContactResult<Real> res = hooke_history_k<Real, HasTangential>(
+      c.mu, c.kt_over_kn, c.gammat_over_gamman, kn, hooke_gamma_n(c, m, kn), delta, n, v - v_wall, arm, w, Real(0),
+      Vec3<Real>{0, 0, 0}, dt, s);
   s = res.history;
   out.force = res.force_i;
   out.torque = res.torque_i;
@@ -50,7 +55,7 @@ KOKKOS_FORCEINLINE_FUNCTION WallContact<Real> cylinder_contact(const ContactCoef
 // Flat static plate with unit normal `n` (pointing into the tumbler) at
 // distance `gap` from the particle centre.
 template <class Real, bool HasTangential>
-KOKKOS_INLINE_FUNCTION WallContact<Real> plate_contact(const ContactCoeffs<Real>& c, Vec3<Real> n, Real gap,
+KOKKOS_INLINE_FUNCTION WallContact<Real> plate_contact(const ContactCoeffs<Real>& c, Real kn, Vec3<Real> n, Real gap,
                                                        Real dt, Vec3<Real> v, Vec3<Real> w, Real r, Real m,
                                                        Vec3<Real>& s) {
   WallContact<Real> out;
@@ -60,14 +65,26 @@ KOKKOS_INLINE_FUNCTION WallContact<Real> plate_contact(const ContactCoeffs<Real>
     return out;
   }
   const Real arm = r - Real(0.5) * delta;
-  const ContactResult<Real> res = hooke_history<Real, HasTangential>(
-      c, r, m, delta, n, v, arm, w, Real(0), Vec3<Real>{0, 0, 0}, dt, s);
+  const ContactResult<Real> res = hooke_history_k<Real, HasTangential>(
+      c.mu, c.kt_over_kn, c.gammat_over_gamman, kn, hooke_gamma_n(c, m, kn), delta, n, v, arm, w, Real(0),
+      Vec3<Real>{0, 0, 0}, dt, s);
   s = res.history;
   out.force = res.force_i;
   out.torque = res.torque_i;
   out.overlap_ratio = delta / r;
   out.touching = true;
   return out;
+}
+
+// Every owned particle's wall stiffness (see above), from its species,
+// radius and mass; set at each neighbor rebuild, after the particles are
+// reordered or have migrated.
+template <class Space, class Real>
+void set_wall_stiffness(const Space& space, const ContactTable<Real>& table, const Particles<Real, Space>& p) {
+  Kokkos::parallel_for(
+      "tumbler::walls::stiffness", Kokkos::RangePolicy<Space>(space, 0, p.n_local), KOKKOS_LAMBDA(int i) {
+        p.wall_kn(i) = hooke_kn(table.wall[p.species(i)], p.radius(i), p.mass(i));
+      });
 }
 
 }  // namespace tumbler

@@ -240,7 +240,7 @@ struct Model {
   // the periodic image term and the touched flags; walls, gravity and the
   // particle's stores in the sum
   std::vector<int> image, touched;
-  std::vector<double> hist_cyl, wall_torque, wall_ratio;
+  std::vector<double> hist_cyl, wall_torque, wall_ratio, wall_kn;  // wall_kn: per particle, as the program
   double chunked(bool images_and_flags, bool walls) {
     constexpr int R = 32, B = 16 * W;
     const double length = 0.18;
@@ -289,7 +289,7 @@ struct Model {
       for (int e = 0; e < 6; ++e) acc[e] += row_sums[6 * i + e];
       Vec3<double> s_cyl{hist_cyl[3 * i], hist_cyl[3 * i + 1], hist_cyl[3 * i + 2]};
       const WallContact<double> cyl = cylinder_contact<double, true>(
-          c, cyl_radius, omega, dt, {bed.x[3 * i], bed.x[3 * i + 1], bed.x[3 * i + 2]},
+          c, wall_kn[i], cyl_radius, omega, dt, {bed.x[3 * i], bed.x[3 * i + 1], bed.x[3 * i + 2]},
           {bed.v[3 * i], bed.v[3 * i + 1], bed.v[3 * i + 2]}, {bed.w[3 * i], bed.w[3 * i + 1], bed.w[3 * i + 2]}, bed.r[i], bed.m[i], s_cyl);
       if (cyl.touching || hist_cyl[3 * i] != 0 || hist_cyl[3 * i + 1] != 0 || hist_cyl[3 * i + 2] != 0) {
         hist_cyl[3 * i] = s_cyl.x; hist_cyl[3 * i + 1] = s_cyl.y; hist_cyl[3 * i + 2] = s_cyl.z;
@@ -408,6 +408,7 @@ int main(int argc, char** argv) {
       ns_per_particle_step(bed.n, repeats, [&] { return m.two_pass(true, true) + m.sum_shares(true); }));
   m.image.assign(bed.n, 0); m.touched.assign(pairs.nbr.size(), 1);
   m.hist_cyl.assign(3 * bed.n, 0.0); m.wall_torque.assign(bed.n, 0.0); m.wall_ratio.assign(bed.n, 0.0);
+  for (int i = 0; i < bed.n; ++i) m.wall_kn.push_back(hooke_kn(c, bed.r[i], bed.m[i]));
   row("the same in the program's chunks of 32 rows and blocks of 128 pairs",
       ns_per_particle_step(bed.n, repeats, [&] { return m.chunked(false, false); }));
   row("... with the periodic image term and the touched flags",

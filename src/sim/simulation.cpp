@@ -196,6 +196,7 @@ void Simulation<Real, ExecSpace>::rebuild(bool wrap, bool reset_build_positions,
                         scene_.row_sort_kk ? RowSort::kokkos_kernels : RowSort::fused);
     std::swap(list_, spare_);
     prepare_pairs(space, params_.table, p_, list_, scene_.pairs_once);
+    set_wall_stiffness(space, params_.table, p_);
   });
   if (reset_build_positions) save_build_positions(space, p_);
   ++n_rebuilds_;
