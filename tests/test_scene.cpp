@@ -118,11 +118,10 @@ TEST_CASE("the contact evaluation strategy: auto is once on CPU builds", "[scene
 TEST_CASE("the neighbor row sort is one of the known ones", "[scene][errors]") {
   CHECK_THAT(error_of({"neighbor.row_sort=bubble"}), Catch::Contains("neighbor.row_sort"));
   CHECK_FALSE(make_scene({"neighbor.row_sort=fused"}).row_sort_kk);
+  CHECK_FALSE(make_scene().row_sort_kk);  // auto: the fused sort, measured faster (perf/row_sort.py)
 #ifdef TUMBLER_HAVE_KOKKOS_KERNELS
   CHECK(make_scene({"neighbor.row_sort=kokkos-kernels"}).row_sort_kk);
-  CHECK(make_scene().row_sort_kk);  // auto
 #else
-  CHECK_FALSE(make_scene().row_sort_kk);  // auto
   CHECK_THAT(error_of({"neighbor.row_sort=kokkos-kernels"}), Catch::Contains("built without Kokkos Kernels"));
 #endif
 }

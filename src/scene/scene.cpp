@@ -374,11 +374,11 @@ Scene build(toml::table& root, const std::string& file) {
 #else
   s.pairs_once = pairs != "both";
 #endif
-  // auto: Kokkos Kernels' sort where tumbler was built with it (measured as
-  // fast as the fused sort, perf/row_sort.py), else the fused one
+  // auto: the fused sort, measured faster than Kokkos Kernels' (1.09x and
+  // 1.13x per build, perf/row_sort.py); Kokkos Kernels' on request
   const std::string row_sort = r.text("neighbor", "row_sort", "auto");
 #ifdef TUMBLER_HAVE_KOKKOS_KERNELS
-  s.row_sort_kk = row_sort != "fused";
+  s.row_sort_kk = row_sort == "kokkos-kernels";
 #else
   s.row_sort_kk = false;
   if (row_sort == "kokkos-kernels")
