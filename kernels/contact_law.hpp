@@ -106,14 +106,4 @@ KOKKOS_FORCEINLINE_FUNCTION ContactResult<Real> hooke_history_k(
   return r;
 }
 
-// The same with kn and gamma_n computed from R* and m* (walls, tests).
-template <class Real, bool HasTangential>
-KOKKOS_INLINE_FUNCTION ContactResult<Real> hooke_history(
-    const ContactCoeffs<Real>& c, Real r_eff, Real m_eff, Real delta, Vec3<Real> n,
-    Vec3<Real> dv, Real c_i, Vec3<Real> w_i, Real c_j, Vec3<Real> w_j, Real dt, Vec3<Real> s) {
-  const Real kn = hooke_kn(c, r_eff, m_eff);
-  return hooke_history_k<Real, HasTangential>(c.mu, c.kt_over_kn, c.gammat_over_gamman, kn,
-                                              hooke_gamma_n(c, m_eff, kn), delta, n, dv, c_i, w_i, c_j, w_j, dt, s);
-}
-
 }  // namespace tumbler

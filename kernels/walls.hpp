@@ -5,8 +5,8 @@
 // wall's side of the contact arm zero (physics.md section 3). Each returns
 // the force and torque on the particle and updates its wall history. kn is
 // the particle's wall stiffness, hooke_kn(c, R_i, m_i): it depends only on
-// the particle, so callers keep it per particle (wall_stiffness) instead of
-// a pow() per contact per step.
+// the particle, so it is kept per particle (Particles::wall_kn, from
+// set_wall_stiffness below) instead of a pow() per contact per step.
 #pragma once
 #include "contact_law.hpp"
 #include "particles.hpp"
