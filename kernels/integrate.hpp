@@ -7,6 +7,19 @@
 
 namespace tumbler {
 
+// Half a step's velocity change per unit force and per unit torque of
+// particle i: the one definition both kick kernels use (so fused and split
+// kicks stay bitwise the same).
+template <class Space, class Real>
+struct HalfKick {
+  Real lin, rot;
+  KOKKOS_FORCEINLINE_FUNCTION HalfKick(const Particles<Real, Space>& p, int i, Real half_dt) {
+    const Real m = p.mass(i), r = p.radius(i);
+    lin = half_dt / m;
+    rot = half_dt / (Real(0.4) * m * r * r);
+  }
+};
+
 // First half kick + drift over owned particles. Returns the largest squared
 // displacement since the last neighbor build (drives the rebuild decision).
 // With last_kick_pending, the previous step's second half kick (same forces)
@@ -21,19 +34,17 @@ Real kick_drift(const Space& space, Real dt, const Particles<Real, Space>& p) {
       LastKickPending ? "tumbler::integrate::both_halves" : "tumbler::integrate::first_half",
       Kokkos::RangePolicy<Space>(space, 0, p.n_local),
       KOKKOS_LAMBDA(int i, Real& acc) {
-        const Real m = p.mass(i), r = p.radius(i);
-        const Real kick = half_dt / m;
-        const Real kick_rot = half_dt / (Real(0.4) * m * r * r);
+        const HalfKick<Space, Real> k(p, i, half_dt);
         Real disp_sq = 0;
         for (int d = 0; d < 3; ++d) {
           Real v = p.v(i, d), w = p.w(i, d);
           const Real f = p.f(i, d), t = p.t(i, d);
           if (LastKickPending) {
-            v += kick * f;
-            w += kick_rot * t;
+            v += k.lin * f;
+            w += k.rot * t;
           }
-          v += kick * f;
-          w += kick_rot * t;
+          v += k.lin * f;
+          w += k.rot * t;
           p.v(i, d) = v;
           p.w(i, d) = w;
           p.x(i, d) += dt * v;
@@ -56,12 +67,10 @@ void integrate_second_half(const Space& space, Real dt, const Particles<Real, Sp
   const Real half_dt = Real(0.5) * dt;
   Kokkos::parallel_for(
       "tumbler::integrate::second_half", Kokkos::RangePolicy<Space>(space, 0, p.n_local), KOKKOS_LAMBDA(int i) {
-        const Real m = p.mass(i), r = p.radius(i);
-        const Real kick = half_dt / m;
-        const Real kick_rot = half_dt / (Real(0.4) * m * r * r);
+        const HalfKick<Space, Real> k(p, i, half_dt);
         for (int d = 0; d < 3; ++d) {
-          p.v(i, d) += kick * p.f(i, d);
-          p.w(i, d) += kick_rot * p.t(i, d);
+          p.v(i, d) += k.lin * p.f(i, d);
+          p.w(i, d) += k.rot * p.t(i, d);
         }
       });
 }
