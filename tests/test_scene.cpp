@@ -26,7 +26,8 @@ TEST_CASE("the base scene and every shipped scene load", "[scene]") {
   CHECK(species_index(make_scene(), "small") == kSmall);  // alphabetical order
   CHECK(species_index(make_scene(), "large") == kLarge);
   for (const char* f : {"demo.toml", "ci.toml", "bench_20k.toml", "bench_50k.toml", "paper_1m.toml",
-                        "paper_short.toml", "short_scaled.toml"}) {
+                        "paper_short.toml", "short_scaled.toml", "fig4_d10.toml", "fig4_d15.toml", "fig4_d25.toml",
+                        "fig4_d40.toml"}) {
     INFO(f);
     CHECK_NOTHROW(load_scene(std::string(TUMBLER_SOURCE_DIR) + "/inputs/" + f));
   }
@@ -83,6 +84,32 @@ TEST_CASE("overrides change values and go through validation", "[scene]") {
   CHECK(t.duration == Approx(8.0));
   CHECK_THAT(error_of({"no_equals_sign"}), Catch::Contains("key.path=value"));
   CHECK_THAT(error_of({"time.dt=abc"}), Catch::Contains("time.dt") && Catch::Contains("number"));
+}
+
+TEST_CASE("a run's span: time.start, and runs of no step or of more steps than can be counted", "[scene][errors]") {
+  const Scene s = make_scene({"time.start=2.5", "fields.start=3"});
+  CHECK(s.time_start == 2.5);
+  CHECK(s.time_end() == Approx(2.5 + s.duration));
+  CHECK(s.fields_end == Approx(s.time_end()));  // the window closes with the run, in absolute time
+  const std::string turns = std::string(base_scene_toml()).replace(base_scene_toml().find("duration = 1.0"), 14, "turns = 2.0");
+  const Scene t = load_scene_from_string(turns, "t.toml", {"tumbler.rpm=15", "time.start=1"});
+  CHECK(t.duration == Approx(7.0));             // turns count from rotation_start: the run ends at 8 s
+  CHECK_THAT(error_of({"time.duration=1e300"}), Catch::Contains("time.duration") && Catch::Contains("steps"));
+  CHECK_THAT(error_of({"time.duration=1e-9"}), Catch::Contains("time.duration") && Catch::Contains("shorter than one time step"));
+  std::string e;
+  try {
+    load_scene_from_string(turns, "t.toml", {"tumbler.rpm=1e-300"});
+  } catch (const SceneError& x) {
+    e = x.what();
+  }
+  CHECK_THAT(e, Catch::Contains("time.turns") && Catch::Contains("steps"));
+  try {
+    load_scene_from_string(turns, "t.toml", {"tumbler.rpm=15", "time.start=9"});
+    e = "";
+  } catch (const SceneError& x) {
+    e = x.what();
+  }
+  CHECK_THAT(e, Catch::Contains("time.turns") && Catch::Contains("not after its start"));
 }
 
 TEST_CASE("a missing scene file is reported by name", "[scene][errors]") {

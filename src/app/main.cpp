@@ -29,6 +29,9 @@ int main(int argc, char** argv) {
     run_cmd->add_option("--set", run.overrides, "override a scene key: --set species.large.diameter=0.004");
     run_cmd->add_option("--out", run.out_dir, "output directory (default: output.dir or runs/<scene name>)");
     run_cmd->add_option("--restart", run.restart, "checkpoint file or run directory to continue from");
+    run_cmd->add_option("--from", run.from,
+                        "start a new run of SCENE from this checkpoint's (or run directory's) state and time; "
+                        "the time step and physics may differ, the tumbler and species may not");
     run_cmd->add_flag("--force", run.force, "overwrite an existing output directory");
     run_cmd->add_flag("--profile", run.profile, "time every pipeline stage (adds fences)");
     run_cmd->add_option("--max-steps", run.max_steps, "stop after this many steps (testing)");
@@ -43,6 +46,8 @@ int main(int argc, char** argv) {
       if (run_cmd->parsed()) {
         if (run.scene_path.empty() && run.restart.empty())
           throw CLI::ValidationError("run", "give a scene file, or --restart DIR to continue a run");
+        if (!run.from.empty() && !run.restart.empty())
+          throw CLI::ValidationError("--from", "--restart continues a run, --from starts a new one: give one of them");
         rc = tumbler::run_command(run);
       } else if (check_cmd->parsed()) {
         rc = tumbler::check_command(check_scene, check_overrides);

@@ -62,9 +62,11 @@ double memory_estimate(const Scene& s, double n) {
 }
 
 void print_header(const Scene& s, const DerivedConstants& c, double n) {
-  std::printf("scene %s: D = %.4g m, L = %.4g m (%s), %.4g rpm, %zu species, dt = %.3g s, %.4g s simulated\n",
+  std::printf("scene %s: D = %.4g m, L = %.4g m (%s), %.4g rpm, %zu species, dt = %.3g s, %.4g s simulated",
               s.source.c_str(), s.diameter, s.length, s.periodic ? "periodic" : "end walls", s.rpm, s.species.size(),
               s.dt, s.duration);
+  if (s.time_start > 0) std::printf(" (t = %.6g to %.6g s)", s.time_start, s.time_end());
+  std::printf("\n");
   std::printf("particles: about %.0f (solid volume %.4g m^3); device memory about %s\n", n,
               target_solid_volume(s), human_bytes(memory_estimate(s, n)).c_str());
   std::printf("%s", describe_constants(s, c).c_str());
@@ -87,9 +89,9 @@ int run_loop(const Scene& scene, const RunOptions& opt, const std::string& out_d
   const long checkpoint_every = steps_for(scene.checkpoint_every, dt);
   Diagnostics diag(scene);
   LayerFields fields(scene);
-  if (root && fields.enabled() && scene.fields_start > scene.duration)
+  if (root && fields.enabled() && scene.fields_start > scene.time_end())
     std::printf("fields: the [fields] window starts at %.4g s, after the run's end (%.4g s): no fields\n",
-                scene.fields_start, scene.duration);
+                scene.fields_start, scene.time_end());
   if (restart && fields.enabled())  // the saved sums are global: one rank carries them on
     fields.restore(is_root() ? restart->field_sums : std::vector<double>(), restart->field_samples);
   auto global_field_sums = [&]() {
@@ -204,7 +206,7 @@ int run_loop(const Scene& scene, const RunOptions& opt, const std::string& out_d
         const double turns = sim.wall_angle() / (2 * M_PI);
         std::snprintf(line, sizeof line,
                       "t = %.4f / %.4g s  turns %.2f  %.0f steps/s  %.3g particle-steps/s  ETA %.0f s  %s", sim.time(),
-                      scene.duration, turns, sps, rate, eta, headline.c_str());
+                      scene.time_end(), turns, sps, rate, eta, headline.c_str());
         progress.update(now, line);
       }
       if (opt.max_steps >= 0 && steps_done >= opt.max_steps) break;
@@ -239,7 +241,8 @@ int run_loop(const Scene& scene, const RunOptions& opt, const std::string& out_d
 }
 
 template <class Real>
-int run_with(const Scene& scene, const RunOptions& opt, const std::string& out_dir, const Checkpoint* restart) {
+int run_with(const Scene& scene, const RunOptions& opt, const std::string& out_dir, const Checkpoint* restart,
+             const StateSnapshot* from) {
   int size = 1;
   MPI_Comm_size(MPI_COMM_WORLD, &size);
   Slabs slabs = Slabs::single(scene.length, scene.periodic);
@@ -253,6 +256,11 @@ int run_with(const Scene& scene, const RunOptions& opt, const std::string& out_d
     Simulation<Real> sim(scene, restart->state, slabs);
     if (is_root()) std::printf("restarted at step %ld (t = %.6g s)\n", sim.step_count(), sim.time());
     return run_loop(scene, opt, out_dir, sim, restart);
+  }
+  if (from) {  // a new run whose first state is a saved one (step 0 at time.start)
+    Simulation<Real> sim(scene, *from, slabs);
+    if (is_root()) std::printf("started from a saved state of %ld particles at t = %.6g s\n", sim.n_particles_total(), sim.time());
+    return run_loop(scene, opt, out_dir, sim, nullptr);
   }
   Kokkos::Timer t;
   const HostParticles initial = insert_particles(scene);  // every rank draws the same particles
@@ -272,9 +280,67 @@ int check_command(const std::string& scene_path, const std::vector<std::string>&
   return 0;
 }
 
+namespace {
+
+// The scene keys a saved state fixes: its particles were made for this
+// tumbler and these species, so another value would make a different bed.
+void require_same_bed(const Scene& scene, const Scene& saved, const std::string& state_file) {
+  auto differs = [&](const std::string& key, double mine, double theirs) {
+    if (mine == theirs) return;
+    std::ostringstream o;
+    o << scene.source << ": " << key << " = " << mine << " differs from the saved state's " << theirs << " ("
+      << state_file << "); --from keeps the bed as saved: drop the change, or start a new run";
+    throw SceneError(o.str());
+  };
+  differs("tumbler.diameter", scene.diameter, saved.diameter);
+  differs("tumbler.length", scene.length, saved.length);
+  if (scene.periodic != saved.periodic)
+    throw SceneError(scene.source + ": tumbler.ends differs from the saved state's (" + state_file +
+                     "); --from keeps the bed as saved");
+  if (scene.species.size() != saved.species.size())
+    throw SceneError(scene.source + ": the scene has " + std::to_string(scene.species.size()) +
+                     " species, the saved state " + std::to_string(saved.species.size()) + " (" + state_file + ")");
+  for (std::size_t k = 0; k < scene.species.size(); ++k) {
+    const auto &a = scene.species[k], &b = saved.species[k];
+    if (a.name != b.name)
+      throw SceneError(scene.source + ": species '" + a.name + "' is '" + b.name + "' in the saved state (" +
+                       state_file + ")");
+    differs("species." + a.name + ".diameter", a.diameter, b.diameter);
+    differs("species." + a.name + ".spread", a.spread, b.spread);
+    differs("species." + a.name + ".density", a.density, b.density);
+  }
+}
+
+// `run SCENE --from CHECKPOINT|DIR`: the saved particles, velocities and
+// contact histories under SCENE's physics and time step, from the saved time on.
+StateSnapshot state_to_start_from(const RunOptions& opt, Scene& scene) {
+  for (const auto& ov : opt.overrides)
+    if (ov.rfind("time.start", 0) == 0)
+      throw SceneError("--set " + ov + ": with --from, time.start is the saved state's time");
+  std::string used;
+  std::vector<std::string> warnings;
+  Checkpoint c = load_latest_checkpoint(opt.from, used, warnings);
+  if (is_root()) {
+    for (const auto& w : warnings) std::fprintf(stderr, "tumbler: warning: %s\n", w.c_str());
+    std::printf("starting from the state in %s\n", used.c_str());
+  }
+  const Scene saved = load_scene_from_string(c.scene_toml, c.scene_source, {});
+  char t0[64];
+  std::snprintf(t0, sizeof t0, "time.start=%.17g", saved.time_start + double(c.state.step) * saved.dt);
+  std::vector<std::string> overrides = opt.overrides;
+  overrides.push_back(t0);
+  scene = load_scene(opt.scene_path, overrides);
+  require_same_bed(scene, saved, used);
+  c.state.step = 0;
+  return c.state;
+}
+
+}  // namespace
+
 int run_command(const RunOptions& opt) {
   Scene scene;
   Checkpoint restart;
+  StateSnapshot from_state;
   bool restarting = !opt.restart.empty();
   std::string out_dir = opt.out_dir;
   if (restarting) {
@@ -298,7 +364,12 @@ int run_command(const RunOptions& opt) {
     }
     if (out_dir.empty()) out_dir = fs::is_directory(opt.restart) ? opt.restart : fs::path(used).parent_path().string();
   } else {
-    scene = load_scene(opt.scene_path, opt.overrides);
+    if (!opt.from.empty()) {
+      if (opt.scene_path.empty()) throw SceneError("--from " + opt.from + ": give the scene to run from that state");
+      from_state = state_to_start_from(opt, scene);
+    } else {
+      scene = load_scene(opt.scene_path, opt.overrides);
+    }
     if (out_dir.empty()) out_dir = scene.out_dir;
     if (out_dir.empty()) out_dir = (fs::path("runs") / fs::path(opt.scene_path).stem()).string();
     int refuse = fs::exists(out_dir) && !fs::is_empty(out_dir) && !opt.force;
@@ -319,8 +390,9 @@ int run_command(const RunOptions& opt) {
   check_time_step(scene, c);
   if (is_root()) std::printf("output directory: %s\n", out_dir.c_str());
   const Checkpoint* rp = restarting ? &restart : nullptr;
-  if (scene.precision == "float") return run_with<float>(scene, opt, out_dir, rp);
-  return run_with<double>(scene, opt, out_dir, rp);
+  const StateSnapshot* fp = opt.from.empty() ? nullptr : &from_state;
+  if (scene.precision == "float") return run_with<float>(scene, opt, out_dir, rp, fp);
+  return run_with<double>(scene, opt, out_dir, rp, fp);
 }
 
 }  // namespace tumbler

@@ -11,6 +11,7 @@ struct RunOptions {
   std::vector<std::string> overrides;
   std::string out_dir;
   std::string restart;
+  std::string from;      // a checkpoint (or run directory) whose state starts a new run of scene_path
   bool force = false;
   bool profile = false;
   long max_steps = -1;   // stop after this many steps of this invocation (tests, benchmarks)

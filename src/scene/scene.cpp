@@ -64,7 +64,8 @@ const std::map<std::string, std::vector<KeySpec>>& schema() {
         {"start", Kind::real, false, 0, kInf, nullptr, "time gravity switches on (s)"}}},
       {"time",
        {{"dt", Kind::real, true, 1e-12, 1, nullptr, "time step (s)"},
-        {"duration", Kind::real, false, 0, kInf, nullptr, "simulated time (s); or give turns"},
+        {"start", Kind::real, false, 0, kInf, nullptr, "simulated time at the run's first step (s); run --from sets it"},
+        {"duration", Kind::real, false, 0, kInf, nullptr, "simulated time of this run (s); or give turns"},
         {"turns", Kind::real, false, 0, kInf, nullptr, "run until this many turns after rotation_start"}}},
       {"neighbor",
        {{"skin", Kind::real, false, 0, 1, nullptr, "Verlet skin (m), default 0.25 x smallest diameter"},
@@ -354,13 +355,28 @@ Scene build(toml::table& root, const std::string& file) {
   s.gravity_start = r.real("gravity", "start", 0);
 
   s.dt = r.real("time", "dt", 0);
+  s.time_start = r.real("time", "start", 0);
   const bool has_duration = r.has("time.duration"), has_turns = r.has("time.turns");
   if (has_duration == has_turns) r.fail("time.duration", "give exactly one of time.duration (s) or time.turns");
   if (has_duration) s.duration = r.real("time", "duration", 0);
   else {
     if (s.rpm == 0) r.fail("time.turns", "needs tumbler.rpm != 0; give time.duration instead");
-    s.duration = s.rotation_start + r.real("time", "turns", 0) * 60.0 / std::fabs(s.rpm);
+    const double end = s.rotation_start + r.real("time", "turns", 0) * 60.0 / std::fabs(s.rpm);
+    if (!(end > s.time_start))
+      r.fail("time.turns", "the run would end at t = " + fmt(end) + " s, not after its start (time.start = " +
+                               fmt(s.time_start) + " s)");
+    s.duration = end - s.time_start;
   }
+  // Time is counted in steps: a run of more steps than a long can count, or of
+  // none, is a typo (time.duration = 1e300, rpm = 1e-300 with turns)
+  const double n_steps = s.duration / s.dt;
+  const char* time_key = has_duration ? "time.duration" : "time.turns";
+  if (!(n_steps < 1e15))
+    r.fail(time_key, "the run would take " + fmt(n_steps) + " steps of dt = " + fmt(s.dt) +
+                         " s (at most 1e15): check the value and its units");
+  if (s.duration > 0 && n_steps < 0.5)
+    r.fail(time_key, "the run (" + fmt(s.duration) + " s) is shorter than one time step (dt = " + fmt(s.dt) +
+                         " s): lengthen it, or give 0 for a run of no steps");
 
   double d_min = 1e300;
   for (const auto& spc : s.species) d_min = std::min(d_min, spc.diameter * (1 - spc.spread));
@@ -398,7 +414,7 @@ Scene build(toml::table& root, const std::string& file) {
     s.fields_start = r.real("fields", "start", 0);
     // without an explicit end the window closes with the run (a run shortened
     // below the start just takes no samples; the run says so)
-    s.fields_end = r.real("fields", "end", std::max(s.duration, s.fields_start));
+    s.fields_end = r.real("fields", "end", std::max(s.time_start + s.duration, s.fields_start));
     if (r.has("fields.end") && s.fields_end <= s.fields_start)
       r.fail("fields.end", "must be after fields.start (" + fmt(s.fields_start) + " s); got " + fmt(s.fields_end) + " s");
     if (s.series_every <= 0)

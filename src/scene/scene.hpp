@@ -48,7 +48,9 @@ struct Scene {
   double gravity = 9.81, gravity_start = 0;   // along -z from gravity_start on
 
   double dt = 0;
-  double duration = 0;         // simulated seconds (from time.duration or time.turns)
+  double time_start = 0;       // simulated time at step 0 (a run --from a saved state starts there)
+  double duration = 0;         // simulated seconds of this run (from time.duration or time.turns)
+  double time_end() const { return time_start + duration; }
 
   double skin = 0;
   bool reorder = true;

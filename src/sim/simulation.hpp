@@ -57,7 +57,7 @@ class Simulation {
   void finish_step() const;
 
   long step_count() const { return step_; }
-  double time() const { return double(step_) * scene_.dt; }
+  double time() const { return scene_.time_start + double(step_) * scene_.dt; }
   double wall_angle() const { return wall_angle_; }
   double omega_now() const { return omega_at(time()); }
   long n_rebuilds() const { return n_rebuilds_; }

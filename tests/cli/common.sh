@@ -9,4 +9,4 @@ rm -rf "$WORK" && mkdir -p "$WORK"
 cd "$WORK"
 fail() { echo "FAIL: $*" >&2; exit 1; }
 # compare the last snapshots of two runs, bitwise, by particle id
-same_final_state() { "$PY" "$TESTS/cli/compare_runs.py" "$1" "$2"; }
+same_final_state() { "$PY" "$TESTS/cli/compare_runs.py" "$@"; }

@@ -1,4 +1,7 @@
-"""Compare the newest snapshot of two tumbler runs bitwise (matched by id)."""
+"""Compare the newest snapshot of two tumbler runs bitwise (matched by id).
+
+--any-name: the snapshots may have other names (a run --from a saved state
+counts its steps from that state), but must be at the same simulated time."""
 import sys
 
 import h5py
@@ -10,12 +13,16 @@ def last_snapshot(path):
     name = sorted(f["snapshots"].keys())[-1]
     g = f["snapshots"][name]
     order = np.argsort(g["id"][:])
-    return name, {k: g[k][:][order] for k in ("position", "velocity", "angular_velocity", "id")}
+    return name, {k: g[k][:][order] for k in ("position", "velocity", "angular_velocity", "id")}, float(g.attrs["time"])
 
 
-na, a = last_snapshot(sys.argv[1])
-nb, b = last_snapshot(sys.argv[2])
-if na != nb:
+args = [a for a in sys.argv[1:] if not a.startswith("--")]
+any_name = "--any-name" in sys.argv
+na, a, ta = last_snapshot(args[0])
+nb, b, tb = last_snapshot(args[1])
+if any_name and abs(ta - tb) > 1e-9 * max(1.0, abs(ta)):
+    sys.exit(f"last snapshots at different times: {ta} vs {tb} s")
+if not any_name and na != nb:
     sys.exit(f"different last snapshots: {na} vs {nb}")
 for key in a:
     if not np.array_equal(a[key], b[key]):

@@ -1,0 +1,303 @@
+#!/usr/bin/python3
+"""The paper's Fig. 4: phi(z') halfway down the flowing layer, one curve per size ratio.
+
+    /usr/bin/python3 analysis/fig4.py RUN [RUN ...] [--window T0 T1] [--dz M]
+                                      [--half-width M] [--csv FILE] [--summary FILE]
+                                      [--figure FILE]
+
+RUN: a run directory (tumbler.h5 with snapshots). For each run the snapshots in
+the window (default: the scene's [fields] window) are put in their own
+flowing-layer frame (z' = 0 where phi first reaches 0.3 from above, y' = 0 at
+the middle of the free-surface chord) and binned in depth in the slab
+|y'| < half-width (default 5 mm: the paper's 1 cm slice) over the whole
+periodic length. phi(z') is computed two ways from the same snapshots:
+
+  split    each sphere's volume split between depth bins exactly (cap volumes)
+  centre   each sphere's whole volume counted where its centre is, in a window
+           one small diameter tall around each depth (a bin as thin as the split
+           profile's would hold a 5 mm sphere's volume in one tenth of its height)
+
+(the paper does not say which it used; they differ where phi changes within a
+particle size). f_l(z') and the downhill velocity u_y'(z') come with the split
+profile; the flowing-layer bottom is the deepest z' above which u_y' > 0.
+
+Per run and per half of the window (the uncertainty is half the difference
+between the halves), the summary gives:
+  phi_mixed    mean phi in the flowing layer where 0.4 <= f_l <= 0.85
+  phi_peak     the highest phi there, with its z' and f_l
+  phi_small    mean phi in the flowing layer under the mixed layer where f_l < 0.1
+  phi_large    mean phi above the mixed layer where f_l > 0.9 (the large surface layer)
+  excess       phi_mixed / phi_small - 1
+  depth        flowing-layer depth (surface to bottom)
+  u_surface    the largest u_y' in the flowing layer
+For a one-species run only phi_flow (mean phi in the flowing layer), depth and
+u_surface are defined.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import profiles as P  # noqa: E402
+from tumbler_h5 import Run  # noqa: E402
+
+MIXED = (0.4, 0.85)
+PAPER_PURE, PAPER_MIXED = 0.55, 0.62
+CM = 100.0
+
+
+def centre_profile(positions, radii, frame: P.Frame, edges, half_width, length, window):
+    """phi(z') counting each sphere's whole volume at its centre, in a depth window
+    `window` tall centred on each bin (a running sum of whole bins)."""
+    p = np.array(positions, dtype=float)
+    p[:, 0] = np.mod(p[:, 0], length)
+    loc = frame.to_local(p)
+    sel = np.abs(loc[:, 1]) < half_width
+    vol = P.FOUR_THIRDS_PI * np.asarray(radii, dtype=float)[sel] ** 3
+    h, _ = np.histogram(loc[sel, 2], bins=edges, weights=vol)
+    dz = edges[1] - edges[0]
+    k = max(1, int(round(window / dz)))
+    kernel = np.ones(k) / k
+    return np.convolve(h, kernel, mode="same") / (dz * 2 * half_width * length)
+
+
+def snapshot_profiles(run: Run, infos, dz, half_width, z_below, z_above):
+    """Per snapshot: time, split phi, phi per species, downhill velocity, centre phi."""
+    out = []
+    n_species = max(1, len(run.species_names))
+    dens = np.array([run.species_density(i) for i in range(n_species)])
+    for info in infos:
+        s = run.load_snapshot(info)
+        r = np.asarray(s["radius"], dtype=float)
+        sp = np.asarray(s["species"], dtype=int)
+        prof, frame, h = P.snapshot_profile(
+            s["position"], r, sp, cyl_radius=run.radius, length=run.length, half_width=half_width, dz=dz,
+            z_below=z_below, z_above=z_above, n_species=n_species, weights=r ** 3 * dens[sp],
+            velocities=s.get("velocity"))
+        if prof is None:
+            continue
+        centre = centre_profile(s["position"], r, frame, prof.edges, half_width, run.length, run.d_small)
+        out.append(dict(time=info.time, edges=prof.edges, phi=prof.phi, phi_species=prof.phi_species,
+                        u=prof.velocity[1] if prof.velocity is not None else None, centre=centre))
+    return out
+
+
+def average(profs):
+    """Mean profiles of a set of snapshots (velocity weighted by phi)."""
+    phi = np.mean([p["phi"] for p in profs], axis=0)
+    sp = np.mean([p["phi_species"] for p in profs], axis=0)
+    centre = np.mean([p["centre"] for p in profs], axis=0)
+    u = None
+    if profs[0]["u"] is not None:
+        num = np.sum([np.nan_to_num(p["u"]) * p["phi"] for p in profs], axis=0)
+        den = np.sum([p["phi"] for p in profs], axis=0)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            u = np.where(den > 0, num / den, np.nan)
+    edges = profs[0]["edges"]
+    return dict(z=0.5 * (edges[1:] + edges[:-1]), phi=phi, phi_species=sp, centre=centre, u=u, n=len(profs))
+
+
+def f_large(avg, large: int | None):
+    if large is None:
+        return None
+    with np.errstate(invalid="ignore", divide="ignore"):
+        f = avg["phi_species"][large] / avg["phi"]
+    return np.where(avg["phi"] >= 0.05, f, np.nan)
+
+
+def flow_bottom(z, u):
+    """Deepest z' under the surface (z' <= 0) above which the downhill velocity stays > 0."""
+    if u is None:
+        return np.nan
+    below = np.where(z <= 0)[0][::-1]          # from the surface down
+    bottom = np.nan
+    for k in below:
+        if not np.isfinite(u[k]) or u[k] <= 0:
+            break
+        bottom = z[k] - 0.5 * (z[1] - z[0])
+    return bottom
+
+
+def summarize(avg, large, phi_key="phi"):
+    z, phi = avg["z"], avg[phi_key]
+    fl = f_large(avg, large)
+    bottom = flow_bottom(z, avg["u"])
+    flow = (z >= bottom) & (z <= 0) & (phi >= 0.3) if np.isfinite(bottom) else np.zeros_like(z, bool)
+    out = dict(depth=-bottom if np.isfinite(bottom) else np.nan,
+               u_surface=float(np.nanmax(avg["u"][flow])) if avg["u"] is not None and flow.any() else np.nan)
+    out["phi_flow"] = float(np.mean(phi[flow])) if flow.any() else np.nan
+    for k in ("phi_mixed", "phi_peak", "z_peak", "fl_peak", "phi_small", "phi_large", "excess"):
+        out[k] = np.nan
+    if fl is None:
+        return out
+    mixed = flow & (fl >= MIXED[0]) & (fl <= MIXED[1])
+    if not mixed.any():
+        return out
+    k = np.where(mixed)[0][np.argmax(phi[mixed])]
+    out.update(phi_mixed=float(np.mean(phi[mixed])), phi_peak=float(phi[k]), z_peak=float(z[k]), fl_peak=float(fl[k]))
+    z_lo, z_hi = z[mixed].min(), z[mixed].max()
+    small = flow & (fl < 0.1) & (z < z_lo)
+    large_top = (z <= 0) & (z > z_hi) & (phi >= 0.3) & (fl > 0.9)
+    if small.any():
+        out["phi_small"] = float(np.mean(phi[small]))
+        out["excess"] = out["phi_mixed"] / out["phi_small"] - 1
+    if large_top.any():
+        out["phi_large"] = float(np.mean(phi[large_top]))
+    return out
+
+
+def ratio_label(run: Run) -> str:
+    d = sorted(run.species_diameter(i) for i in range(len(run.species_names)))
+    return "1" if len(d) < 2 else f"{d[-1] / d[0]:.3g}"
+
+
+def analyse(path, window, dz, half_width):
+    run = Run(path)
+    if window is None:
+        sc = run.scene.get("fields", {}) if isinstance(run.scene, dict) else {}
+        if "start" not in sc:
+            raise SystemExit(f"{path}: no [fields] window in the scene; give --window T0 T1")
+        window = (float(sc["start"]), float(sc.get("end", run.snapshot_times[-1])))
+    infos = [s for s in run.snapshots if window[0] <= s.time <= window[1]]
+    if len(infos) < 2:
+        raise SystemExit(f"{path}: {len(infos)} snapshot(s) in t = {window[0]:g}..{window[1]:g} s; need at least 2")
+    profs = snapshot_profiles(run, infos, dz, half_width, z_below=0.06, z_above=0.01)
+    if len(profs) < 2:
+        raise SystemExit(f"{path}: fewer than 2 snapshots with a free surface in the window")
+    large = run.large_species if len(run.species_names) >= 2 else None
+    half = len(profs) // 2
+    full, first, second = average(profs), average(profs[:half]), average(profs[half:])
+    res = dict(run=run, label=ratio_label(run), window=(profs[0]["time"], profs[-1]["time"]), avg=full,
+               large=large, n=len(profs))
+    for key in ("phi", "centre"):
+        s_full, s1, s2 = summarize(full, large, key), summarize(first, large, key), summarize(second, large, key)
+        res[key] = {k: (v, 0.5 * abs(s1[k] - s2[k])) for k, v in s_full.items()}
+    return res
+
+
+def fmt(v, e, digits=3):
+    if not np.isfinite(v):
+        return "-"
+    return f"{v:.{digits}f} ± {e:.{digits}f}" if np.isfinite(e) else f"{v:.{digits}f}"
+
+
+def write_csv(results, path):
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["d_l/d", "z_prime_m", "phi_split", "phi_centre", "f_large", "u_downhill_m_per_s", "snapshots",
+                    "t_start_s", "t_end_s"])
+        for r in results:
+            a = r["avg"]
+            fl = f_large(a, r["large"])
+            for k in range(len(a["z"])):
+                w.writerow([r["label"], f"{a['z'][k]:.5f}", f"{a['phi'][k]:.5f}", f"{a['centre'][k]:.5f}",
+                            "" if fl is None or not np.isfinite(fl[k]) else f"{fl[k]:.4f}",
+                            "" if a["u"] is None or not np.isfinite(a["u"][k]) else f"{a['u'][k]:.5f}",
+                            r["n"], f"{r['window'][0]:.3f}", f"{r['window'][1]:.3f}"])
+
+
+SUMMARY_KEYS = ("phi_mixed", "phi_peak", "z_peak", "fl_peak", "phi_small", "phi_large", "excess", "phi_flow",
+                "depth", "u_surface")
+
+
+def write_summary(results, path):
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["d_l/d", "definition", "snapshots", "t_start_s", "t_end_s"] +
+                   [x for k in SUMMARY_KEYS for x in (k, k + "_err")])
+        for r in results:
+            for key, name in (("phi", "split"), ("centre", "centre")):
+                w.writerow([r["label"], name, r["n"], f"{r['window'][0]:.3f}", f"{r['window'][1]:.3f}"] +
+                           [f"{x:.5g}" for k in SUMMARY_KEYS for x in r[key][k]])
+
+
+def print_table(results):
+    print("| d_l/d | phi | mixed layer (0.4 <= f_l <= 0.85) | peak (z', f_l) | pure small in flow | "
+          "pure large at surface | excess | flowing depth (cm) | u_surface (m/s) | snapshots |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for r in results:
+        for key, name in (("phi", "split"), ("centre", "centre")):
+            s = r[key]
+            peak = "-" if not np.isfinite(s["phi_peak"][0]) else \
+                f"{s['phi_peak'][0]:.3f} ({s['z_peak'][0] * CM:.2f} cm, {s['fl_peak'][0]:.2f})"
+            mixed = fmt(*s["phi_mixed"]) if r["large"] is not None else f"flow: {fmt(*s['phi_flow'])}"
+            exc = "-" if not np.isfinite(s["excess"][0]) else \
+                f"{100 * s['excess'][0]:+.1f} ± {100 * s['excess'][1]:.1f} %"
+            print(f"| {r['label']} | {name} | {mixed} | {peak} | {fmt(*s['phi_small'])} | {fmt(*s['phi_large'])} | "
+                  f"{exc} | {fmt(s['depth'][0] * CM, s['depth'][1] * CM, 2)} | {fmt(*s['u_surface'], 2)} | "
+                  f"{r['n']} ({r['window'][0]:g}-{r['window'][1]:g} s) |")
+
+
+def figure(results, path):
+    fig, axes = plt.subplots(1, 2, figsize=(10, 5.5), sharey=True)
+    cmap = plt.get_cmap("viridis")
+    for i, r in enumerate(results):
+        a = r["avg"]
+        c = cmap(i / max(1, len(results) - 1)) if len(results) > 1 else "k"
+        axes[0].plot(a["phi"], a["z"] * CM, color=c, lw=1.4, label=f"d_l/d = {r['label']} (split)")
+        axes[0].plot(a["centre"], a["z"] * CM, color=c, lw=0.8, ls=":", label=f"d_l/d = {r['label']} (centres)")
+        fl = f_large(a, r["large"])
+        if fl is not None:
+            axes[1].plot(fl, a["z"] * CM, color=c, lw=1.4, label=f"d_l/d = {r['label']}")
+        d = r["phi"]["depth"][0]
+        if np.isfinite(d):
+            axes[0].axhline(-d * CM, color=c, lw=0.6, ls="--")
+    for v, name in ((PAPER_PURE, "paper: pure layers 0.55"), (PAPER_MIXED, "paper: mixed layer 0.62")):
+        axes[0].axvline(v, color="0.4", lw=0.8, ls="-." if v == PAPER_PURE else "--", label=name)
+    axes[0].set_xlim(0.3, 0.72)
+    axes[0].set_ylim(-5.5, 0.5)
+    axes[0].set_xlabel("solid volume fraction phi")
+    axes[0].set_ylabel("z' (cm), 0 at the free surface")
+    axes[0].legend(fontsize=7, loc="lower left")
+    axes[0].set_title("phi(z') at y' = 0 (dashed: flowing-layer bottom)", fontsize=9)
+    axes[1].set_xlim(0, 1)
+    axes[1].set_xlabel("f_large")
+    axes[1].axvspan(*MIXED, color="0.9")
+    axes[1].legend(fontsize=7)
+    axes[1].set_title("large-particle fraction (shaded: the mixed-layer range)", fontsize=9)
+    w = results[0]["window"]
+    fig.suptitle(f"D = 18 cm, 15 rpm, half full; snapshots over t = {w[0]:g}-{w[1]:g} s; "
+                 f"slab |y'| < {results[0]['half_width'] * CM:g} cm", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("runs", nargs="+")
+    ap.add_argument("--window", nargs=2, type=float, metavar=("T0", "T1"))
+    ap.add_argument("--dz", type=float, default=5e-4, help="depth bin (m), default 0.5 mm")
+    ap.add_argument("--half-width", type=float, default=0.005, help="slab half-width in y' (m), default 5 mm")
+    ap.add_argument("--csv", help="profiles CSV (e.g. analysis/results/fig4.csv)")
+    ap.add_argument("--summary", help="summary CSV (e.g. analysis/results/fig4_summary.csv)")
+    ap.add_argument("--figure", help="PNG (e.g. analysis/gallery/fig4.png)")
+    a = ap.parse_args(argv)
+    results = []
+    for path in a.runs:
+        r = analyse(path, a.window, a.dz, a.half_width)
+        r["half_width"] = a.half_width
+        results.append(r)
+    results.sort(key=lambda r: float(r["label"]))
+    print_table(results)
+    if a.csv:
+        write_csv(results, a.csv)
+    if a.summary:
+        write_summary(results, a.summary)
+    if a.figure:
+        figure(results, a.figure)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

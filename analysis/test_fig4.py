@@ -1,0 +1,64 @@
+#!/usr/bin/python3
+"""Checks of analysis/fig4.py on profiles with known answers."""
+import os
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import fig4  # noqa: E402
+import profiles as P  # noqa: E402
+from testing import run_tests  # noqa: E402
+
+
+def layered_profile():
+    """Flowing layer z' in [-4, 0] cm: pure large on top (0 .. -0.5 cm, phi 0.55),
+    mixed (-0.5 .. -1 cm, f_l 0.6, phi 0.62), pure small below (phi 0.55); the bed
+    under -4 cm moves uphill (u < 0) and packs at 0.6."""
+    dz = 5e-4
+    edges = np.arange(-0.06, 0.01 + 0.5 * dz, dz)
+    z = 0.5 * (edges[1:] + edges[:-1])
+    phi = np.where(z > 0, 0.0, np.where(z < -0.04, 0.60, 0.55))
+    fl = np.where(z > -0.005, 1.0, np.where(z > -0.01, 0.6, 0.0))
+    phi = np.where((z <= -0.005) & (z > -0.01), 0.62, phi)
+    sp = np.stack([phi * (1 - fl), phi * fl])          # species 0 small, 1 large
+    u = np.where(z > -0.04, 0.3 * (1 + z / 0.04), -0.05)
+    return dict(z=z, phi=phi, phi_species=sp, centre=phi.copy(), u=u, n=1)
+
+
+def test_summary_of_a_layered_profile():
+    s = fig4.summarize(layered_profile(), large=1)
+    assert abs(s["depth"] - 0.04) < 1e-9, s["depth"]
+    assert abs(s["phi_mixed"] - 0.62) < 1e-12 and abs(s["phi_small"] - 0.55) < 1e-12, s
+    assert abs(s["phi_large"] - 0.55) < 1e-12, s["phi_large"]
+    assert abs(s["excess"] - (0.62 / 0.55 - 1)) < 1e-12, s["excess"]
+    assert -0.01 < s["z_peak"] < -0.005 and abs(s["fl_peak"] - 0.6) < 1e-12
+    assert abs(s["u_surface"] - 0.3 * (1 - 2.5e-4 / 0.04)) < 1e-12, s["u_surface"]   # the top bin's centre
+
+
+def test_one_species_has_only_the_flow():
+    s = fig4.summarize(layered_profile(), large=None)
+    assert np.isnan(s["phi_mixed"]) and np.isnan(s["excess"])
+    assert 0.55 < s["phi_flow"] < 0.6 and abs(s["depth"] - 0.04) < 1e-9
+
+
+def test_centre_counting_of_a_lattice():
+    """Simple cubic lattice of spheres (phi = pi/6): counting whole volumes at the
+    centres over a window of one lattice period gives pi/6 inside the bed."""
+    a, L, hw = 1e-3, 0.02, 0.005
+    g = np.arange(0.5 * a, L, a)
+    gy = np.arange(-hw + 0.5 * a, hw, a)
+    gz = np.arange(-0.02 + 0.5 * a, 0, a)
+    X, Y, Z = np.meshgrid(g, gy, gz, indexing="ij")
+    pos = np.stack([X.ravel(), Y.ravel(), Z.ravel()], 1)
+    frame = P.make_frame((0, 0, 1))
+    edges = np.arange(-0.03, 0.005 + 1e-12, a / 4)
+    phi = fig4.centre_profile(pos, np.full(len(pos), 0.5 * a), frame, edges, hw, L, window=a)
+    z = 0.5 * (edges[1:] + edges[:-1])
+    inner = (z > -0.018) & (z < -0.002)
+    assert np.allclose(phi[inner], np.pi / 6, rtol=1e-9), phi[inner]
+    assert np.all(phi[z < -0.0215] == 0) and np.all(phi[z > 0.0015] == 0)
+
+
+if __name__ == "__main__":
+    sys.exit(run_tests(globals()))
