@@ -236,7 +236,8 @@ def fig_iseg(runs: list[Run], path: str):
     if not have:
         raise Skip("no run with at least 2 series rows")
     # the waviness of the mixed layer (its growth precedes the bands), where recorded
-    wavy = [r for r in have if r.has_series("mixed_layer_amplitude")]
+    wavy = [r for r in have if r.has_series("mixed_layer_amplitude")
+            and np.nanmax(np.append(r.series("mixed_layer_amplitude"), 0.0)) > 0]   # a log axis needs a value
     fig, axes = plt.subplots(2 if wavy else 1, 1, figsize=(7, 7.5 if wavy else 4.5), sharex=True, squeeze=False)
     ax = axes[0, 0]
     labels = [r.label for r in have]
@@ -912,6 +913,11 @@ def main(argv=None) -> int:
             res = fn(*a, path)
         except Skip as e:
             note(f"{prefix}{name}.png skipped: {e}")
+            return None
+        except Exception as e:  # a run too short or odd for this figure: say so, make the others
+            plt.close("all")
+            note(f"{prefix}{name}.png skipped: cannot be drawn from this run's data "
+                 f"({type(e).__name__}: {str(e).splitlines()[0] if str(e) else 'no detail'})")
             return None
         written.append(path)
         print(f"  wrote {path} ({time.perf_counter() - t0:.1f} s)")

@@ -25,7 +25,12 @@ import os
 import tomllib
 from dataclasses import dataclass
 
-import h5py
+# A running tumbler holds its tumbler.h5 open for writing (and flushes it at
+# every series row); HDF5's file lock would refuse every reader until the run
+# ends. Reading without the lock lets a user follow a run's series and figures
+# while it runs. Must be set before h5py loads HDF5; a value the user set wins.
+os.environ.setdefault("HDF5_USE_FILE_LOCKING", "FALSE")
+import h5py  # noqa: E402
 import numpy as np
 
 H5_NAME = "tumbler.h5"

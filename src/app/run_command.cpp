@@ -12,13 +12,17 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <unistd.h>
+
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <sstream>
 
 #include "../diag/diagnostics.hpp"
 #include "../diag/layer_fields.hpp"
 #include "../io/checkpoint.hpp"
+#include "../io/h5.hpp"
 #include "../io/run_output.hpp"
 #include "../scene/contact_params.hpp"
 #include "../comm/slabs.hpp"
@@ -72,6 +76,66 @@ void print_header(const Scene& s, const DerivedConstants& c, double n) {
   std::printf("%s", describe_constants(s, c).c_str());
 }
 
+// This machine's memory (bytes), or 0 when it cannot be read.
+double physical_memory() {
+  const long pages = sysconf(_SC_PHYS_PAGES), size = sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && size > 0 ? double(pages) * double(size) : 0.0;
+}
+
+// A scene the run cannot hold: no particle to simulate, or more memory than
+// this machine has. Checked by `check` and before `run` allocates anything.
+void check_resources(const Scene& s, double n) {
+  if (n < 1) {
+    std::ostringstream o;
+    o << s.source << ": key 'tumbler.fill': the bed would hold " << n << " particles (fill " << s.fill
+      << " of this tumbler): raise tumbler.fill, or make the tumbler larger or the particles smaller";
+    throw SceneError(o.str());
+  }
+  const double particles = memory_estimate(s, n), fields = LayerFields::memory_bytes(s);
+  const double have = physical_memory();
+  if (have > 0 && particles + fields > have) {
+    std::ostringstream o;
+    o << s.source << ": needs about " << human_bytes(particles + fields) << " of memory, more than this machine's "
+      << human_bytes(have) << ": ";
+    if (fields > particles)
+      o << "the [fields] grids take " << human_bytes(fields) << "; coarsen fields.dx, fields.dy, fields.dz, "
+        << "fields.dr or fields.dtheta";
+    else
+      o << "about " << n << " particles take " << human_bytes(particles) << "; make tumbler.diameter or "
+        << "tumbler.length smaller, lower tumbler.fill, or run on several nodes (mpirun)";
+    throw SceneError(o.str());
+  }
+}
+
+bool same_directory(const fs::path& a, const fs::path& b) {
+  std::error_code ec;
+  if (fs::exists(a) && fs::exists(b)) return fs::equivalent(a, b, ec);
+  return fs::weakly_canonical(a, ec) == fs::weakly_canonical(b, ec);
+}
+
+// The files a run writes into its directory: what --force may remove.
+bool is_tumbler_output(const fs::path& p) {
+  static const char* figures[] = {"series", "spacetime", "iseg", "topview", "crosssection", "depth_profile",
+                                  "layer_maps", "displacement", "field_profile", "bed_section"};
+  const std::string n = p.filename().string();
+  if (n == "tumbler.h5" || n == "tumbler.xdmf" || n == "fault") return true;
+  if (n.rfind("checkpoint-", 0) == 0 && (p.extension() == ".h5" || p.extension() == ".tmp")) return true;
+  for (const char* f : figures)
+    if (n == std::string(f) + ".png") return true;
+  return false;
+}
+
+// --force: remove what an earlier run wrote there, nothing else, and never the
+// directory itself (--out . must not wipe the working directory).
+void remove_tumbler_output(const std::string& dir) {
+  if (!fs::is_directory(dir)) {
+    if (fs::exists(dir)) throw SceneError("--out " + dir + ": exists and is not a directory");
+    return;
+  }
+  for (const auto& e : fs::directory_iterator(dir))
+    if (is_tumbler_output(e.path())) fs::remove_all(e.path());
+}
+
 template <class Real>
 int run_loop(const Scene& scene, const RunOptions& opt, const std::string& out_dir, Simulation<Real>& sim,
              const Checkpoint* restart) {
@@ -81,6 +145,9 @@ int run_loop(const Scene& scene, const RunOptions& opt, const std::string& out_d
   const long n_total = sim.n_particles_total();
   const MPI_Comm comm = distributed ? sim.slabs().comm : MPI_COMM_SELF;
   RunOutput out(out_dir, !appending, scene, n_total, comm);  // one file, parallel HDF5 across ranks
+  // a run killed after its last checkpoint wrote rows and snapshots past it:
+  // they are written again from the restored step, so drop them
+  if (appending) out.rewind_to(sim.step_count());
   sim.set_profiling(opt.profile);
   const double dt = scene.dt;
   const long total_steps = std::lround(scene.duration / dt);
@@ -199,8 +266,8 @@ int run_loop(const Scene& scene, const RunOptions& opt, const std::string& out_d
         return 128 + sig;
       }
       if (root && progress.due(now)) {
-        const double rate = steps_done * double(n_total) / std::max(1e-9, now);
-        const double sps = steps_done / std::max(1e-9, now);
+        const double sps = progress.recent_rate(now, steps_done);
+        const double rate = sps * double(n_total);
         const double eta = (total_steps - s) / std::max(1e-9, sps);
         char line[256];
         const double turns = sim.wall_angle() / (2 * M_PI);
@@ -275,6 +342,7 @@ int check_command(const std::string& scene_path, const std::vector<std::string>&
   const Scene scene = load_scene(scene_path, overrides);
   const DerivedConstants c = derive_constants(scene);
   print_header(scene, c, expected_particle_count(scene));
+  check_resources(scene, expected_particle_count(scene));
   check_time_step(scene, c);
   std::printf("scene OK\n");
   return 0;
@@ -284,19 +352,19 @@ namespace {
 
 // The scene keys a saved state fixes: its particles were made for this
 // tumbler and these species, so another value would make a different bed.
-void require_same_bed(const Scene& scene, const Scene& saved, const std::string& state_file) {
+void require_same_bed(const Scene& scene, const Scene& saved, const std::string& state_file,
+                      const std::string& fix = "--from keeps the bed as saved: drop the change, or start a new run") {
   auto differs = [&](const std::string& key, double mine, double theirs) {
     if (mine == theirs) return;
     std::ostringstream o;
     o << scene.source << ": " << key << " = " << mine << " differs from the saved state's " << theirs << " ("
-      << state_file << "); --from keeps the bed as saved: drop the change, or start a new run";
+      << state_file << "); " << fix;
     throw SceneError(o.str());
   };
   differs("tumbler.diameter", scene.diameter, saved.diameter);
   differs("tumbler.length", scene.length, saved.length);
   if (scene.periodic != saved.periodic)
-    throw SceneError(scene.source + ": tumbler.ends differs from the saved state's (" + state_file +
-                     "); --from keeps the bed as saved");
+    throw SceneError(scene.source + ": tumbler.ends differs from the saved state's (" + state_file + "); " + fix);
   if (scene.species.size() != saved.species.size())
     throw SceneError(scene.source + ": the scene has " + std::to_string(scene.species.size()) +
                      " species, the saved state " + std::to_string(saved.species.size()) + " (" + state_file + ")");
@@ -344,9 +412,45 @@ int run_command(const RunOptions& opt) {
   bool restarting = !opt.restart.empty();
   std::string out_dir = opt.out_dir;
   if (restarting) {
+    if (!opt.scene_path.empty())
+      throw SceneError("run " + opt.scene_path + " --restart " + opt.restart +
+                       ": a restart continues the run's own scene (stored in its checkpoints) and does not read " +
+                       opt.scene_path + "; drop it (change keys with --set), or start a new run of it from that " +
+                       "state with --from " + opt.restart);
     std::string used;
     std::vector<std::string> warnings;
-    restart = load_latest_checkpoint(opt.restart, used, warnings);
+    // A checkpoint must belong to the run it continues: the run directory's
+    // tumbler.h5 names the bed (scene and particle count) its checkpoints hold.
+    const fs::path run_dir = fs::is_directory(opt.restart) ? fs::path(opt.restart) : fs::path(opt.restart).parent_path();
+    const fs::path run_h5 = run_dir / "tumbler.h5";
+    std::function<void(const Checkpoint&, const std::string&)> same_run;
+    if (fs::exists(run_h5)) {
+      std::string run_scene;
+      long run_particles = -1;
+      try {
+        h5::Handle f = h5::open_file(run_h5.string(), false);
+        run_scene = h5::get_attr_string(f.id(), "scene_toml");
+        run_particles = long(h5::get_attr_int(f.id(), "n_particles"));
+      } catch (const h5::H5Error& e) {
+        throw CheckpointError(run_h5.string() + ": cannot read the run's output file (" + e.what() + ")");
+      }
+      same_run = [run_scene, run_particles, run_h5](const Checkpoint& c, const std::string& file) {
+        const Scene mine = load_scene_from_string(run_scene, run_h5.string(), {});
+        const Scene theirs = load_scene_from_string(c.scene_toml, c.scene_source, {});
+        try {
+          require_same_bed(theirs, mine, run_h5.string(), "another run's checkpoint: remove it from this directory, "
+                                                          "or start a new run from it with --from");
+        } catch (const SceneError& e) {
+          throw CheckpointError(file + ": not a checkpoint of the run in " + run_h5.parent_path().string() + " (" +
+                                e.what() + ")");
+        }
+        if (long(c.state.particles.size()) != run_particles)
+          throw CheckpointError(file + ": holds " + std::to_string(c.state.particles.size()) + " particles, the run in " +
+                                run_h5.parent_path().string() + " " + std::to_string(run_particles) +
+                                ": not this run's checkpoint (start a new run from it with --from)");
+      };
+    }
+    restart = load_latest_checkpoint(opt.restart, used, warnings, same_run);
     if (is_root()) {
       for (const auto& w : warnings) std::fprintf(stderr, "tumbler: warning: %s\n", w.c_str());
       std::printf("restart from %s\n", used.c_str());
@@ -362,7 +466,18 @@ int run_command(const RunOptions& opt) {
           << "or start a new run";
       throw SceneError(msg.str());
     }
-    if (out_dir.empty()) out_dir = fs::is_directory(opt.restart) ? opt.restart : fs::path(used).parent_path().string();
+    if (out_dir.empty()) out_dir = run_dir.string();
+    if (!out_dir.empty() && !same_directory(out_dir, run_dir)) {  // continued into another directory
+      const int refuse = fs::exists(out_dir) && !fs::is_empty(out_dir) && !opt.force;
+      if (refuse) {
+        if (is_root())
+          std::fprintf(stderr, "tumbler: --out %s: exists and is not empty; use --force to replace tumbler's files "
+                               "there, or another --out\n", out_dir.c_str());
+        return 2;
+      }
+      if (is_root()) remove_tumbler_output(out_dir);
+      MPI_Barrier(MPI_COMM_WORLD);
+    }
   } else {
     if (!opt.from.empty()) {
       if (opt.scene_path.empty()) throw SceneError("--from " + opt.from + ": give the scene to run from that state");
@@ -377,16 +492,19 @@ int run_command(const RunOptions& opt) {
     if (refuse) {
       if (is_root())
         std::fprintf(stderr,
-                     "tumbler: output directory '%s' exists and is not empty; use --force to overwrite it, "
-                     "--out DIR for another, or --restart %s to continue it\n",
+                     "tumbler: output directory '%s' exists and is not empty; use --force to replace tumbler's files "
+                     "there (other files are left alone), --out DIR for another, or --restart %s to continue it\n",
                      out_dir.c_str(), out_dir.c_str());
       return 2;
     }
-    if (is_root() && fs::exists(out_dir)) fs::remove_all(out_dir);
+    if (is_root()) remove_tumbler_output(out_dir);
     MPI_Barrier(MPI_COMM_WORLD);
   }
   const DerivedConstants c = derive_constants(scene);
-  if (is_root()) print_header(scene, c, restarting ? double(restart.state.particles.size()) : expected_particle_count(scene));
+  const double n_expected = restarting ? double(restart.state.particles.size())
+                                       : !opt.from.empty() ? double(from_state.particles.size()) : expected_particle_count(scene);
+  if (is_root()) print_header(scene, c, n_expected);
+  check_resources(scene, n_expected);
   check_time_step(scene, c);
   if (is_root()) std::printf("output directory: %s\n", out_dir.c_str());
   const Checkpoint* rp = restarting ? &restart : nullptr;

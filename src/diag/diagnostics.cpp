@@ -243,8 +243,12 @@ void Diagnostics::append(const Sim& sim, std::map<std::string, std::vector<doubl
 
 std::string Diagnostics::headline(const std::map<std::string, std::vector<double>>& row) const {
   char buf[128];
-  std::snprintf(buf, sizeof buf, "I_seg %.3f  angle %.1f deg  v_surf/v_bed %.1f", row.at("i_seg")[0],
-                row.at("repose_angle_deg")[0],
+  // the bed has a dynamic angle once the drum has turned it up to it (a
+  // quarter turn); before that the centroid's angle means nothing
+  char angle[32] = "-";
+  if (std::fabs(row.at("wall_angle")[0]) >= 0.5 * M_PI)
+    std::snprintf(angle, sizeof angle, "%.1f deg", row.at("repose_angle_deg")[0]);
+  std::snprintf(buf, sizeof buf, "I_seg %.3f  angle %s  v_surf/v_bed %.1f", row.at("i_seg")[0], angle,
                 row.at("surface_speed")[0] / std::max(1e-12, row.at("bed_speed")[0]));
   return buf;
 }

@@ -26,6 +26,15 @@ LayerFields::LayerFields(const Scene& scene) : scene_(scene) {
   if (scene.fields) sums_.assign(layer_values() + std::size_t(nx_) * nr_ * ntheta_ * kValues, 0.0);
 }
 
+double LayerFields::memory_bytes(const Scene& scene) {
+  if (!scene.fields) return 0;
+  const double big_r = scene.cyl_radius();
+  const double nx = std::max(1.0, scene.length / scene.fields_dx);
+  const double layer = nx * (2 * big_r / scene.fields_dy + 1) * ((2 * big_r + 8 * scene.max_radius()) / scene.fields_dz);
+  const double cyl = nx * std::max(1.0, big_r / scene.fields_dr) * std::max(4.0, 2 * M_PI / scene.fields_dtheta);
+  return 3.0 * (layer + cyl) * kValues * sizeof(double);  // the sums, their global copy, the derived arrays
+}
+
 bool LayerFields::in_window(double t) const {
   const double eps = 1e-9 * std::max(1.0, std::fabs(t));
   return scene_.fields && t >= scene_.fields_start - eps && t <= scene_.fields_end + eps;

@@ -49,6 +49,9 @@ struct FieldsResult {
 
 class LayerFields {
  public:
+  // Bytes the running sums, their reduction and the result take (computed in
+  // double: a scene with tiny cells is refused before any grid is sized).
+  static double memory_bytes(const Scene& scene);
   static constexpr int kValues = 8;  // per cell: per class (0 others, 1 large) volume, volume * (vx, vy', vz')
 
   explicit LayerFields(const Scene& scene);

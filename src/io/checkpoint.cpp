@@ -35,6 +35,16 @@ std::uint64_t checksum(const StateSnapshot& s) {
   return f.h;
 }
 
+// The scene text, its source and the seed: an edit to them (say rpm) would
+// silently change the continued run's physics.
+std::int64_t scene_checksum(const Checkpoint& c) {
+  Fnv f;
+  f.add(std::vector<char>(c.scene_toml.begin(), c.scene_toml.end()));
+  f.add(std::vector<char>(c.scene_source.begin(), c.scene_source.end()));
+  f.add(std::vector<std::uint64_t>{c.rng_seed});
+  return std::int64_t(f.h);
+}
+
 void fsync_path(const std::string& path) {
   const int fd = ::open(path.c_str(), O_RDONLY);
   if (fd >= 0) { ::fsync(fd); ::close(fd); }
@@ -105,6 +115,7 @@ std::string write_checkpoint(const std::string& dir, const Checkpoint& c, int ke
     h5::set_attr(f, "scene_toml", c.scene_toml);
     h5::set_attr(f, "scene_source", c.scene_source);
     h5::set_attr(f, "rng_seed", std::int64_t(c.rng_seed));
+    h5::set_attr(f, "scene_checksum", scene_checksum(c));
     h5::set_attr(f, "step", std::int64_t(s.step));
     h5::set_attr(f, "n_rebuilds", std::int64_t(s.n_rebuilds));
     h5::set_attr(f, "wall_angle", s.wall_angle);
@@ -148,6 +159,13 @@ Checkpoint read_checkpoint(const std::string& path) {
     c.scene_toml = h5::get_attr_string(f, "scene_toml");
     c.scene_source = h5::get_attr_string(f, "scene_source");
     c.rng_seed = std::uint64_t(h5::get_attr_int(f, "rng_seed"));
+    // files written before the scene had a checksum (2026-12-18) are read as they are
+    if (H5Aexists(f, "scene_checksum") > 0 && h5::get_attr_int(f, "scene_checksum") != scene_checksum(c))
+      throw CheckpointError(path + ": checksum mismatch in the stored scene (it was edited, or the file is corrupt)");
+    const long named = step_of(fs::path(path));
+    if (named >= 0 && named != s.step)
+      throw CheckpointError(path + ": the file name says step " + std::to_string(named) + ", its content step " +
+                            std::to_string(s.step) + " (renamed or corrupt)");
     if (H5Aexists(f, "field_samples") > 0) {
       c.field_samples = long(h5::get_attr_int(f, "field_samples"));
       c.field_sums = h5::read_doubles(f, "field_sums");
@@ -194,28 +212,38 @@ Checkpoint read_checkpoint(const std::string& path) {
     if (i0 != n) throw CheckpointError(path + ": parts do not cover all particles (corrupt)");
   } catch (const h5::H5Error& e) {
     throw CheckpointError(path + ": not a readable checkpoint (" + e.what() + "); it may be truncated");
+  } catch (const CheckpointError&) {
+    throw;
+  } catch (const std::exception& e) {  // e.g. a corrupt dataset shape asking for an impossible allocation
+    throw CheckpointError(path + ": not a readable checkpoint (" + e.what() + "); the file is corrupt");
   }
   return c;
 }
 
-Checkpoint load_latest_checkpoint(const std::string& path, std::string& used, std::vector<std::string>& warnings) {
+Checkpoint load_latest_checkpoint(const std::string& path, std::string& used, std::vector<std::string>& warnings,
+                                  const std::function<void(const Checkpoint&, const std::string&)>& accept) {
   if (!fs::is_directory(path)) {
     if (!fs::exists(path)) throw CheckpointError(path + ": no such checkpoint file or run directory");
     used = path;
-    return read_checkpoint(path);
+    Checkpoint c = read_checkpoint(path);
+    if (accept) accept(c, path);
+    return c;
   }
   const auto all = checkpoints_newest_first(path);
   if (all.empty()) throw CheckpointError(path + ": no checkpoint-*.h5 files in this directory");
   for (const auto& p : all) {
     try {
       Checkpoint c = read_checkpoint(p.string());
+      if (accept) accept(c, p.string());
       used = p.string();
       return c;
     } catch (const CheckpointError& e) {
       warnings.push_back(std::string(e.what()) + "; trying the previous checkpoint");
     }
   }
-  throw CheckpointError(path + ": every checkpoint in this directory is unreadable");
+  std::string why;
+  for (const auto& w : warnings) why += "\n  " + w.substr(0, w.rfind("; trying the previous checkpoint"));
+  throw CheckpointError(path + ": no usable checkpoint in this directory:" + why);
 }
 
 }  // namespace tumbler

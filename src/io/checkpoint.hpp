@@ -6,6 +6,7 @@
 #pragma once
 #include <mpi.h>
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -38,7 +39,10 @@ std::string write_checkpoint(const std::string& dir, const Checkpoint& c, int ke
 Checkpoint read_checkpoint(const std::string& path);
 
 // `path` is a checkpoint file or a run directory. For a directory, the newest
-// valid checkpoint is used; corrupt ones are reported in `warnings` and skipped.
-Checkpoint load_latest_checkpoint(const std::string& path, std::string& used, std::vector<std::string>& warnings);
+// valid checkpoint is used; corrupt ones, and those `accept` refuses (it throws
+// CheckpointError: a checkpoint of another run), are reported in `warnings`
+// and skipped.
+Checkpoint load_latest_checkpoint(const std::string& path, std::string& used, std::vector<std::string>& warnings,
+                                  const std::function<void(const Checkpoint&, const std::string&)>& accept = {});
 
 }  // namespace tumbler

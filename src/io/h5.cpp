@@ -53,6 +53,12 @@ std::vector<T> read_any(hid_t parent, const std::string& name) {
             H5Dclose);
   Handle space(check(H5Dget_space(ds.id()), "dataspace of " + name), H5Sclose);
   const hssize_t n = H5Sget_simple_extent_npoints(space.id());
+  // a corrupt header can claim more values than the file holds: check before allocating
+  Handle ftype(check(H5Dget_type(ds.id()), "type of " + name), H5Tclose);
+  const double claimed = double(n) * double(H5Tget_size(ftype.id()));
+  if (n > 0 && double(H5Dget_storage_size(ds.id())) < claimed)
+    throw H5Error("HDF5: " + object_name(parent) + "/" + name + " claims " + std::to_string(n) + " values but stores " +
+                  std::to_string(H5Dget_storage_size(ds.id())) + " bytes (corrupt or truncated)");
   std::vector<T> out(std::size_t(n < 0 ? 0 : n));
   if (n > 0 && H5Dread(ds.id(), mem_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
     throw H5Error("HDF5: read " + object_name(parent) + "/" + name + " failed");

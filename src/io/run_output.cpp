@@ -3,6 +3,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <algorithm>
 #include <fstream>
 
 namespace tumbler {
@@ -64,6 +65,40 @@ void RunOutput::write_fields(const FieldsResult& fields) {
   for (const auto& [name, v] : fields.attrs) h5::set_attr(g.id(), name, v);
   h5::set_attr(g.id(), "frame", std::string("x axial; y_down downhill along the free surface, 0 at the chord middle; "
                                             "z_normal along the surface normal, 0 at the free surface (phi = 0.3)"));
+}
+
+void RunOutput::rewind_to(long step) {
+  if (h5::exists(file_.id(), "series/step")) {
+    h5::Handle g = h5::open_group(file_.id(), "series");
+    const std::vector<double> steps = h5::read_doubles(g.id(), "step");
+    hsize_t keep = 0;
+    while (keep < steps.size() && steps[keep] <= double(step)) ++keep;
+    if (keep < steps.size()) {
+      H5G_info_t info;
+      H5Gget_info(g.id(), &info);
+      for (hsize_t k = 0; k < info.nlinks; ++k) {
+        char name[256];
+        H5Lget_name_by_idx(g.id(), ".", H5_INDEX_NAME, H5_ITER_INC, k, name, sizeof name, H5P_DEFAULT);
+        h5::Handle ds(H5Dopen2(g.id(), name, H5P_DEFAULT), H5Dclose);
+        h5::Handle space(H5Dget_space(ds.id()), H5Sclose);
+        hsize_t dims[2] = {0, 0};
+        const int rank = H5Sget_simple_extent_dims(space.id(), dims, nullptr);
+        dims[0] = std::min<hsize_t>(dims[0], keep);
+        if (rank >= 1 && H5Dset_extent(ds.id(), dims) < 0) throw h5::H5Error("HDF5: cannot shorten series/" + std::string(name));
+      }
+    }
+  }
+  std::vector<SnapInfo> kept;
+  for (const auto& s : snaps_) {
+    h5::Handle g = h5::open_group(file_.id(), s.group);
+    if (h5::get_attr_int(g.id(), "step") > step) H5Ldelete(file_.id(), s.group.c_str(), H5P_DEFAULT);
+    else kept.push_back(s);
+  }
+  if (kept.size() != snaps_.size()) {
+    snaps_ = kept;
+    if (rank_ == 0) write_xdmf();
+  }
+  flush();
 }
 
 void RunOutput::append_series(const std::map<std::string, std::vector<double>>& values,

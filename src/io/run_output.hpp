@@ -28,6 +28,9 @@ class RunOutput {
   RunOutput(const std::string& dir, bool create, const Scene& scene, long n_particles, MPI_Comm comm = MPI_COMM_SELF);
 
   // One time-series row: name -> value (or row for profiles); units by name.
+  // Drop the series rows and snapshots after `step` (a restart from an earlier
+  // checkpoint writes them again).
+  void rewind_to(long step);
   void append_series(const std::map<std::string, std::vector<double>>& values,
                      const std::map<std::string, std::string>& units);
   // Each rank passes its own particles (collective); one rank: all of them.

@@ -5,6 +5,8 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <cctype>
+#include <cstdlib>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -113,11 +115,22 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
   return row[b.size()];
 }
 
+std::string lower(std::string s) {
+  for (auto& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// A user's text in a message, cut short (a 1 MB key is not echoed whole).
+std::string clip(const std::string& s, std::size_t n = 80) {
+  return s.size() <= n ? s : s.substr(0, n) + "... (" + std::to_string(s.size()) + " characters)";
+}
+
 std::string suggest(const std::string& word, const std::vector<std::string>& options) {
+  if (word.size() > 200) return "";
   std::string best;
   std::size_t best_d = 1000;
   for (const auto& o : options) {
-    const std::size_t d = edit_distance(word, o);
+    const std::size_t d = lower(word) == lower(o) ? 0 : edit_distance(lower(word), lower(o));
     if (d < best_d) { best_d = d; best = o; }
   }
   if (best.empty() || best_d > std::max<std::size_t>(2, word.size() / 3)) return "";
@@ -136,7 +149,7 @@ class Reader {
   Reader(toml::table& root, std::string file) : root_(root), file_(std::move(file)) {}
 
   [[noreturn]] void fail(const std::string& key, const std::string& what) const {
-    throw SceneError(file_ + ": key '" + key + "': " + what);
+    throw SceneError(file_ + ": key '" + clip(key) + "': " + what);
   }
 
   // Reject unknown sections and keys, and type errors, before reading values.
@@ -271,13 +284,24 @@ class Reader {
 void apply_override(toml::table& root, const std::string& item, const std::string& file) {
   const std::size_t eq = item.find('=');
   if (eq == std::string::npos || eq == 0)
-    throw SceneError(file + ": override '" + item + "': expected key.path=value, e.g. --set time.dt=2e-6");
+    throw SceneError(file + ": override '" + clip(item) + "': expected key.path=value, e.g. --set time.dt=2e-6");
+  if (item.find_first_of("\n\r") != std::string::npos)
+    throw SceneError(file + ": override '" + clip(item) + "': holds a line break; give one key=value per --set");
   const std::string path = item.substr(0, eq);
   const std::string value = item.substr(eq + 1);
+  if (path.front() == '.' || path.back() == '.' || path.find("..") != std::string::npos)
+    throw SceneError(file + ": override '" + clip(item) + "': the key '" + clip(path) +
+                     "' has an empty part; write section.key, e.g. tumbler.rpm");
   toml::table parsed;
   try {
     parsed = toml::parse("v = " + value);
   } catch (const toml::parse_error&) {
+    // a number TOML cannot hold (1e309) is out of range, not a word
+    char* end = nullptr;
+    const double x = std::strtod(value.c_str(), &end);
+    if (!value.empty() && end && *end == '\0' && !std::isfinite(x))
+      throw SceneError(file + ": key '" + clip(path) + "': value " + clip(value) +
+                       " is out of the range of a double (about 1.8e308)");
     parsed = toml::table{};
     parsed.insert("v", value);
   }
@@ -296,7 +320,7 @@ void apply_override(toml::table& root, const std::string& item, const std::strin
       next = t->get(part);
     }
     if (!next->is_table())
-      throw SceneError(file + ": override '" + item + "': '" + part + "' is not a table");
+      throw SceneError(file + ": override '" + clip(item) + "': '" + clip(part) + "' is not a table");
     t = next->as_table();
     pos = dot + 1;
   }
@@ -408,6 +432,12 @@ Scene build(toml::table& root, const std::string& file) {
   s.checkpoint_every = r.real("output", "checkpoint_every", 0);
   s.checkpoint_wall_seconds = r.real("output", "checkpoint_wall_seconds", 600);
   s.axial_slices = int(r.real("output", "axial_slices", 0));
+  // every particle adds to each slice it overlaps: slices much thinner than a
+  // particle cost particles x slices per row and resolve nothing
+  const double max_slices = std::floor(4 * s.length / d_min);
+  if (s.axial_slices > max_slices)
+    r.fail("output.axial_slices", std::to_string(s.axial_slices) + " slices would be thinner than a quarter of the "
+                                  "smallest diameter; at most " + fmt(max_slices) + " for this tumbler (0: one per largest diameter)");
   s.max_overlap_fraction = r.real("guards", "max_overlap_fraction", 0.2);
   s.fields = r.has("fields.start");
   if (s.fields) {
