@@ -224,6 +224,9 @@ class Run:
             self._series_names = sorted(f["series"].keys()) if "series" in f else []
             self._units = {k: _text(f["series"][k].attrs.get("units", ""))
                            for k in self._series_names}
+            # a running run appends one dataset after another: the rows every
+            # series has when this view opened are the consistent ones
+            self._rows = min((f["series"][k].shape[0] for k in self._series_names), default=0)
             snaps = []
             if "snapshots" in f:
                 for name, g in f["snapshots"].items():
@@ -287,14 +290,14 @@ class Run:
 
     def series(self, name: str) -> np.ndarray:
         with h5py.File(self.path, "r") as f:
-            return np.asarray(f["series"][name][()], dtype=float)
+            return np.asarray(f["series"][name][:self._rows], dtype=float)
 
     def series_units(self, name: str) -> str:
         return self._units.get(name, "")
 
     def all_series(self) -> dict[str, np.ndarray]:
         with h5py.File(self.path, "r") as f:
-            return {k: np.asarray(f["series"][k][()], dtype=float) for k in self._series_names}
+            return {k: np.asarray(f["series"][k][:self._rows], dtype=float) for k in self._series_names}
 
     # ---- snapshots ---------------------------------------------------------
     @property

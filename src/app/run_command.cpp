@@ -107,6 +107,20 @@ void check_resources(const Scene& s, double n) {
   }
 }
 
+// An --out path that the file system refuses to look at (too long, under a
+// regular file) is bad input: say so before anything else touches it.
+void check_output_path(const std::string& dir) {
+  std::error_code ec;
+  const auto st = fs::status(dir, ec);
+  if (ec && ec != std::errc::no_such_file_or_directory) {
+    const std::string shown = dir.size() > 120 ? dir.substr(0, 120) + "..." : dir;
+    throw SceneError("--out " + shown + ": cannot be used as the output directory (" + ec.message() +
+                     "); choose another --out");
+  }
+  if (!ec && fs::exists(st) && !fs::is_directory(st))
+    throw SceneError("--out " + dir + ": exists and is not a directory; choose another --out");
+}
+
 bool same_directory(const fs::path& a, const fs::path& b) {
   std::error_code ec;
   if (fs::exists(a) && fs::exists(b)) return fs::equivalent(a, b, ec);
@@ -467,6 +481,7 @@ int run_command(const RunOptions& opt) {
       throw SceneError(msg.str());
     }
     if (out_dir.empty()) out_dir = run_dir.string();
+    check_output_path(out_dir);
     if (!out_dir.empty() && !same_directory(out_dir, run_dir)) {  // continued into another directory
       const int refuse = fs::exists(out_dir) && !fs::is_empty(out_dir) && !opt.force;
       if (refuse) {
@@ -487,6 +502,7 @@ int run_command(const RunOptions& opt) {
     }
     if (out_dir.empty()) out_dir = scene.out_dir;
     if (out_dir.empty()) out_dir = (fs::path("runs") / fs::path(opt.scene_path).stem()).string();
+    check_output_path(out_dir);
     int refuse = fs::exists(out_dir) && !fs::is_empty(out_dir) && !opt.force;
     MPI_Bcast(&refuse, 1, MPI_INT, 0, MPI_COMM_WORLD);
     if (refuse) {
@@ -506,6 +522,22 @@ int run_command(const RunOptions& opt) {
   if (is_root()) print_header(scene, c, n_expected);
   check_resources(scene, n_expected);
   check_time_step(scene, c);
+  {  // an output path that cannot be made (under a regular file, too long) is bad input, said before any work
+    std::string why;
+    if (is_root()) {
+      std::error_code ec;
+      fs::create_directories(out_dir, ec);
+      if (ec) why = ec.message();
+      else if (::access(out_dir.c_str(), W_OK) != 0) why = "not writable";
+    }
+    int bad = !why.empty();
+    MPI_Bcast(&bad, 1, MPI_INT, 0, MPI_COMM_WORLD);
+    if (bad) {
+      const std::string shown = out_dir.size() > 120 ? out_dir.substr(0, 120) + "..." : out_dir;
+      throw SceneError("--out " + shown + ": cannot create or write this directory (" +
+                       (why.empty() ? std::string("see rank 0") : why) + "); choose another --out");
+    }
+  }
   if (is_root()) std::printf("output directory: %s\n", out_dir.c_str());
   const Checkpoint* rp = restarting ? &restart : nullptr;
   const StateSnapshot* fp = opt.from.empty() ? nullptr : &from_state;

@@ -28,6 +28,11 @@ long=$(head -c 100000 /dev/zero | tr '\0' k)
 refused "(100000 characters)" "$TUMBLER" check "$SCENE" --set "$long=5"
 [ "$(wc -c < err.log)" -lt 1000 ] || fail "a 100 kB key is echoed in full"
 
+# output paths that cannot be made: under a regular file, or too long
+touch afile
+refused "--out afile/run" "$TUMBLER" run "$SCENE" --out afile/run
+refused "choose another --out" "$TUMBLER" run "$SCENE" --out "$(head -c 4000 /dev/zero | tr '\0' d)"
+
 # --force replaces tumbler's own files only, and never removes the directory
 mkdir keep && echo precious > keep/notes.txt && touch keep/series.png
 "$TUMBLER" run "$SCENE" --out keep --force --max-steps 20 > /dev/null
