@@ -4,7 +4,10 @@
 #include <Kokkos_Core.hpp>
 #include <mpi.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <cstring>
+#include <vector>
 
 #include "../io/checkpoint.hpp"
 #include "../io/h5.hpp"
@@ -14,13 +17,38 @@
 
 int main(int argc, char** argv) {
   MPI_Init(&argc, &argv);
-  Kokkos::initialize(argc, argv);
+  // Kokkos prints its own options for --help: keep --help for tumbler's usage
+  // (Kokkos' options are behind --kokkos-help, which Kokkos consumes itself).
+  std::vector<char*> kokkos_args;
+  for (int i = 0; i < argc; ++i)
+    if (std::strcmp(argv[i], "--help") != 0 && std::strcmp(argv[i], "-h") != 0) kokkos_args.push_back(argv[i]);
+  int kokkos_argc = int(kokkos_args.size());
+  kokkos_args.push_back(nullptr);
+  bool kokkos_help = false;
+  for (int i = 0; i < argc; ++i) kokkos_help = kokkos_help || std::strcmp(argv[i], "--kokkos-help") == 0;
+  Kokkos::initialize(kokkos_argc, kokkos_args.data());
+  if (kokkos_help) {  // Kokkos printed its options: nothing else to do
+    Kokkos::finalize();
+    MPI_Finalize();
+    return 0;
+  }
+  // the options Kokkos consumed are gone from kokkos_args; tumbler parses the rest
+  std::vector<char*> rest;
+  for (int i = 0; i < argc; ++i) {
+    const bool kept = std::find(kokkos_args.begin(), kokkos_args.begin() + kokkos_argc, argv[i]) !=
+                      kokkos_args.begin() + kokkos_argc;
+    if (kept || std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) rest.push_back(argv[i]);
+  }
+  argc = int(rest.size());
+  rest.push_back(nullptr);
+  argv = rest.data();
   int rank = 0, size = 1;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &size);
   int rc = 0;
   {
-    CLI::App app{"tumbler: DEM simulation of rotating tumblers on Kokkos"};
+    CLI::App app{"tumbler: DEM simulation of rotating tumblers on Kokkos\n"
+                 "Kokkos' own options (--kokkos-threads=N, ...): tumbler --kokkos-help"};
     app.set_version_flag("--version", [] { return tumbler::build_info(); });
     app.require_subcommand(1);
     tumbler::RunOptions run;

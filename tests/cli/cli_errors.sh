@@ -19,3 +19,10 @@ grep -q "default execution space: OpenMP" info.log || fail "OpenMP is not the de
 grep -q "backends:.*Serial" info.log || fail "Serial not enabled"
 grep -q "^MPI" info.log && grep -q "^HDF5" info.log || fail "versions missing"
 "$TUMBLER" --version | grep -q "Kokkos 3" || fail "--version"
+# --help is tumbler's usage (Kokkos' options only behind --kokkos-help)
+"$TUMBLER" --help > help.log 2>&1 || fail "--help exit code"
+grep -q "^Usage: " help.log || fail "--help: no usage"
+! grep -q "Kokkos command line arguments" help.log || fail "--help prints Kokkos' options"
+"$TUMBLER" run --help > help.log 2>&1 && grep -q -- "--from" help.log || fail "run --help"
+"$TUMBLER" --kokkos-help > khelp.log 2>&1 || fail "--kokkos-help exit code"
+grep -q "kokkos-threads" khelp.log || fail "--kokkos-help does not list Kokkos' options"
