@@ -1,7 +1,7 @@
 // The run driver. Owns the output cadence: series rows every
 // output.series_every, snapshots every output.snapshot_every, checkpoints
 // every output.checkpoint_every simulated seconds or checkpoint_wall_seconds
-// of wall time, on SIGINT/SIGTERM and at the end; state checks at every
+// of wall time, on SIGINT/SIGTERM/SIGUSR1 and at the end; state checks at every
 // series row and every 200 steps.
 #include "run_command.hpp"
 
@@ -250,8 +250,11 @@ int run_loop(const Scene& scene, const RunOptions& opt, const std::string& out_d
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  // mpirun forwards SIGUSR1 to every rank and leaves them running; a SIGTERM
+  // to mpirun is followed by SIGKILL after odls_base_sigkill_timeout (1 s)
+  std::signal(SIGUSR1, on_signal);
   try {
-    while (sim.step_count() < total_steps) {
+    while (sim.step_count() < total_steps && (opt.max_steps < 0 || steps_done < opt.max_steps)) {
       const double t0 = wall.seconds();
       sim.step();
       stepping_seconds += wall.seconds() - t0;
@@ -274,7 +277,7 @@ int run_loop(const Scene& scene, const RunOptions& opt, const std::string& out_d
       if (flags[0]) {
         const int sig = flags[0];
         if (root) progress.finish();
-        checkpoint(sig == SIGINT ? "SIGINT" : "SIGTERM");
+        checkpoint(sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "SIGUSR1");
         if (root)
           std::printf("stopped by signal at step %ld; continue with: tumbler run --restart %s\n", s, out_dir.c_str());
         return 128 + sig;
@@ -290,7 +293,6 @@ int run_loop(const Scene& scene, const RunOptions& opt, const std::string& out_d
                       scene.time_end(), turns, sps, rate, eta, headline.c_str());
         progress.update(now, line);
       }
-      if (opt.max_steps >= 0 && steps_done >= opt.max_steps) break;
     }
     if (series_every && sim.step_count() % series_every != 0) write_series();
   } catch (const RunFault& e) {  // every rank throws at the same step (check_state agrees)

@@ -121,7 +121,11 @@ hsize_t write_distributed(hid_t parent, const std::string& name, const std::vect
   else { H5Sselect_none(fspace.id()); H5Sselect_none(mspace.id()); }
   Handle xfer(check(H5Pcreate(H5P_DATASET_XFER), "transfer list"), H5Pclose);
   if (parallel(comm)) H5Pset_dxpl_mpio(xfer.id(), H5FD_MPIO_COLLECTIVE);
-  if (H5Dwrite(ds.id(), mem_type<T>(), mspace.id(), fspace.id(), xfer.id(), local.data()) < 0)
+  // nothing anywhere (no contact yet in a falling bed): the empty dataset is
+  // the whole record, and every rank skips the write alike (total is global)
+  if (total == 0) return 0;
+  const T dummy{};  // a rank with no rows still joins the collective write; HDF5 wants a buffer
+  if (H5Dwrite(ds.id(), mem_type<T>(), mspace.id(), fspace.id(), xfer.id(), local.empty() ? &dummy : local.data()) < 0)
     throw H5Error("HDF5: collective write of " + name + " failed");
   return hsize_t(before);
 }
