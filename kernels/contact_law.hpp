@@ -1,9 +1,9 @@
 // The LIGGGHTS 3.8 `hooke` normal model with `tangential history`, as pure
-// device functions (physics.md section 3; LIGGGHTS normal_model_hooke.h,
-// tangential_model_history.h). Inputs per contact: effective radius and mass,
-// overlap, normal, relative velocity, contact arms, spins; the history vector
-// s is updated in place. Returns the force on "i" (n points from j to i) and
-// the two torques. SI units throughout.
+// device functions (docs/model.md section 2, contact law; LIGGGHTS
+// normal_model_hooke.h, tangential_model_history.h). Inputs per contact:
+// effective radius and mass, overlap, normal, relative velocity, contact
+// arms, spins; the history vector s is updated in place. Returns the force
+// on "i" (n points from j to i) and the two torques. SI units throughout.
 #pragma once
 #include "math.hpp"
 

@@ -269,7 +269,8 @@ KOKKOS_FORCEINLINE_FUNCTION void drop_history(const List& list, int k) {
     for (int d = 0; d < 3; ++d) list.hist(k, d) = 0;
 }
 
-// The contact law on all lanes at once (physics.md section 3, through
+// The contact law on all lanes at once (docs/model.md section 2, contact law,
+// through
 // hooke_history_k, branch-free), for pairs that touch.
 template <class Model, class Real, int W>
 KOKKOS_FORCEINLINE_FUNCTION void contact_lanes(PairBatch<Real, W>& b, const ForceParams<Real>& prm) {

@@ -1,5 +1,5 @@
 // Small vector helpers for device code: 3-vectors as plain structs so that
-// pair and wall laws read like the equations in physics.md. Kokkos 3.4 has
+// pair and wall laws read like the equations in docs/model.md. Kokkos 3.4 has
 // no Kokkos::sqrt spelling we can rely on everywhere, so math goes through
 // the wrappers here (one place to change per backend).
 #pragma once

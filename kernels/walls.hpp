@@ -2,7 +2,8 @@
 // the x axis, rotating at omega (wall velocity omega x p at the contact point
 // p on the wall surface), and optional static flat end plates at x = 0 and
 // x = L. Same hooke + history law as pairs with R* = R_i, m* = m_i and the
-// wall's side of the contact arm zero (physics.md section 3). Each returns
+// wall's side of the contact arm zero (docs/model.md section 3, walls, ends
+// and rotation). Each returns
 // the force and torque on the particle and updates its wall history. kn is
 // the particle's wall stiffness, hooke_kn(c, R_i, m_i): it depends only on
 // the particle, so it is kept per particle (Particles::wall_kn, from

@@ -42,8 +42,9 @@ def set_up(peers=False):
             sys.exit(f"perf: set-up failed: {' '.join(cmd)}")
 
 
-# OpenMP placement for every timed run (one thread per core, spread).
-OMP_ENV = dict(os.environ, OMP_PROC_BIND="spread", OMP_PLACES="threads")
+# OpenMP placement for every timed run (one thread per core, spread), unless
+# the caller's environment sets its own
+OMP_ENV = dict(dict(OMP_PROC_BIND="spread", OMP_PLACES="threads"), **os.environ)
 
 
 def settled_bed_for(scene, work, seconds, tag):

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The prepared GPU check, for a session lent a device machine (15 minutes of
+# The prepared GPU check, for a lent device machine (15 minutes of
 # GPU time in all, so one call of about 5 minutes with room to rerun it):
 #  1. backend parity: the CUDA build runs inputs/ci.toml for 20000 steps and
 #     its final state is compared with this machine's OpenMP run of the same;

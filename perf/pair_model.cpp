@@ -177,7 +177,7 @@ struct Model {
       for (int k = pairs.offsets[i]; k < pairs.offsets[i + 1]; ++k) count += touching(i, pairs.nbr[k]) ? 1 : 0;
     return count;
   }
-  // 3. test and lane filling in one loop, a branch per pair (session 5's kernel)
+  // 3. test and lane filling in one loop, a branch per pair (the kernel of 38d7d8c)
   double interleaved() {
     Lanes b{};
     int rows[W], slots[W], i = 0, k = pairs.offsets[0];
@@ -195,7 +195,7 @@ struct Model {
     }
     return f[0];
   }
-  // 4. two passes: the branch-free test compacts the touching pairs, then W at a time (session 6's kernel)
+  // 4. two passes: the branch-free test compacts the touching pairs, then W at a time (the kernel of d4d5d63)
   double two_pass(bool tumbler_bookkeeping, bool in_pair_order = false) {
     int n_touch = 0;
     for (int i = 0; i < bed.n; ++i)

@@ -85,7 +85,7 @@ inline HostParticles make_particles(const Scene& s, const std::vector<Body>& bod
   return hp;
 }
 
-// physics.md section 3, written out independently of the kernels
+// docs/model.md section 2 (contact law), written out independently of the kernels
 inline double ref_kn(const Scene& s, double r_eff, double m_eff, bool wall = false) {
   const double E = s.youngs_modulus, nu = s.poisson_ratio;
   const double Ew = wall ? s.wall_youngs_modulus : E, nuw = wall ? s.wall_poisson_ratio : nu;

@@ -1,5 +1,6 @@
-// Derived constants against the numbers physics.md section 3 gives for the
-// paper's parameters (V = 1 m/s), and the time-step guard of section 5.
+// Derived constants against the numbers docs/model.md section 2 (contact
+// law) gives for the paper's parameters (V = 1 m/s), and the time-step guard
+// of section 4 (integrator and time step).
 #include <catch2/catch.hpp>
 
 #include "helpers.hpp"
@@ -16,10 +17,10 @@ const ContactTiming& find(const DerivedConstants& c, const std::string& label) {
 }
 }  // namespace
 
-TEST_CASE("spring constants, damping and contact times match physics.md", "[constants]") {
+TEST_CASE("spring constants, damping and contact times match docs/model.md", "[constants]") {
   const Scene s = make_scene();
   const DerivedConstants c = derive_constants(s);
-  // physics.md quotes 3-4 significant figures
+  // docs/model.md quotes 3-4 significant figures
   CHECK(find(c, "small-small").kn == Approx(958).epsilon(1e-3));
   CHECK(find(c, "large-large").kn == Approx(2396).epsilon(1e-3));
   CHECK(find(c, "large-small").kn == Approx(1254).epsilon(1e-3));

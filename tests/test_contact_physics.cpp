@@ -1,6 +1,7 @@
-// The analytic results of physics.md section 4, each on every enabled
-// backend, through the whole pipeline (neighbor list, contact kernel, walls,
-// integrator). Tolerances are the ones physics.md states or derives.
+// The analytic results of docs/model.md section 6 (analytic checks), each
+// on every enabled backend, through the whole pipeline (neighbor list,
+// contact kernel, walls, integrator). Tolerances are the ones docs/model.md
+// states or derives.
 #include <catch2/catch.hpp>
 
 #include "helpers.hpp"
@@ -51,7 +52,7 @@ TEMPLATE_LIST_TEST_CASE("normal impact: restitution and contact time, particle p
   const Case cases[] = {{kSmall, kSmall, "2-2 mm"}, {kLarge, kLarge, "5-5 mm"}, {kSmall, kLarge, "2-5 mm"}};
   for (const double dt : {5e-6, 1e-7}) {
     const Scene s = make_scene({"material.friction=0.0", "time.dt=" + num(dt)});
-    const double tol_e = dt > 1e-6 ? 0.01 : 0.001;   // physics.md: +0.5 % at 5e-6, 0.1 % at 1e-7
+    const double tol_e = dt > 1e-6 ? 0.01 : 0.001;   // docs/model.md section 6: +0.5 % at 5e-6, 0.1 % at 1e-7
     for (const Case& c : cases) {
       for (const double speed : {0.1, 0.5, 1.0}) {
         if (dt < 1e-6 && speed != 0.5) continue;  // the fine step once per pair keeps the suite short
@@ -109,12 +110,12 @@ TEMPLATE_LIST_TEST_CASE("gross sliding on the wall", "[physics][friction]", Enab
     INFO("tangential damping " << damping << ": tangential restitution " << o.after.v[0] / u0 << ", expected "
                                << 1 - mu * (1 + e) / tan_theta << "; impulse / (mu (1 + e) m v_n) = " << impulse_ratio);
     if (!damping) {
-      // physics.md: the cap uses |F_n| with its attractive tail: +0.37 % for
+      // docs/model.md section 6: the cap uses |F_n| with its attractive tail: +0.37 % for
       // e = 0.87 (0.36640 % from integrating the damped oscillator)
       CHECK(impulse_ratio == Approx(1.0037).margin(0.0007));
     } else {
       // With gamma_t = gamma_n the Coulomb test sees only the elastic part
-      // (physics.md section 3), so for the first ~0.65 us, while kt|s| is below
+      // (docs/model.md section 2, contact law), so for the first ~0.65 us, while kt|s| is below
       // mu|F_n|, -kt s - gamma_t v_t exceeds the cap: about +0.45 % more here.
       CHECK(impulse_ratio > 1.0037);
       CHECK(impulse_ratio < 1.0037 + 0.006);
@@ -152,7 +153,7 @@ TEMPLATE_LIST_TEST_CASE("kt = kn stick: the contact-point velocity does not reve
   for (const bool damping : {false, true}) {
     const Scene s = make_scene({"time.dt=1e-7", "material.friction=1000.0", "material.wall_friction=1000.0",
                                 std::string("material.tangential_damping=") + (damping ? "true" : "false")});
-    // slow impact: the arm R - delta/2 stays within 0.15 % of R (physics.md's
+    // slow impact: the arm R - delta/2 stays within 0.15 % of R (docs/model.md's
     // numbers take the arm as R; at v_n = 0.5 m/s the shorter arm gives 0.903)
     const double r = 0.001, big_r = s.cyl_radius(), v_n = 0.05, u0 = 0.005;
     const HostParticles hp = make_particles(s, {{kSmall, {0.05, 0, -(big_r - r - 1e-7)}, {u0, 0, -v_n}, {0, 0, 0}}});

@@ -13,9 +13,11 @@
 #include "../io/h5.hpp"
 #include "../scene/scene.hpp"
 #include "info.hpp"
+#include "openmp_defaults.hpp"
 #include "run_command.hpp"
 
 int main(int argc, char** argv) {
+  tumbler::apply_openmp_defaults(argv);  // may start the program again, before anything else happens
   MPI_Init(&argc, &argv);
   // Kokkos prints its own options for --help: keep --help for tumbler's usage
   // (Kokkos' options are behind --kokkos-help, which Kokkos consumes itself).
@@ -63,10 +65,10 @@ int main(int argc, char** argv) {
     run_cmd->add_flag("--force", run.force, "overwrite an existing output directory");
     run_cmd->add_flag("--profile", run.profile, "time every pipeline stage (adds fences)");
     run_cmd->add_option("--max-steps", run.max_steps, "stop after this many steps (testing)");
-    std::string check_scene;
+    std::vector<std::string> check_scenes;
     std::vector<std::string> check_overrides;
-    auto* check_cmd = app.add_subcommand("check", "validate a scene and print its derived constants");
-    check_cmd->add_option("scene", check_scene, "scene file (TOML)")->required();
+    auto* check_cmd = app.add_subcommand("check", "validate scenes and print their derived constants");
+    check_cmd->add_option("scene", check_scenes, "scene files (TOML); with several, one verdict line each")->required();
     check_cmd->add_option("--set", check_overrides, "override a scene key");
     auto* info_cmd = app.add_subcommand("info", "print versions, backends and the default execution space");
     try {
@@ -78,9 +80,9 @@ int main(int argc, char** argv) {
           throw CLI::ValidationError("--from", "--restart continues a run, --from starts a new one: give one of them");
         rc = tumbler::run_command(run);
       } else if (check_cmd->parsed()) {
-        rc = tumbler::check_command(check_scene, check_overrides);
+        rc = tumbler::check_command(check_scenes, check_overrides);
       } else if (info_cmd->parsed()) {
-        std::printf("%s", tumbler::build_info().c_str());
+        std::printf("%s%s", tumbler::build_info().c_str(), tumbler::openmp_settings().c_str());
       }
     } catch (const CLI::ParseError& e) {
       rc = rank == 0 ? app.exit(e) : (e.get_exit_code());

@@ -8,6 +8,7 @@
 #include <Kokkos_Core.hpp>
 #include <Kokkos_Timer.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <csignal>
@@ -362,6 +363,26 @@ int check_command(const std::string& scene_path, const std::vector<std::string>&
   check_time_step(scene, c);
   std::printf("scene OK\n");
   return 0;
+}
+
+int check_command(const std::vector<std::string>& scene_paths, const std::vector<std::string>& overrides) {
+  if (scene_paths.size() == 1) return check_command(scene_paths[0], overrides);
+  int refused = 0;
+  for (const auto& path : scene_paths) {
+    std::printf("== %s\n", path.c_str());
+    try {
+      check_command(path, overrides);
+      std::printf("check: %s: OK\n", path.c_str());
+    } catch (const SceneError& e) {  // bad input: say why and go on; anything else is a fault and ends the run
+      std::string why = e.what();
+      std::replace(why.begin(), why.end(), '\n', ' ');
+      std::printf("check: %s: refused: %s\n", path.c_str(), why.c_str());
+      ++refused;
+    }
+    std::fflush(stdout);
+  }
+  std::printf("%zu scenes checked, %d refused\n", scene_paths.size(), refused);
+  return refused ? 2 : 0;
 }
 
 namespace {

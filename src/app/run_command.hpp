@@ -19,5 +19,8 @@ struct RunOptions {
 
 int run_command(const RunOptions& opt);
 int check_command(const std::string& scene_path, const std::vector<std::string>& overrides);
+// Several scenes: each checked alone, then one line "check: PATH: OK" or
+// "check: PATH: refused: MESSAGE" on stdout; exit 2 if any was refused.
+int check_command(const std::vector<std::string>& scene_paths, const std::vector<std::string>& overrides);
 
 }  // namespace tumbler

@@ -1,5 +1,5 @@
 // In-situ diagnostics appended to every series row (device reductions over
-// owned particles; physics.md section 2):
+// owned particles; docs/model.md section 5, diagnostics):
 //   f_large(x)        axial profile: volume fraction of the largest species in
 //                     each axial slice, every sphere's volume split exactly
 //                     between the slices it spans (spherical segments)
@@ -26,7 +26,7 @@
 //                     of the chord; NaN where it does not)
 //   mixed_layer_mean_depth, mixed_layer_amplitude, mixed_layer_wavelength
 //                     its mean and dominant Fourier mode along x: the
-//                     waviness of the mixed layer (physics.md section 2)
+//                     waviness of the mixed layer (docs/model.md section 5)
 #pragma once
 #include <map>
 #include <string>

@@ -1,4 +1,4 @@
-// Displacement maps (physics.md section 2): mean trajectories through a
+// Displacement maps (docs/model.md section 5, diagnostics): mean trajectories through a
 // time-averaged velocity field, started on the y' = 0 plane and followed
 // once round (down the flowing layer, back up with the bed) until they cross
 // y' = 0 again in the direction they started with. Host code on a small

@@ -1,4 +1,5 @@
-// Time-averaged fields in the flowing-layer frame (physics.md section 2),
+// Time-averaged fields in the flowing-layer frame (docs/model.md section 5,
+// diagnostics),
 // accumulated in-situ at every series row inside the scene's [fields]
 // window, and what is derived from them at the window's end.
 //

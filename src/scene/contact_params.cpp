@@ -1,5 +1,6 @@
 // Derived constants: Y*, damping factor, kn at the characteristic velocity,
-// contact times and the explicit-scheme stability bound (physics.md 3, 5).
+// contact times and the explicit-scheme stability bound (docs/model.md
+// sections 2, contact law, and 4, integrator and time step).
 #include "contact_params.hpp"
 
 #include <cmath>

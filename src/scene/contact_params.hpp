@@ -1,4 +1,5 @@
-// Derived contact constants of a scene (physics.md sections 3 and 5),
+// Derived contact constants of a scene (docs/model.md sections 2, contact
+// law, and 4, integrator and time step),
 // computed once on the host: the per-type coefficient table the kernels use,
 // and for every species pair and species-wall pair at nominal size the
 // spring constants, damping, contact time, and the stability bound on dt.

@@ -60,7 +60,7 @@ struct Scene {
   std::string out_dir;
   double series_every = 0, snapshot_every = 0, checkpoint_every = 0;
   double checkpoint_wall_seconds = 600;
-  int axial_slices = 0;        // 0: one slice per large diameter
+  int axial_slices = 0;        // 0: one slice per smallest diameter (diag/diagnostics.cpp)
 
   // time-averaged fields in the flowing-layer frame (diag/layer_fields.hpp)
   bool fields = false;            // on when [fields] start is given

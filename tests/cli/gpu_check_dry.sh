@@ -1,4 +1,4 @@
-# The prepared GPU procedure (README "GPU"), dry-run with the OpenMP binary:
+# The prepared GPU procedure (perf/README.md, "GPU"), dry-run with the OpenMP binary:
 # scripts/gpu-kit packs it, perf/gpu_check.sh --reference makes the OpenMP
 # reference, and the check itself (without the timed scenes) times a kernel
 # launch and finds parity 0 against the reference (same backend: bitwise).

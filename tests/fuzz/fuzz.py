@@ -4,13 +4,15 @@
 
     tests/fuzz/fuzz.py TUMBLER [--scenes N] [--checkpoints M] [--seed S]
                        [--time-limit SECONDS] [--work DIR] [--keep-failures DIR]
+                       [--batch K] [--run-fraction F]
 
 A case fails when tumbler dies by a signal, hangs past its timeout, exits with
 an unexpected code (1 is an uncaught error), or refuses with a message that
 names nothing (bad input must name the file, key or flag). Scenes come from
 inputs/ci.toml by random mutations (a line dropped, duplicated or cut; a value
 replaced by an odd token; a key misspelt; garbage bytes). A scene that passes
-`check` with at most 20000 particles also runs 20 steps. Checkpoints come from
+`check` with at most 20000 particles also runs 20 steps (a share F of them
+with --run-fraction; --batch K checks K scenes per process, for long runs). Checkpoints come from
 a short run of inputs/ci.toml. Failing inputs are copied to --keep-failures.
 Exit status: 0 when every case held, 1 otherwise; the last line is
 "N passed, N failed".
@@ -94,31 +96,62 @@ def call(cmd, timeout):
         return -9, "", "", True
 
 
-def fuzz_scenes(tumbler, n, rng, work, deadline, failures):
+def check_one(tumbler, path):
+    """(reason or None, particles or None) for one scene through `check`."""
+    rc, out, err, to = call([tumbler, "check", path], 20)
+    m = re.search(r"particles: about (\d+)", out)
+    return classify(rc, out, err, to, [path, "scene"]), (int(m.group(1)) if m and rc == 0 else None)
+
+
+def check_batch(tumbler, paths):
+    """check_one for each path, from one `tumbler check P1 P2 ...` (one verdict
+    line each); a batch that dies, hangs or leaves a verdict out is checked
+    again one scene at a time, so the culprit is named."""
+    if len(paths) == 1:
+        return [check_one(tumbler, paths[0])]
+    rc, out, err, to = call([tumbler, "check"] + paths, 20 + 0.05 * len(paths))
+    verdicts = []
+    if not to and rc in (0, 2):
+        blocks = dict(re.findall(r"^== (.*)\n((?:(?!== ).*\n)*)", out, re.M))
+        for p in paths:
+            v = re.search(r"^check: " + re.escape(p) + r": (OK|refused: (.*))$", blocks.get(p, ""), re.M)
+            if not v:
+                break
+            if v.group(1) == "OK":
+                m = re.search(r"particles: about (\d+)", blocks[p])
+                verdicts.append((None, int(m.group(1)) if m else None))
+            else:
+                verdicts.append((classify(2, "", v.group(2), False, [p, "scene"]), None))
+    if len(verdicts) != len(paths):
+        verdicts = [check_one(tumbler, p) for p in paths]
+    return verdicts
+
+
+def fuzz_scenes(tumbler, n, rng, work, deadline, failures, batch=1, run_fraction=1.0):
+    """n mutated scenes through `check` (batch at a time); of those that pass
+    with at most 20000 particles, run_fraction also run 20 steps."""
     base = open(BASE).read()
-    done = bad = 0
-    for k in range(n):
-        if time.time() > deadline:
-            break
-        path = os.path.join(work, f"scene{k}.toml")
-        with open(path, "w", errors="replace") as f:
-            f.write(mutate_scene(base, rng))
-        rc, out, err, to = call([tumbler, "check", path], 20)
-        why = classify(rc, out, err, to, [path, "scene"])
-        if why is None and rc == 0:
-            m = re.search(r"particles: about (\d+)", out)
-            if m and int(m.group(1)) <= 20000:
-                o = os.path.join(work, f"run{k}")
+    done = bad = runs = 0
+    while done < n and time.time() < deadline:
+        paths = [os.path.join(work, f"scene{done + i}.toml") for i in range(min(batch, n - done))]
+        for path in paths:
+            with open(path, "w", errors="replace") as f:
+                f.write(mutate_scene(base, rng))
+        for path, (why, particles) in zip(paths, check_batch(tumbler, paths)):
+            if why is None and particles is not None and particles <= 20000 and \
+                    (run_fraction >= 1 or rng.random() < run_fraction):
+                o = path[:-5] + "-run"
                 rc, out, err, to = call([tumbler, "run", path, "--max-steps", "20", "--out", o, "--force"], 60)
                 why = classify(rc, out, err, to, [path, "scene", "run stopped"])
                 shutil.rmtree(o, ignore_errors=True)
-        done += 1
-        if why:
-            bad += 1
-            failures.append((path, why))
-        else:
-            os.remove(path)
-    return done, bad
+                runs += 1
+            done += 1
+            if why:
+                bad += 1
+                failures.append((path, why))
+            else:
+                os.remove(path)
+    return done, bad, runs
 
 
 def fuzz_checkpoints(tumbler, n, rng, work, deadline, failures):
@@ -178,6 +211,9 @@ def main():
     ap.add_argument("--time-limit", type=float, default=110)
     ap.add_argument("--work")
     ap.add_argument("--keep-failures")
+    ap.add_argument("--batch", type=int, default=1, help="scenes per `tumbler check` call")
+    ap.add_argument("--run-fraction", type=float, default=1.0,
+                    help="share of the scenes that pass check which also run 20 steps")
     a = ap.parse_args()
     rng = random.Random(a.seed)
     work = a.work or tempfile.mkdtemp(prefix="tumbler-fuzz-")
@@ -188,14 +224,14 @@ def main():
     # the checkpoint budget first gets its share of the time
     ck_deadline = t0 + a.time_limit * (a.checkpoints / max(1, a.checkpoints + a.scenes / 4))
     nc, bc = fuzz_checkpoints(a.tumbler, a.checkpoints, rng, work, ck_deadline, failures)
-    ns, bs = fuzz_scenes(a.tumbler, a.scenes, rng, work, deadline, failures)
+    ns, bs, nr = fuzz_scenes(a.tumbler, a.scenes, rng, work, deadline, failures, a.batch, a.run_fraction)
     for path, why in failures:
         print(f"FAIL {path}: {why}")
         if a.keep_failures:
             os.makedirs(a.keep_failures, exist_ok=True)
             dst = os.path.join(a.keep_failures, os.path.basename(path))
             (shutil.copytree if os.path.isdir(path) else shutil.copy)(path, dst)
-    print(f"fuzz: {ns} scenes ({bs} failed), {nc} checkpoints ({bc} failed) in {time.time() - t0:.0f} s, seed {a.seed}")
+    print(f"fuzz: {ns} scenes ({bs} failed; {nr} of them also ran), {nc} checkpoints ({bc} failed) in {time.time() - t0:.0f} s, seed {a.seed}")
     print(f"{ns + nc - bs - bc} passed, {bs + bc} failed")
     if not a.work:
         shutil.rmtree(work, ignore_errors=True)
