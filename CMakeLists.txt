@@ -98,6 +98,7 @@ endif()
 add_library(tumbler_core
   src/scene/contact_params.cpp
   src/state/insertion.cpp
+  src/state/extend.cpp
   src/comm/slabs.cpp
   src/comm/migrate.cpp
   src/sim/simulation.cpp
@@ -109,6 +110,7 @@ add_library(tumbler_core
   src/io/run_output.cpp
   src/app/info.cpp
   src/app/openmp_defaults.cpp
+  src/app/extend_command.cpp
   src/app/run_command.cpp)
 target_include_directories(tumbler_core PUBLIC ${CMAKE_SOURCE_DIR}/src ${CLI11_INCLUDE} ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(tumbler_core PUBLIC TUMBLER_VERSION="${PROJECT_VERSION}" ${HDF5_DEFINITIONS})

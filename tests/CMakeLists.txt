@@ -10,6 +10,7 @@ add_executable(tumbler_tests
   test_pipeline.cpp
   test_scene.cpp
   test_io.cpp
+  test_extend.cpp
   test_diagnostics.cpp
   test_fields.cpp
   test_mpi.cpp
@@ -39,7 +40,7 @@ endforeach()
 # Whole-program tests driven by shell/python (tests/cli/*.sh)
 set(TUMBLER_PY /usr/bin/python3)
 string(REPLACE ";" " " TUMBLER_MPIRUN "${TUMBLER_MPIEXEC};${TUMBLER_MPI_FLAGS}")
-foreach(t threads_bitwise restart_bitwise start_from bad_input series_rewind figures_short kill_loop mpi_signal openmp_defaults fields_restart sigterm_restart corrupt_checkpoint cli_errors float_build hdf5_xdmf mpi_ranks
+foreach(t threads_bitwise restart_bitwise start_from bad_input series_rewind figures_short kill_loop mpi_signal openmp_defaults extend fields_restart sigterm_restart corrupt_checkpoint cli_errors float_build hdf5_xdmf mpi_ranks
           kernel_timer pair_model launch_cost gpu_check_dry)
   add_test(NAME cli_${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/${t}.sh $<TARGET_FILE:tumbler>
                                  ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_${t})

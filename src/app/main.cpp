@@ -12,6 +12,7 @@
 #include "../io/checkpoint.hpp"
 #include "../io/h5.hpp"
 #include "../scene/scene.hpp"
+#include "extend_command.hpp"
 #include "info.hpp"
 #include "openmp_defaults.hpp"
 #include "run_command.hpp"
@@ -70,6 +71,13 @@ int main(int argc, char** argv) {
     auto* check_cmd = app.add_subcommand("check", "validate scenes and print their derived constants");
     check_cmd->add_option("scene", check_scenes, "scene files (TOML); with several, one verdict line each")->required();
     check_cmd->add_option("--set", check_overrides, "override a scene key");
+    tumbler::ExtendOptions extend;
+    auto* extend_cmd = app.add_subcommand("extend", "make a K times longer periodic bed of K copies of a saved one");
+    extend_cmd->add_option("from", extend.from, "checkpoint file or run directory (its newest valid checkpoint)")
+        ->required();
+    extend_cmd->add_option("--copies", extend.copies, "copies laid end to end along the axis (at least 2)")->required();
+    extend_cmd->add_option("--out", extend.out_dir, "directory for the new checkpoint")->required();
+    extend_cmd->add_flag("--force", extend.force, "replace tumbler's files in a non-empty --out");
     auto* info_cmd = app.add_subcommand("info", "print versions, backends and the default execution space");
     try {
       app.parse(argc, argv);
@@ -81,11 +89,14 @@ int main(int argc, char** argv) {
         rc = tumbler::run_command(run);
       } else if (check_cmd->parsed()) {
         rc = tumbler::check_command(check_scenes, check_overrides);
+      } else if (extend_cmd->parsed()) {
+        rc = tumbler::extend_command(extend);
       } else if (info_cmd->parsed()) {
         std::printf("%s%s", tumbler::build_info().c_str(), tumbler::openmp_settings().c_str());
       }
     } catch (const CLI::ParseError& e) {
       rc = rank == 0 ? app.exit(e) : (e.get_exit_code());
+      if (rc != 0) rc = 2;  // a bad flag or value is bad input, like a bad scene key (README, exit codes)
     } catch (const tumbler::SceneError& e) {  // the same on every rank: say it once
       if (rank == 0) std::fprintf(stderr, "tumbler: scene error: %s\n", e.what());
       rc = 2;

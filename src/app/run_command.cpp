@@ -83,6 +83,8 @@ double physical_memory() {
   return pages > 0 && size > 0 ? double(pages) * double(size) : 0.0;
 }
 
+}  // namespace
+
 // A scene the run cannot hold: no particle to simulate, or more memory than
 // this machine has. Checked by `check` and before `run` allocates anything.
 void check_resources(const Scene& s, double n) {
@@ -150,6 +152,8 @@ void remove_tumbler_output(const std::string& dir) {
   for (const auto& e : fs::directory_iterator(dir))
     if (is_tumbler_output(e.path())) fs::remove_all(e.path());
 }
+
+namespace {
 
 template <class Real>
 int run_loop(const Scene& scene, const RunOptions& opt, const std::string& out_dir, Simulation<Real>& sim,

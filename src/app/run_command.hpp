@@ -23,4 +23,10 @@ int check_command(const std::string& scene_path, const std::vector<std::string>&
 // "check: PATH: refused: MESSAGE" on stdout; exit 2 if any was refused.
 int check_command(const std::vector<std::string>& scene_paths, const std::vector<std::string>& overrides);
 
+// Shared with `tumbler extend`: each throws SceneError naming the key or flag.
+struct Scene;
+void check_resources(const Scene& s, double particles);  // no particle, or more memory than this machine has
+void check_output_path(const std::string& dir);          // an --out the file system refuses
+void remove_tumbler_output(const std::string& dir);      // --force: tumbler's own files only
+
 }  // namespace tumbler

@@ -1,0 +1,39 @@
+# tumbler extend: a 3x longer periodic bed from a run, continued with
+# --restart on one rank and on two; bad arguments refused with exit 2 and a
+# message naming the flag or file.
+source "$(dirname "$0")/common.sh"
+"$TUMBLER" run "$SCENE" --max-steps 2000 --out short > short.log 2>&1 || fail "short run: $(tail -3 short.log)"
+"$TUMBLER" extend short --copies 3 --out long > ext.log 2>&1 || fail "extend: $(cat ext.log)"
+grep -q "1060 particles x 3 copies = 3180 particles, L = 0.03 m -> 0.09 m" ext.log || fail "extend said: $(cat ext.log)"
+"$TUMBLER" run --restart long --max-steps 30 > long.log 2>&1 || fail "restart of the extended bed: $(tail -3 long.log)"
+grep -q "done: 30 steps of 3180 particles" long.log || fail "$(tail -3 long.log)"
+"$PY" - <<'PY' || fail "the extended run's tumbler.h5"
+import h5py, tomllib
+f = h5py.File("long/tumbler.h5", "r")
+scene = tomllib.loads(f.attrs["scene_toml"] if isinstance(f.attrs["scene_toml"], str) else f.attrs["scene_toml"].decode())
+assert abs(scene["tumbler"]["length"] - 0.09) < 1e-15, scene["tumbler"]
+assert int(f.attrs["n_particles"]) == 3180
+PY
+MPIRUN=${MPIRUN:-mpirun --oversubscribe $([ "$(id -u)" = 0 ] && echo --allow-run-as-root)}
+"$TUMBLER" extend short --copies 2 --out long2 > /dev/null 2>&1 || fail "extend x2"
+OMP_NUM_THREADS=1 $MPIRUN -np 2 "$TUMBLER" run --restart long2 --max-steps 30 > np2.log 2>&1 || fail "np 2: $(tail -5 np2.log)"
+grep -q "done: 30 steps of 2120 particles" np2.log || fail "np 2: $(tail -3 np2.log)"
+
+expect_refusal() {  # expected text, then the command
+  local want=$1; shift
+  local rc=0; "$@" > out.txt 2>&1 || rc=$?
+  [ "$rc" = 2 ] || fail "exit $rc (expected 2) for: $* -> $(cat out.txt)"
+  grep -q -- "$want" out.txt || fail "message for '$*' lacks '$want': $(cat out.txt)"
+}
+expect_refusal "--copies 1" "$TUMBLER" extend short --copies 1 --out x1
+expect_refusal "--copies -3" "$TUMBLER" extend short --copies -3 --out x2
+expect_refusal "copies" "$TUMBLER" extend short --copies three --out x3
+expect_refusal "--out long" "$TUMBLER" extend short --copies 2 --out long
+expect_refusal "nowhere" "$TUMBLER" extend nowhere --copies 2 --out x4
+expect_refusal "--out" "$TUMBLER" extend short --copies 2
+"$TUMBLER" run "$SCENE" --set tumbler.ends=walls --max-steps 10 --out walled > /dev/null 2>&1 || fail "walled run"
+expect_refusal "periodic" "$TUMBLER" extend walled --copies 2 --out x5
+expect_refusal "one process" $MPIRUN -np 2 "$TUMBLER" extend short --copies 2 --out x6
+[ ! -e x1 ] && [ ! -e x2 ] && [ ! -e x5 ] || fail "a refused extend wrote its --out"
+"$TUMBLER" extend short --copies 2 --out long --force > /dev/null 2>&1 || fail "--force"
+echo "extend: OK"
