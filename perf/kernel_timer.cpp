@@ -6,7 +6,9 @@
 //   KOKKOS_PROFILE_LIBRARY=build/libtumbler_kernel_timer.so build/tumbler run ...
 //
 // (Kokkos 4 also reads KOKKOS_TOOLS_LIBS.) At exit it prints, to stderr, one
-// line per kernel above 0.2 % of the total: seconds, share, calls, name.
+// line per kernel above 0.2 % of the total: seconds, share, calls, name; then
+// the peak of the bytes held in Kokkos allocations (all memory spaces) and the
+// largest allocations live at that peak, by label.
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
@@ -25,6 +27,14 @@ struct Total {
 std::map<std::string, Total> totals;
 std::unordered_map<uint64_t, std::pair<std::string, Clock::time_point>> running;
 uint64_t next_id = 1;
+
+// Kokkos allocations: live bytes by pointer and by label, and the peak
+struct SpaceHandle {
+  char name[64];
+};
+std::unordered_map<const void*, std::pair<std::string, uint64_t>> live;
+std::map<std::string, uint64_t> live_by_label, at_peak;
+uint64_t live_bytes = 0, peak_bytes = 0;
 
 void begin(const char* name, uint64_t* id) {
   *id = next_id++;
@@ -50,6 +60,29 @@ void kokkosp_finalize_library() {
   std::fprintf(stderr, "kernel times (s, fenced), %.3f s in all:\n", all);
   for (const auto& [s, name] : rows)
     if (s > 0.002 * all) std::fprintf(stderr, "  %9.4f  %5.1f %%  %8ld calls  %s\n", s, 100 * s / all, totals[name].calls, name.c_str());
+  std::vector<std::pair<uint64_t, std::string>> big;
+  for (const auto& [label, bytes] : at_peak) big.push_back({bytes, label});
+  std::sort(big.rbegin(), big.rend());
+  std::fprintf(stderr, "kokkos allocations: peak %.0f bytes; largest at the peak:\n", double(peak_bytes));
+  for (std::size_t k = 0; k < big.size() && k < 12; ++k)
+    std::fprintf(stderr, "  %14.0f bytes  %s\n", double(big[k].first), big[k].second.c_str());
+}
+void kokkosp_allocate_data(const SpaceHandle space, const char* label, const void* const ptr, const uint64_t size) {
+  const std::string key = std::string(space.name) + " " + label;
+  live[ptr] = {key, size};
+  live_by_label[key] += size;
+  live_bytes += size;
+  if (live_bytes > peak_bytes) {
+    peak_bytes = live_bytes;
+    at_peak = live_by_label;
+  }
+}
+void kokkosp_deallocate_data(const SpaceHandle, const char*, const void* const ptr, const uint64_t) {
+  const auto it = live.find(ptr);
+  if (it == live.end()) return;
+  live_bytes -= it->second.second;
+  if ((live_by_label[it->second.first] -= it->second.second) == 0) live_by_label.erase(it->second.first);
+  live.erase(it);
 }
 void kokkosp_begin_parallel_for(const char* name, uint32_t, uint64_t* id) { begin(name, id); }
 void kokkosp_end_parallel_for(uint64_t id) { end(id); }
