@@ -1,5 +1,6 @@
-// tumbler command line: run, check, info. Kokkos flags (--kokkos-threads=N,
-// --kokkos-device-id=N, ...) are consumed by Kokkos::initialize first.
+// tumbler command line: run, check, extend, info. Kokkos flags
+// (--kokkos-threads=N or --kokkos-num-threads=N, --kokkos-device-id=N, ...)
+// are consumed by Kokkos::initialize first.
 #include <CLI/CLI.hpp>
 #include <Kokkos_Core.hpp>
 #include <mpi.h>
@@ -7,6 +8,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
+#include <string>
 #include <vector>
 
 #include "../io/checkpoint.hpp"
@@ -22,6 +24,20 @@ int main(int argc, char** argv) {
   MPI_Init(&argc, &argv);
   // Kokkos prints its own options for --help: keep --help for tumbler's usage
   // (Kokkos' options are behind --kokkos-help, which Kokkos consumes itself).
+  // Kokkos 4 spells --kokkos-threads=N as --kokkos-num-threads=N: take either, give Kokkos its own
+  std::vector<std::string> respelt(argc);
+  for (int i = 0; i < argc; ++i) {
+    const std::string a = argv[i];
+#if KOKKOS_VERSION >= 40000
+    const std::string theirs = "--kokkos-threads", ours = "--kokkos-num-threads";
+#else
+    const std::string theirs = "--kokkos-num-threads", ours = "--kokkos-threads";
+#endif
+    if (a.rfind(theirs, 0) == 0 && (a.size() == theirs.size() || a[theirs.size()] == '=')) {
+      respelt[i] = ours + a.substr(theirs.size());
+      argv[i] = respelt[i].data();
+    }
+  }
   std::vector<char*> kokkos_args;
   for (int i = 0; i < argc; ++i)
     if (std::strcmp(argv[i], "--help") != 0 && std::strcmp(argv[i], "-h") != 0) kokkos_args.push_back(argv[i]);

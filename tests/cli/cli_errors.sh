@@ -26,3 +26,7 @@ grep -q "^Usage: " help.log || fail "--help: no usage"
 "$TUMBLER" run --help > help.log 2>&1 && grep -q -- "--from" help.log || fail "run --help"
 "$TUMBLER" --kokkos-help > khelp.log 2>&1 || fail "--kokkos-help exit code"
 grep -q "kokkos-threads" khelp.log || fail "--kokkos-help does not list Kokkos' options"
+# Kokkos' thread flag in both spellings (Kokkos 3: --kokkos-threads, Kokkos 4: --kokkos-num-threads)
+for flag in --kokkos-threads=1 --kokkos-num-threads=1; do
+  "$TUMBLER" info "$flag" 2>&1 | grep -q "concurrency 1" || fail "$flag not passed to Kokkos: $("$TUMBLER" info "$flag" 2>&1 | grep concurrency)"
+done
