@@ -130,23 +130,28 @@ add_library(tumbler_kernel_timer MODULE perf/kernel_timer.cpp)
 target_compile_options(tumbler_kernel_timer PRIVATE ${TUMBLER_WARNINGS})
 set_target_properties(tumbler_kernel_timer PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
-# A standalone model of the host pair kernel (perf/pair_model.cpp):
-# build/tumbler_pair_model runs/perf/bench_20k-settled/checkpoint-*.h5
-add_executable(tumbler_pair_model perf/pair_model.cpp)
-target_link_libraries(tumbler_pair_model PRIVATE tumbler_core)
-target_compile_options(tumbler_pair_model PRIVATE ${TUMBLER_WARNINGS})
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-  # GCC bug 105593 (_mm512_undefined_pd inside _mm512_sqrt_pd), as in tests/test_simd.cpp
-  set_source_files_properties(perf/pair_model.cpp PROPERTIES COMPILE_OPTIONS -Wno-uninitialized)
-endif()
-set_target_properties(tumbler_pair_model PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+# Experiments behind the measurements in docs/performance.md (not part of the
+# product; their results stay in perf/results): -DTUMBLER_BUILD_EXPERIMENTS=ON
+option(TUMBLER_BUILD_EXPERIMENTS "build perf/pair_model.cpp and perf/launch_cost.cpp" OFF)
+if(TUMBLER_BUILD_EXPERIMENTS)
+  # A standalone model of the host pair kernel (perf/pair_model.cpp):
+  # build/tumbler_pair_model runs/perf/bench_20k-settled/checkpoint-*.h5
+  add_executable(tumbler_pair_model perf/pair_model.cpp)
+  target_link_libraries(tumbler_pair_model PRIVATE tumbler_core)
+  target_compile_options(tumbler_pair_model PRIVATE ${TUMBLER_WARNINGS})
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    # GCC bug 105593 (_mm512_undefined_pd inside _mm512_sqrt_pd), as in tests/test_simd.cpp
+    set_source_files_properties(perf/pair_model.cpp PROPERTIES COMPILE_OPTIONS -Wno-uninitialized)
+  endif()
+  set_target_properties(tumbler_pair_model PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
-# The cost of one small kernel, launch and join included (perf/launch_cost.cpp):
-# OMP_NUM_THREADS=2 build/tumbler_launch_cost [n] [repeats]
-add_executable(tumbler_launch_cost perf/launch_cost.cpp)
-target_link_libraries(tumbler_launch_cost PRIVATE Kokkos::kokkos)
-target_compile_options(tumbler_launch_cost PRIVATE ${TUMBLER_WARNINGS})
-set_target_properties(tumbler_launch_cost PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+  # The cost of one small kernel, launch and join included (perf/launch_cost.cpp):
+  # OMP_NUM_THREADS=2 build/tumbler_launch_cost [n] [repeats]
+  add_executable(tumbler_launch_cost perf/launch_cost.cpp)
+  target_link_libraries(tumbler_launch_cost PRIVATE Kokkos::kokkos)
+  target_compile_options(tumbler_launch_cost PRIVATE ${TUMBLER_WARNINGS})
+  set_target_properties(tumbler_launch_cost PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+endif()
 
 # configure-time summary
 message(STATUS "tumbler ${PROJECT_VERSION}: Kokkos ${Kokkos_VERSION} at ${Kokkos_DIR}")

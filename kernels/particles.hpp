@@ -6,7 +6,7 @@
 // integer periodic image per entry: the entity sits at x + image * L along
 // the axis. Pair displacements are formed as (x_a - x_b) + (image_a -
 // image_b) * L, so both partners of a pair see bitwise the same vector, on
-// one rank or many (see pair_forces.hpp).
+// one rank or many (pair_geometry in neighbor.hpp).
 #pragma once
 #include <Kokkos_Core.hpp>
 #include <cstdint>

@@ -7,6 +7,7 @@
 #include <random>
 #include <sstream>
 
+#include "forces.hpp"
 #include "math.hpp"
 
 #ifdef TUMBLER_HOST_SIMD
@@ -47,5 +48,9 @@ TEST_CASE("simd lanes: select, sqrt, fabs and divide equal the scalar ones lane 
   check_lanes<float>();
 }
 #else
-TEST_CASE("simd lanes: not compiled on this toolchain (one pair at a time)", "[simd]") { SUCCEED(); }
+// no host simd on this toolchain: the pair kernels take one pair at a time
+TEST_CASE("simd lanes: not compiled on this toolchain, so one pair at a time", "[simd]") {
+  CHECK(tumbler::lanes_of<Kokkos::DefaultHostExecutionSpace, double>() == 1);
+  CHECK(tumbler::lanes_of<Kokkos::DefaultHostExecutionSpace, float>() == 1);
+}
 #endif
