@@ -175,12 +175,14 @@ def main(argv=None):
 def chart(rows, out):
     fig, ax = plt.subplots(figsize=(6.5, 4.5))
     cost = [r["wall_per_sim_s"] for r in rows]
-    for key, label, m in (("phi_mixed", "phi mixed layer (fig4)", "o"), ("phi_small", "phi pure small (fig4)", "s"),
-                          ("excess", "mixed excess (fig4)", "^")):
+    for key, label, m in (("phi_mixed", "phi mixed layer (fig4), %", "o"), ("phi_small", "phi pure small (fig4), %", "s")):
         err = [abs(r[key + "_diff"]) / max(abs(rows[0][key]), 1e-12) * 100 for r in rows[1:]]
         ax.plot(cost[1:], err, m + "-", label=label)
+    # the excess is itself a percentage: its difference in percentage points
+    ax.plot(cost[1:], [abs(r["excess_diff"]) * 100 for r in rows[1:]], "^-", label="mixed excess (fig4), points")
     noise = [r["phi_mixed_err"] / max(r["phi_mixed"], 1e-12) * 100 for r in rows]
-    ax.plot(cost, noise, "k:", label="phi mixed: half-window noise")
+    ax.plot(cost, noise, "k:", label="phi mixed: half-window noise, %")
+    ax.plot(cost, [r["excess_err"] * 100 for r in rows], ":", color="C2", label="excess: half-window noise, points")
     acc = os.path.join(out, "accuracy.csv")
     if os.path.exists(acc):   # the demo's speed-accuracy sweep, for scale
         with open(acc) as f:
@@ -196,7 +198,7 @@ def chart(rows, out):
         ax2.legend(fontsize=7, loc="upper right")
     ax.set_xscale("log")
     ax.set_xlabel("wall seconds per simulated second (fig4_d25, this machine)")
-    ax.set_ylabel("|difference from the smallest dt| (%)")
+    ax.set_ylabel("|difference from the smallest dt| (% or points)")
     ax.legend(fontsize=7, loc="upper left")
     fig.tight_layout()
     fig.savefig(os.path.join(out, "dt_profiles.png"), dpi=130)
