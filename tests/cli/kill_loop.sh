@@ -27,16 +27,5 @@ for k in $(seq "$KILLS"); do
 done
 "$TUMBLER" run --restart killed > final.log 2>&1 || fail "final restart: $(tail -3 final.log)"
 same_final_state straight killed
-"$PY" - <<'PY' || fail "/series after the kills differs from the uninterrupted run's"
-import h5py, numpy as np
-a, b = h5py.File("straight/tumbler.h5", "r"), h5py.File("killed/tumbler.h5", "r")
-sa, sb = a["series/step"][:], b["series/step"][:]
-assert np.all(np.diff(sb) > 0), "steps not increasing"
-assert np.array_equal(sa, sb), (len(sa), len(sb))
-# the state is bitwise; a reduction over it (kinetic energy) sums in the particle
-# order of the moment, which a restart's rebuild may change: rounding only
-for k in ("kinetic_energy", "contacts", "wall_torque", "max_overlap"):
-    x, y = a["series"][k][:], b["series"][k][:]
-    assert np.allclose(x, y, rtol=1e-12, atol=0), (k, np.max(np.abs(x - y)))
-PY
+same_series straight killed || fail "/series after the kills differs from the uninterrupted run's"
 echo "kill_loop: ok ($KILLS kills)"

@@ -42,11 +42,5 @@ for k in 1 2 3; do
 done
 "${mpi[@]}" "$TUMBLER" run --restart t > final.log 2>&1 || fail "final restart: $(tail -3 final.log)"
 same_final_state straight t
-"$PY" - <<'PY' || fail "/series after the SIGTERMs"
-import h5py, numpy as np
-a, b = h5py.File("straight/tumbler.h5", "r"), h5py.File("t/tumbler.h5", "r")
-sa, sb = a["series/step"][:], b["series/step"][:]
-assert np.all(np.diff(sb) > 0), "steps not increasing"
-assert np.array_equal(sa, sb), (len(sa), len(sb))
-PY
+same_series straight t steps || fail "/series after the SIGTERMs"
 echo "mpi_signal: ok"
