@@ -347,7 +347,8 @@ int run_with(const Scene& scene, const RunOptions& opt, const std::string& out_d
   }
   if (from) {  // a new run whose first state is a saved one (step 0 at time.start)
     Simulation<Real> sim(scene, *from, slabs);
-    if (is_root()) std::printf("started from a saved state of %ld particles at t = %.6g s\n", sim.n_particles_total(), sim.time());
+    const long n = sim.n_particles_total();  // collective: every rank, not only the one that prints
+    if (is_root()) std::printf("started from a saved state of %ld particles at t = %.6g s\n", n, sim.time());
     return run_loop(scene, opt, out_dir, sim, nullptr);
   }
   Kokkos::Timer t;

@@ -26,4 +26,9 @@ rc=0; "$TUMBLER" run "$SCENE" --from split --set time.start=1 --out bad2 2> bad2
 rc=0; "$TUMBLER" run "$SCENE" --from split --restart split 2> bad3.err || rc=$?
 [ "$rc" != 0 ] && grep -q "give one of them" bad3.err || fail "--from with --restart: rc $rc, $(cat bad3.err)"
 [ ! -e bad ] && [ ! -e bad2 ] || fail "a refused run wrote output"
+# on 2 ranks: the same run (every rank takes part in each collective from the first one on)
+MPIRUN=${MPIRUN:-mpirun --oversubscribe $([ "$(id -u)" = 0 ] && echo --allow-run-as-root)}
+OMP_NUM_THREADS=1 timeout 300 $MPIRUN -np 2 "$TUMBLER" run "$SCENE" --from split --set time.duration=0.02 --out from2 \
+  > from2.log 2>&1 || fail "--from on 2 ranks: $(tail -3 from2.log)"
+same_final_state from from2
 echo "start_from: ok"
