@@ -54,7 +54,6 @@ TEST_CASE("extend: K copies carry every particle, momentum and contact history",
   CHECK(after.size() == K * before.size());
   std::vector<std::int64_t> sorted = bed.particles.gid;
   std::sort(sorted.begin(), sorted.end());
-  auto rank = [&](std::int64_t g) { return std::int64_t(std::lower_bound(sorted.begin(), sorted.end(), g) - sorted.begin()); };
   std::size_t crossing = 0;
   for (const auto& [key, h] : after) {
     const std::int64_t ri = key.first % std::int64_t(n), rj = key.second % std::int64_t(n);
@@ -63,7 +62,6 @@ TEST_CASE("extend: K copies carry every particle, momentum and contact history",
     const bool flipped = (sorted[ri] < sorted[rj]) != (key.first < key.second);
     for (int d = 0; d < 3; ++d) CHECK(h[d] == (flipped ? -it->second[d] : it->second[d]));
     if (key.first / std::int64_t(n) != key.second / std::int64_t(n)) ++crossing;
-    (void)rank;
   }
   CHECK(crossing > 0);  // pairs across the seam between copies exist and were carried
   // rows stay sorted by neighbor id
