@@ -1,9 +1,9 @@
 #!/usr/bin/python3
 """The paper's Fig. 4: phi(z') halfway down the flowing layer, one curve per size ratio.
 
-    /usr/bin/python3 analysis/fig4.py RUN [RUN ...] [--window T0 T1] [--dz M]
+    /usr/bin/python3 analysis/fig4.py [RUN ...] [--window T0 T1] [--dz M]
                                       [--half-width M] [--csv FILE] [--summary FILE]
-                                      [--figure FILE]
+                                      [--figure FILE] [--keep PROFILES SUMMARY]
 
 RUN: a run directory (tumbler.h5 with snapshots). For each run the snapshots in
 the window (default: the scene's [fields] window) are put in their own
@@ -32,6 +32,11 @@ between the halves), the summary gives:
   u_surface    the largest u_y' in the flowing layer
 For a one-species run only phi_flow (mean phi in the flowing layer), depth and
 u_surface are defined.
+
+--keep PROFILES SUMMARY reads the cases of an earlier analysis (the CSVs this
+script wrote, e.g. analysis/results/fig4.csv and fig4_summary.csv) and keeps
+those whose d_l/d is not among the RUNs: a long run analysed once need not
+stay on disk to appear in the figure and table with the runs analysed now.
 """
 
 from __future__ import annotations
@@ -177,8 +182,9 @@ def analyse(path, window, dz, half_width):
     large = run.large_species if len(run.species_names) >= 2 else None
     half = len(profs) // 2
     full, first, second = average(profs), average(profs[:half]), average(profs[half:])
-    res = dict(run=run, label=ratio_label(run), window=(profs[0]["time"], profs[-1]["time"]), avg=full,
-               large=large, n=len(profs))
+    full["fl"] = f_large(full, large)
+    res = dict(label=ratio_label(run), window=(profs[0]["time"], profs[-1]["time"]), avg=full,
+               has_large=large is not None, n=len(profs))
     for key in ("phi", "centre"):
         s_full, s1, s2 = summarize(full, large, key), summarize(first, large, key), summarize(second, large, key)
         res[key] = {k: (v, 0.5 * abs(s1[k] - s2[k])) for k, v in s_full.items()}
@@ -198,7 +204,7 @@ def write_csv(results, path):
                     "t_start_s", "t_end_s"])
         for r in results:
             a = r["avg"]
-            fl = f_large(a, r["large"])
+            fl = a["fl"]
             for k in range(len(a["z"])):
                 w.writerow([r["label"], f"{a['z'][k]:.5f}", f"{a['phi'][k]:.5f}", f"{a['centre'][k]:.5f}",
                             "" if fl is None or not np.isfinite(fl[k]) else f"{fl[k]:.4f}",
@@ -230,7 +236,7 @@ def print_table(results):
             s = r[key]
             peak = "-" if not np.isfinite(s["phi_peak"][0]) else \
                 f"{s['phi_peak'][0]:.3f} ({s['z_peak'][0] * CM:.2f} cm, {s['fl_peak'][0]:.2f})"
-            mixed = fmt(*s["phi_mixed"]) if r["large"] is not None else f"flow: {fmt(*s['phi_flow'])}"
+            mixed = fmt(*s["phi_mixed"]) if r["has_large"] else f"flow: {fmt(*s['phi_flow'])}"
             exc = "-" if not np.isfinite(s["excess"][0]) else \
                 f"{100 * s['excess'][0]:+.1f} ± {100 * s['excess'][1]:.1f} %"
             print(f"| {r['label']} | {name} | {mixed} | {peak} | {fmt(*s['phi_small'])} | {fmt(*s['phi_large'])} | "
@@ -244,9 +250,10 @@ def figure(results, path):
     for i, r in enumerate(results):
         a = r["avg"]
         c = cmap(i / max(1, len(results) - 1)) if len(results) > 1 else "k"
-        axes[0].plot(a["phi"], a["z"] * CM, color=c, lw=1.4, label=f"d_l/d = {r['label']} (split)")
+        w = f"{r['window'][0]:g}-{r['window'][1]:g} s"
+        axes[0].plot(a["phi"], a["z"] * CM, color=c, lw=1.4, label=f"d_l/d = {r['label']} (split, {w})")
         axes[0].plot(a["centre"], a["z"] * CM, color=c, lw=0.8, ls=":", label=f"d_l/d = {r['label']} (centres)")
-        fl = f_large(a, r["large"])
+        fl = a["fl"]
         if fl is not None:
             axes[1].plot(fl, a["z"] * CM, color=c, lw=1.4, label=f"d_l/d = {r['label']}")
         d = r["phi"]["depth"][0]
@@ -265,29 +272,67 @@ def figure(results, path):
     axes[1].axvspan(*MIXED, color="0.9")
     axes[1].legend(fontsize=7)
     axes[1].set_title("large-particle fraction (shaded: the mixed-layer range)", fontsize=9)
-    w = results[0]["window"]
-    fig.suptitle(f"D = 18 cm, 15 rpm, half full; snapshots over t = {w[0]:g}-{w[1]:g} s; "
+    fig.suptitle(f"D = 18 cm, 15 rpm, half full; snapshots in each scene's window; "
                  f"slab |y'| < {results[0]['half_width'] * CM:g} cm", fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=130)
     plt.close(fig)
 
 
+def _num(x):
+    return float(x) if x != "" else np.nan
+
+
+def load_kept(profiles_csv, summary_csv, half_width):
+    """The cases of an earlier analysis, from the two CSVs write_csv and write_summary wrote."""
+    rows = {}
+    with open(profiles_csv, newline="") as f:
+        for row in csv.DictReader(f):
+            rows.setdefault(row["d_l/d"], []).append(row)
+    sums = {}
+    with open(summary_csv, newline="") as f:
+        for row in csv.DictReader(f):
+            sums.setdefault(row["d_l/d"], {})[row["definition"]] = row
+    out = []
+    for label, rs in rows.items():
+        if set(sums.get(label, {})) != {"split", "centre"}:
+            raise SystemExit(f"{summary_csv}: no split and centre rows for d_l/d = {label} (in {profiles_csv})")
+        fl = np.array([_num(r["f_large"]) for r in rs])
+        has_large = label != "1"
+        avg = dict(z=np.array([float(r["z_prime_m"]) for r in rs]), phi=np.array([float(r["phi_split"]) for r in rs]),
+                   centre=np.array([float(r["phi_centre"]) for r in rs]),
+                   u=np.array([_num(r["u_downhill_m_per_s"]) for r in rs]), fl=fl if has_large else None)
+        srow = sums[label]
+        res = dict(label=label, avg=avg, has_large=has_large, n=int(rs[0]["snapshots"]),
+                   window=(float(rs[0]["t_start_s"]), float(rs[0]["t_end_s"])), half_width=half_width)
+        for key, name in (("phi", "split"), ("centre", "centre")):
+            res[key] = {k: (_num(srow[name][k]), _num(srow[name][k + "_err"])) for k in SUMMARY_KEYS}
+        out.append(res)
+    return out
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("runs", nargs="+")
+    ap.add_argument("runs", nargs="*")
     ap.add_argument("--window", nargs=2, type=float, metavar=("T0", "T1"))
     ap.add_argument("--dz", type=float, default=5e-4, help="depth bin (m), default 0.5 mm")
     ap.add_argument("--half-width", type=float, default=0.005, help="slab half-width in y' (m), default 5 mm")
     ap.add_argument("--csv", help="profiles CSV (e.g. analysis/results/fig4.csv)")
     ap.add_argument("--summary", help="summary CSV (e.g. analysis/results/fig4_summary.csv)")
     ap.add_argument("--figure", help="PNG (e.g. analysis/gallery/fig4.png)")
+    ap.add_argument("--keep", nargs=2, metavar=("PROFILES", "SUMMARY"),
+                    help="keep the cases of these earlier CSVs that no RUN replaces")
     a = ap.parse_args(argv)
+    if not a.runs and not a.keep:
+        ap.error("give at least one RUN (or --keep PROFILES SUMMARY)")
     results = []
     for path in a.runs:
         r = analyse(path, a.window, a.dz, a.half_width)
         r["half_width"] = a.half_width
         results.append(r)
+    if a.keep:
+        new = {r["label"] for r in results}
+        results += [r for r in load_kept(*a.keep, a.half_width) if r["label"] not in new]
     results.sort(key=lambda r: float(r["label"]))
     print_table(results)
     if a.csv:

@@ -60,5 +60,28 @@ def test_centre_counting_of_a_lattice():
     assert np.all(phi[z < -0.0215] == 0) and np.all(phi[z > 0.0015] == 0)
 
 
+def test_kept_cases_read_back_what_was_written():
+    """--keep: the profiles and summary written for a case read back as that case."""
+    import tempfile
+    avg = layered_profile()
+    avg["fl"] = fig4.f_large(avg, 1)
+    res = dict(label="2.5", avg=avg, has_large=True, n=17, window=(12.0, 20.0))
+    for key in ("phi", "centre"):
+        s = fig4.summarize(avg, 1, key)
+        res[key] = {k: (v, 0.01) for k, v in s.items()}
+    with tempfile.TemporaryDirectory() as d:
+        prof, summ = os.path.join(d, "p.csv"), os.path.join(d, "s.csv")
+        fig4.write_csv([res], prof)
+        fig4.write_summary([res], summ)
+        kept = fig4.load_kept(prof, summ, half_width=0.005)
+    assert len(kept) == 1 and kept[0]["label"] == "2.5" and kept[0]["n"] == 17 and kept[0]["window"] == (12.0, 20.0)
+    k = kept[0]
+    assert np.allclose(k["avg"]["phi"], avg["phi"], atol=1e-5) and np.allclose(k["avg"]["z"], avg["z"], atol=1e-5)
+    assert np.allclose(np.nan_to_num(k["avg"]["fl"]), np.nan_to_num(avg["fl"]), atol=1e-4)
+    for key in ("phi", "centre"):
+        assert abs(k[key]["excess"][0] - res[key]["excess"][0]) < 1e-4, (k[key]["excess"], res[key]["excess"])
+        assert abs(k[key]["depth"][0] - 0.04) < 1e-9 and k[key]["depth"][1] == 0.01
+
+
 if __name__ == "__main__":
     sys.exit(run_tests(globals()))
