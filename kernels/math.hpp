@@ -7,7 +7,7 @@
 #include <cmath>
 #include <type_traits>
 
-// Host SIMD lanes for the pair kernels (kernels/forces.hpp): the contact law
+// Host SIMD lanes for the pair kernels (kernels/pair_lanes.hpp): the contact law
 // is a template on its number type, so it also runs on std::experimental::simd
 // values, several pairs at once. Used where the standard library has it and
 // the code is not compiled for a GPU; -DTUMBLER_HOST_LANES=1 turns it off.

@@ -14,40 +14,17 @@
 
 namespace tumbler {
 
-// The canonical pairs of a list (each row's neighbors with higher gids, in
-// row order), packed so that evaluating every pair once streams only them:
-// the neighbor, kn, the pair's current history and where the partner's share
-// goes. Its rows' slots are all "upper", so split aliases offsets.
-template <class Real, class Space>
-struct CanonicalPairs {
-  using Mem = typename Space::memory_space;
-  Kokkos::View<int*, Mem> offsets;    // n_rows + 1
-  Kokkos::View<int*, Mem> split;      // = offsets
-  Kokkos::View<int*, Mem> nbr;        // entry index of the neighbor
-  Kokkos::View<Real*, Mem> kn;        // normal stiffness of the pair
-  Kokkos::View<Real* [3], Mem> hist;  // tangential history (the list's copies are synced from it)
-  Kokkos::View<int*, Mem> target;     // index in pair_out of the partner's share, -1 for a ghost
-  Kokkos::View<int*, Mem> touched;       // as for NeighborList::touched
-  int n_pairs = 0;
-};
-
 template <class Real, class Space>
 struct NeighborList {
   using Mem = typename Space::memory_space;
   Kokkos::View<int*, Mem> offsets;        // n_rows + 1
   Kokkos::View<int*, Mem> nbr;            // entry index of the neighbor
   Kokkos::View<GlobalId*, Mem> nbr_gid;   // its global id (row sort key, history key)
-  Kokkos::View<Real* [3], Mem> hist;      // tangential history of the pair
-  Kokkos::View<Real*, Mem> kn;            // normal stiffness of the pair (forces.hpp fills it)
-  Kokkos::View<int*, Mem> split;          // per row: its first slot whose neighbor has a higher gid (prepare_pairs)
-  Kokkos::View<int*, Mem> touched;    // "both": the pair touched at the last evaluation, or the list is new (1)
-  // evaluate_pairs = "once" only (allocated and filled by prepare_pairs):
-  Kokkos::View<int*, Mem> mirror;         // slot of the reverse pair in the neighbor's row, -1 for ghosts
-  Kokkos::View<int*, Mem> lower_ghosts;   // per row: how many of its lower-gid neighbors are ghosts
-  CanonicalPairs<Real, Space> canonical;  // the pairs each row evaluates, packed
-  Kokkos::View<Real* [6], Mem> pair_out;  // per lower slot, packed (slot k of row i at k - canonical.offsets(i)):
-                                          // force and torque on the row's particle
-  Kokkos::View<Real* [6], Mem> row_out;   // per row: the same summed over the neighbors with higher gids
+  Kokkos::View<Real* [3], Mem> hist;      // tangential history of the pair (while "once" steps, its
+                                          // packed pairs hold the current one: PairsOnce::write_history)
+  // filled by the pair strategy's prepare (kernels/pair_prepare.hpp):
+  Kokkos::View<Real*, Mem> kn;            // normal stiffness of the pair
+  Kokkos::View<int*, Mem> split;          // per row: its first slot whose neighbor has a higher gid
   int n_rows = 0;
   int n_slots = 0;
 };

@@ -177,41 +177,51 @@ TEMPLATE_LIST_TEST_CASE("Kokkos Kernels' CRS row sort gives bitwise the lists an
 #endif
 
 namespace {
-// f, t and the list's histories after one force evaluation with W lanes,
-// from the simulation's current state (all histories restored afterwards);
-// per_species: the lanes look the coefficients up by species even though
-// the scene has one material (the path of a table filled by hand).
+template <class V>
+V clone(const V& v) {
+  V c(v.label(), v.layout());
+  Kokkos::deep_copy(c, v);
+  return c;
+}
+
+// f, t and the pair and wall histories after one force evaluation with W
+// lanes from the simulation's current state, by a fresh strategy of the
+// simulation's kind prepared from a copy of its list (the wall histories,
+// which the evaluation advances, are restored afterwards); per_species: the
+// lanes look the coefficients up by species even though the scene has one
+// material (the path of a table filled by hand).
 template <int W, class Model, class Space>
 std::vector<double> forces_with_lanes(const Simulation<double, Space>& sim, bool per_species = false) {
   ForceParams<double> prm = sim.force_params();
   if (per_species) prm.table.uniform_pairs = false;
   const auto& p = sim.particles();
-  const auto& list = sim.neighbor_list();
-  // the evaluation advances every tangential history: keep them to restore;
-  // each with how many of its entries are in use (past them: capacity)
+  (void)sim.snapshot();  // brings the list's histories up to date
+  NeighborList<double, Space> list = sim.neighbor_list();
+  list.hist = clone(list.hist);
+  list.kn = clone(list.kn);
+  list.split = clone(list.split);
+  PairStrategy<double, Space> pairs = make_pair_strategy<double, Space>(sim.pairs_once());
+  prepare_pairs(Space(), prm.table, p, list, pairs);
   using History = Kokkos::View<double* [3], typename Space::memory_space>;
-  std::vector<std::pair<History, int>> histories = {
-      {list.hist, list.n_slots}, {p.hist_cyl, p.n_local}, {p.hist_end_lo, p.n_local}, {p.hist_end_hi, p.n_local}};
-  if (sim.scene().pairs_once) histories.push_back({list.canonical.hist, list.canonical.n_pairs});  // "once" keeps them there
-  std::vector<decltype(Kokkos::create_mirror(list.hist))> before;
-  for (const auto& h : histories) {
-    before.push_back(Kokkos::create_mirror(h.first));
-    Kokkos::deep_copy(before.back(), h.first);
-  }
-  if (sim.scene().pairs_once) compute_forces_per_pair<Model, Space, double, W>(Space(), prm, p, list);
-  else compute_forces_per_particle<Model, Space, double, W>(Space(), prm, p, list);
+  const std::vector<History> walls = {p.hist_cyl, p.hist_end_lo, p.hist_end_hi};
+  std::vector<History> before;
+  for (const auto& h : walls) before.push_back(clone(h));
+  std::visit([&](const auto& s) { s.template compute<Model, W>(Space(), prm, p, list); }, pairs);
+  write_list_history(Space(), list, pairs);
   Kokkos::fence();
   std::vector<double> out;
   const auto f = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.f);
   const auto t = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.t);
   for (int i = 0; i < p.n_local; ++i)
     for (int d = 0; d < 3; ++d) out.insert(out.end(), {f(i, d), t(i, d)});
-  for (const auto& [view, used] : histories) {
+  const auto push = [&](const History& view, int used) {
     const auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), view);
     for (int k = 0; k < used && std::size_t(k) < h.extent(0); ++k)
       for (int d = 0; d < 3; ++d) out.push_back(h(k, d));
-  }
-  for (std::size_t q = 0; q < histories.size(); ++q) Kokkos::deep_copy(histories[q].first, before[q]);
+  };
+  push(list.hist, list.n_slots);
+  for (const auto& h : walls) push(h, p.n_local);
+  for (std::size_t q = 0; q < walls.size(); ++q) Kokkos::deep_copy(walls[q], before[q]);
   return out;
 }
 
@@ -222,11 +232,12 @@ void check_lanes_on(const Scene& scene) {
   INFO("lanes on this backend: " << lanes);
   for (const char* pairs : {"once", "both"}) {
     Scene s = scene;
-    s.pairs_once = std::string(pairs) == "once";
+    s.pair_evaluation = std::string(pairs) == "once" ? PairEvaluation::once : PairEvaluation::both;
     Simulation<double, Space> sim(s, insert_particles(s));
     sim.run_steps(2000);
     REQUIRE(sim.measure().n_contacts > 50);
     INFO(pairs);
+    REQUIRE(sim.pairs_once() == (std::string(pairs) == "once"));
     const auto one = forces_with_lanes<1, Model>(sim), many = forces_with_lanes<lanes, Model>(sim);
     REQUIRE(one.size() == many.size());
     std::size_t first_diff = one.size(), n_diff = 0;
@@ -249,4 +260,14 @@ TEMPLATE_LIST_TEST_CASE("simd lanes give bitwise the forces of one pair at a tim
     check_lanes_on<ContactModel<true, false>, TestType>(
         walled_bed({"tumbler.ends=periodic", "tumbler.length=0.024"}));
   }
+}
+
+TEMPLATE_LIST_TEST_CASE("evaluate_pairs = auto is chosen by the execution space: once on the host, both on a GPU",
+                        "[pipeline][pairs]", EnabledBackends) {
+  const Scene scene = walled_bed();
+  REQUIRE(scene.pair_evaluation == PairEvaluation::automatic);
+  Simulation<double, TestType> sim(scene, insert_particles(scene));
+  constexpr bool host = Kokkos::SpaceAccessibility<Kokkos::HostSpace, typename TestType::memory_space>::accessible;
+  CHECK(sim.pairs_once() == host);
+  CHECK(std::string(pair_strategy_name(sim.pair_strategy())) == (host ? "once" : "both"));
 }

@@ -130,16 +130,11 @@ TEST_CASE("the fields window is checked", "[scene][errors]") {
   CHECK(short_run.fields_end == short_run.fields_start);
 }
 
-TEST_CASE("the contact evaluation strategy: auto is once on CPU builds", "[scene][errors]") {
-#if defined(KOKKOS_ENABLE_CUDA) || defined(KOKKOS_ENABLE_HIP)
-  constexpr bool device_build = true;
-#else
-  constexpr bool device_build = false;
-#endif
+TEST_CASE("the contact evaluation strategy: once, both, or auto (left to the simulation)", "[scene][errors]") {
   CHECK_THAT(error_of({"neighbor.evaluate_pairs=twice"}), Catch::Contains("neighbor.evaluate_pairs"));
-  CHECK(make_scene({"neighbor.evaluate_pairs=once"}).pairs_once);
-  CHECK_FALSE(make_scene({"neighbor.evaluate_pairs=both"}).pairs_once);
-  CHECK(make_scene().pairs_once == !device_build);  // auto
+  CHECK(make_scene({"neighbor.evaluate_pairs=once"}).pair_evaluation == PairEvaluation::once);
+  CHECK(make_scene({"neighbor.evaluate_pairs=both"}).pair_evaluation == PairEvaluation::both);
+  CHECK(make_scene().pair_evaluation == PairEvaluation::automatic);  // resolved by the simulation's space
 }
 
 TEST_CASE("the neighbor row sort is one of the known ones", "[scene][errors]") {

@@ -60,9 +60,10 @@ double memory_estimate(const Scene& s, double n) {
   const double per_particle = 30 * real + 24;
   const double slots = 40;  // typical full-list row length with the default skin
   // neighbor index and gid, kn, history; "once" adds the mirror slot, and for half the slots a packed
-  // canonical copy (index, kn, history, target) or a result (7 Reals)
+  // canonical copy (index, kn, history, target, touched) or a result (6 Reals)
   const double hist = s.tangential ? 3 * real : 0;
-  const double per_slot = 4 + 8 + real + hist + (s.pairs_once ? 4 + 0.5 * (4 + real + hist + 4) + 0.5 * 7 * real : 0);
+  const bool once = evaluates_pairs_once<Kokkos::DefaultExecutionSpace>(s.pair_evaluation);
+  const double per_slot = 4 + 8 + real + hist + (once ? 4 + 0.5 * (4 + real + hist + 4 + 4) + 0.5 * 6 * real : 4);
   return n * (per_particle + slots * per_slot) * 1.3;  // growth margin and ghosts
 }
 
@@ -320,7 +321,7 @@ int run_loop(const Scene& scene, const RunOptions& opt, const std::string& out_d
               steps_done * double(n_total) / std::max(stepping_seconds, 1e-9),
               double(sim.n_neighbor_slots()) / std::max(1, sim.n_particles()));
   if (opt.profile) {
-    std::printf("stage times (s, fenced; pairs evaluated %s):\n", sim.scene().pairs_once ? "once" : "from both sides");
+    std::printf("stage times (s, fenced; pairs evaluated %s):\n", sim.pairs_once() ? "once" : "from both sides");
     for (const auto& [stage, t] : sim.stage_times())
       std::printf("  %-24s %9.3f  %5.1f %%\n", stage.c_str(), t, 100 * t / std::max(stepping_seconds, 1e-9));
   }

@@ -406,14 +406,9 @@ Scene build(toml::table& root, const std::string& file) {
   for (const auto& spc : s.species) d_min = std::min(d_min, spc.diameter * (1 - spc.spread));
   s.skin = r.real("neighbor", "skin", 0.25 * d_min);
   s.reorder = r.boolean("neighbor", "reorder", true);
-  // auto: "once" on CPU backends (measured faster there, perf/bench.py
-  // --set); "both", the single kernel, on GPUs until measured there
   const std::string pairs = r.text("neighbor", "evaluate_pairs", "auto");
-#ifdef TUMBLER_DEVICE_BACKEND
-  s.pairs_once = pairs == "once";
-#else
-  s.pairs_once = pairs != "both";
-#endif
+  s.pair_evaluation = pairs == "once" ? PairEvaluation::once
+                      : pairs == "both" ? PairEvaluation::both : PairEvaluation::automatic;
   // auto: the fused sort, measured faster than Kokkos Kernels' (1.09x and
   // 1.13x per build, perf/row_sort.py); Kokkos Kernels' on request
   const std::string row_sort = r.text("neighbor", "row_sort", "auto");

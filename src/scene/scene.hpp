@@ -10,6 +10,11 @@
 
 namespace tumbler {
 
+// neighbor.evaluate_pairs: every pair evaluated by one side ("once") or by
+// both ("both"); "auto" leaves the choice to the execution space the
+// simulation runs on (sim/simulation.hpp).
+enum class PairEvaluation { automatic, once, both };
+
 struct SceneError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
@@ -55,7 +60,7 @@ struct Scene {
   double skin = 0;
   bool reorder = true;
   bool row_sort_kk = false;    // neighbor.row_sort = "kokkos-kernels" | "fused" (bitwise the same lists)
-  bool pairs_once = false;     // neighbor.evaluate_pairs resolved ("auto": once on CPU builds); bitwise the same forces
+  PairEvaluation pair_evaluation = PairEvaluation::automatic;  // neighbor.evaluate_pairs (same forces bitwise)
 
   std::string out_dir;
   double series_every = 0, snapshot_every = 0, checkpoint_every = 0;

@@ -50,7 +50,8 @@ void Simulation<Real, ExecSpace>::timed(const char* stage, F&& f) {
 
 template <class Real, class ExecSpace>
 Simulation<Real, ExecSpace>::Simulation(const Scene& scene, const HostParticles& initial, const Slabs& slabs)
-    : scene_(scene), slabs_(slabs) {
+    : scene_(scene), slabs_(slabs),
+      pairs_(make_pair_strategy<Real, Space>(evaluates_pairs_once<Space>(scene.pair_evaluation))) {
   if (slabs_.distributed()) {
     StateSnapshot global;
     global.particles = initial;
@@ -64,7 +65,8 @@ Simulation<Real, ExecSpace>::Simulation(const Scene& scene, const HostParticles&
 
 template <class Real, class ExecSpace>
 Simulation<Real, ExecSpace>::Simulation(const Scene& scene, const StateSnapshot& s, const Slabs& slabs)
-    : scene_(scene), slabs_(slabs) {
+    : scene_(scene), slabs_(slabs),
+      pairs_(make_pair_strategy<Real, Space>(evaluates_pairs_once<Space>(scene.pair_evaluation))) {
   load_snapshot(slabs_.distributed() ? select_slab(slabs_, s) : s);
   // No wrap (raw positions stay bitwise as saved), keep x_build so the next
   // regular rebuild happens at the same step as in an uninterrupted run, and
@@ -138,7 +140,7 @@ void Simulation<Real, ExecSpace>::rebuild(bool wrap, bool reset_build_positions,
   const Real range = Real(2 * scene_.max_radius()) + build_skin;
   const bool migrating = wrap && slabs_.distributed();
   // before rows move (when migrating, snapshot() does it)
-  if (scene_.pairs_once && scene_.tangential && !migrating) sync_list_history(space, list_);
+  if (scene_.tangential && !migrating) write_list_history(space, list_, pairs_);
   timed("rebuild::wrap_reorder", [&] {
     if (wrap && scene_.periodic) wrap_axial(space, length, p_);
   });
@@ -195,7 +197,7 @@ void Simulation<Real, ExecSpace>::rebuild(bool wrap, bool reset_build_positions,
                         Kokkos::View<const int*, Mem>(old_row_), scene_.tangential, spare_,
                         scene_.row_sort_kk ? RowSort::kokkos_kernels : RowSort::fused);
     std::swap(list_, spare_);
-    prepare_pairs(space, params_.table, p_, list_, scene_.pairs_once);
+    prepare_pairs(space, params_.table, p_, list_, pairs_);
     set_wall_stiffness(space, params_.table, p_);
   });
   if (reset_build_positions) save_build_positions(space, p_);
@@ -210,11 +212,11 @@ void Simulation<Real, ExecSpace>::compute_forces_now() {
   const Space space;
   timed("forces", [&] {
     if (scene_.tangential) {
-      if (scene_.periodic) compute_forces<ContactModel<true, false>>(space, params_, p_, list_, scene_.pairs_once);
-      else compute_forces<ContactModel<true, true>>(space, params_, p_, list_, scene_.pairs_once);
+      if (scene_.periodic) compute_forces<ContactModel<true, false>>(space, params_, p_, list_, pairs_);
+      else compute_forces<ContactModel<true, true>>(space, params_, p_, list_, pairs_);
     } else {
-      if (scene_.periodic) compute_forces<ContactModel<false, false>>(space, params_, p_, list_, scene_.pairs_once);
-      else compute_forces<ContactModel<false, true>>(space, params_, p_, list_, scene_.pairs_once);
+      if (scene_.periodic) compute_forces<ContactModel<false, false>>(space, params_, p_, list_, pairs_);
+      else compute_forces<ContactModel<false, true>>(space, params_, p_, list_, pairs_);
     }
   });
 }
@@ -334,7 +336,7 @@ StateSnapshot Simulation<Real, ExecSpace>::snapshot() const {
   s.wall_angle = wall_angle_;
   s.n_rebuilds = n_rebuilds_;
   const int n = p_.n_local;
-  if (scene_.pairs_once && scene_.tangential) sync_list_history(Space(), list_);
+  if (scene_.tangential) write_list_history(Space(), list_, pairs_);
   auto& hp = s.particles;
   hp.x = to_host3(p_.x, n);
   hp.v = to_host3(p_.v, n);

@@ -28,6 +28,15 @@
 
 namespace tumbler {
 
+// neighbor.evaluate_pairs = "auto": "once" where the space runs on the host
+// (measured faster there, perf/bench.py --set neighbor.evaluate_pairs=...),
+// "both", the single kernel, on GPUs (not yet measured there).
+template <class Space>
+constexpr bool evaluates_pairs_once(PairEvaluation e) {
+  if (e != PairEvaluation::automatic) return e == PairEvaluation::once;
+  return Kokkos::SpaceAccessibility<Kokkos::HostSpace, typename Space::memory_space>::accessible;
+}
+
 // A run that went wrong: what, where and what to change.
 struct RunFault : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -80,6 +89,8 @@ class Simulation {
   const StageTimes& stage_times() const { return times_; }
   const Particles<Real, Space>& particles() const { finish_step(); return p_; }
   const NeighborList<Real, Space>& neighbor_list() const { return list_; }
+  const PairStrategy<Real, Space>& pair_strategy() const { return pairs_; }
+  bool pairs_once() const { return std::holds_alternative<PairsOnce<Real, Space>>(pairs_); }
   const ForceParams<Real>& force_params() const { return params_; }  // as of the last force evaluation
   const Scene& scene() const { return scene_; }
   // Rebuild now (tests: forced rebuild must not change the trajectory).
@@ -102,6 +113,7 @@ class Simulation {
   HaloExchange<Real, Space> exchange_;  // several ranks
   Bins<Space> bins_, order_bins_;
   NeighborList<Real, Space> list_, spare_;
+  PairStrategy<Real, Space> pairs_;  // owns what its way of evaluating the pairs needs
   Kokkos::View<int*, typename Space::memory_space> old_row_;
   long step_ = 0;
   mutable bool last_kick_pending_ = false;  // step 4 not yet applied (see finish_step)

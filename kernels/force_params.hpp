@@ -1,0 +1,27 @@
+// What a force evaluation needs besides the particles and their pairs: the
+// physics a scene switches on (a compile-time Model, so a scene pays only
+// for what it uses) and the run's constants now.
+#pragma once
+#include "contact_law.hpp"
+#include "math.hpp"
+
+namespace tumbler {
+
+// What a scene switches on; each combination is its own kernel.
+template <bool Tangential, bool EndWalls>
+struct ContactModel {
+  static constexpr bool has_tangential = Tangential;
+  static constexpr bool has_end_walls = EndWalls;
+};
+
+template <class Real>
+struct ForceParams {
+  ContactTable<Real> table;
+  Real dt;
+  Real length;        // axial period (periodic) or distance between plates
+  Real cyl_radius;    // inner radius of the tumbler
+  Real omega;         // wall angular velocity about +x now (rad/s)
+  Vec3<Real> gravity; // body acceleration now (m/s^2)
+};
+
+}  // namespace tumbler
