@@ -98,6 +98,7 @@ add_library(tumbler_core
   src/comm/slabs.cpp
   src/comm/migrate.cpp
   src/sim/simulation.cpp
+  src/sim/memory_estimate.cpp
   src/diag/diagnostics.cpp
   src/diag/layer_fields.cpp
   src/diag/displacement.cpp

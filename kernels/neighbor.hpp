@@ -27,6 +27,13 @@ struct NeighborList {
   Kokkos::View<int*, Mem> split;          // per row: its first slot whose neighbor has a higher gid
   int n_rows = 0;
   int n_slots = 0;
+
+  // Device bytes per slot and per row (of the capacity).
+  static std::size_t bytes_per_slot(bool history) {
+    return entry_bytes<decltype(nbr)>() + entry_bytes<decltype(nbr_gid)>() + entry_bytes<decltype(kn)>() +
+           (history ? entry_bytes<decltype(hist)>() : 0);
+  }
+  static std::size_t bytes_per_row() { return entry_bytes<decltype(offsets)>() + entry_bytes<decltype(split)>(); }
 };
 
 // Where the two spheres of slot k stand: the canonical displacement x_a - x_b

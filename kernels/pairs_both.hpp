@@ -67,6 +67,9 @@ class PairsBoth {
   // The list's histories are written as the pairs are evaluated: nothing to do.
   void write_history(const Space&, const NeighborList<Real, Space>&) const {}
 
+  // Device bytes per slot of the list (of the capacity).
+  static std::size_t bytes_per_slot() { return entry_bytes<decltype(touched_)>(); }
+
  private:
   Kokkos::View<int*, Mem> touched_;
 };

@@ -151,6 +151,20 @@ class PairsOnce {
   // The packed pairs (tests read their histories).
   const CanonicalPairs<Real, Space>& canonical() const { return pairs_; }
 
+  // Device bytes per slot of the list (of the capacity): its mirror, and
+  // for half the slots a packed pair, for the other half a partner's share.
+  static std::size_t bytes_per_slot() {
+    using C = CanonicalPairs<Real, Space>;
+    const std::size_t pair = entry_bytes<decltype(C::nbr)>() + entry_bytes<decltype(C::kn)>() +
+                             entry_bytes<decltype(C::hist)>() + entry_bytes<decltype(C::target)>() +
+                             entry_bytes<decltype(C::touched)>();
+    return entry_bytes<decltype(mirror_)>() + (pair + entry_bytes<decltype(pair_out_)>()) / 2;
+  }
+  static std::size_t bytes_per_row() {
+    return entry_bytes<decltype(row_out_)>() + entry_bytes<decltype(lower_ghosts_)>() +
+           entry_bytes<decltype(CanonicalPairs<Real, Space>::offsets)>();
+  }
+
   // The canonical pairs packed row by row, with their current histories and,
   // for owned partners, where in the packed lower slots (pair_out) the
   // partner's share goes. Needs split and mirror. (Public: CUDA allows

@@ -9,11 +9,19 @@
 // one rank or many (pair_geometry in neighbor.hpp).
 #pragma once
 #include <Kokkos_Core.hpp>
+#include <cstddef>
 #include <cstdint>
+#include <string>
+#include <type_traits>
 
 namespace tumbler {
 
 using GlobalId = std::int64_t;
+
+// Device bytes of one entry (first index) of a view type: its value type
+// times its static extents (the memory estimate sums them).
+template <class V>
+std::size_t entry_bytes() { return V::required_allocation_size(1); }
 
 template <class Real, class Space>
 struct Particles {
@@ -41,38 +49,40 @@ struct Particles {
   int n_total() const { return n_local + n_ghost; }
   int capacity() const { return int(x.extent(0)); }
 
+  // Every field with its label, the end-plate histories only with end
+  // walls: the one list that allocation, growth and the memory estimate use.
+  template <class F>
+  void for_each_field(bool end_walls, F&& visit) {
+    visit(x, "tumbler::x"); visit(v, "tumbler::v"); visit(w, "tumbler::w");
+    visit(radius, "tumbler::radius"); visit(mass, "tumbler::mass");
+    visit(species, "tumbler::species"); visit(gid, "tumbler::gid"); visit(image, "tumbler::image");
+    visit(f, "tumbler::f"); visit(t, "tumbler::t"); visit(x_build, "tumbler::x_build");
+    visit(hist_cyl, "tumbler::hist_cyl");
+    if (end_walls) { visit(hist_end_lo, "tumbler::hist_end_lo"); visit(hist_end_hi, "tumbler::hist_end_hi"); }
+    visit(wall_torque_x, "tumbler::wall_torque_x"); visit(overlap_ratio, "tumbler::overlap_ratio");
+    visit(wall_kn, "tumbler::wall_kn");
+  }
+
   // Grow (never shrink) to hold n entries, keeping the contents.
   void reserve(int n, bool end_walls) {
     if (n <= capacity() && (!end_walls || hist_end_lo.extent(0) >= x.extent(0))) return;
     int cap = capacity();
     if (n > cap) cap = n + n / 4 + 16;
-    if (capacity() == 0) { allocate_labelled(cap, end_walls); return; }
-    Kokkos::resize(x, cap); Kokkos::resize(v, cap); Kokkos::resize(w, cap);
-    Kokkos::resize(radius, cap); Kokkos::resize(mass, cap);
-    Kokkos::resize(species, cap); Kokkos::resize(gid, cap); Kokkos::resize(image, cap);
-    Kokkos::resize(f, cap); Kokkos::resize(t, cap); Kokkos::resize(x_build, cap);
-    Kokkos::resize(hist_cyl, cap);
-    if (end_walls) { Kokkos::resize(hist_end_lo, cap); Kokkos::resize(hist_end_hi, cap); }
-    Kokkos::resize(wall_torque_x, cap); Kokkos::resize(overlap_ratio, cap); Kokkos::resize(wall_kn, cap);
+    for_each_field(end_walls, [&](auto& view, const char* label) {
+      using V = std::decay_t<decltype(view)>;
+      if (view.extent(0) == 0) view = V(std::string(label), cap);
+      else Kokkos::resize(view, cap);
+    });
   }
 
- private:
-  void allocate_labelled(int cap, bool end_walls) {
-    x = View<Real* [3]>("tumbler::x", cap); v = View<Real* [3]>("tumbler::v", cap);
-    w = View<Real* [3]>("tumbler::w", cap);
-    radius = View<Real*>("tumbler::radius", cap); mass = View<Real*>("tumbler::mass", cap);
-    species = View<int*>("tumbler::species", cap); gid = View<GlobalId*>("tumbler::gid", cap);
-    image = View<int*>("tumbler::image", cap);
-    f = View<Real* [3]>("tumbler::f", cap); t = View<Real* [3]>("tumbler::t", cap);
-    x_build = View<Real* [3]>("tumbler::x_build", cap);
-    hist_cyl = View<Real* [3]>("tumbler::hist_cyl", cap);
-    if (end_walls) {
-      hist_end_lo = View<Real* [3]>("tumbler::hist_end_lo", cap);
-      hist_end_hi = View<Real* [3]>("tumbler::hist_end_hi", cap);
-    }
-    wall_torque_x = View<Real*>("tumbler::wall_torque_x", cap);
-    overlap_ratio = View<Real*>("tumbler::overlap_ratio", cap);
-    wall_kn = View<Real*>("tumbler::wall_kn", cap);
+  // Device bytes per entry (of the capacity).
+  static std::size_t bytes_per_entry(bool end_walls) {
+    std::size_t bytes = 0;
+    Particles none;
+    none.for_each_field(end_walls, [&](auto& view, const char*) {
+      bytes += entry_bytes<std::decay_t<decltype(view)>>();
+    });
+    return bytes;
   }
 };
 

@@ -11,7 +11,8 @@ on 1 thread, on 2 threads and on 2 MPI ranks of 1 thread (no output on the
 way; the rate is the step loop's). Memory, from a 1-thread run of 10 steps
 with perf/kernel_timer.cpp loaded: the peak resident set (GNU time) and the
 peak of the bytes in Kokkos allocations, each per particle, against the
-estimate `run` prints (`device memory about ...`, what `check` refuses by).
+estimate `run` prints for a restart (`device memory about ... (X after a restart)`,
+what `check` refuses by).
 Writes perf/results/scale_n.{csv,md,png}. The machine must be otherwise idle.
 """
 import argparse
@@ -79,7 +80,8 @@ def main():
         n = int(re.search(r"done: \d+ steps of (\d+) particles", p.stdout).group(1))
         rss = 1024 * float(re.search(r"maxrss_kb=(\d+)", p.stdout).group(1))
         kokkos = float(re.search(r"kokkos allocations: peak (\d+) bytes", p.stdout).group(1))
-        est = re.search(r"device memory about ([0-9.]+) (\w+)", p.stdout)
+        # a restart's estimate (these runs restart from the extended beds)
+        est = re.search(r"device memory about [0-9.]+ \w+ \(([0-9.]+) (\w+) after a restart\)", p.stdout)
         estimate = float(est.group(1)) * UNITS[est.group(2)] if est else float("nan")
         steps = max(20, int(a.budget / n))
         row = dict(particles=n, steps=steps, rss_per_particle=rss / n, kokkos_per_particle=kokkos / n,

@@ -21,7 +21,7 @@ Scene mpi_scene(std::vector<std::string> extra = {}) {
   return make_scene(o);
 }
 Slabs world_slabs(const Scene& s) {
-  return Slabs::uniform(MPI_COMM_WORLD, s.length, s.periodic, 2 * s.max_radius() + 2 * s.skin);
+  return Slabs::uniform(MPI_COMM_WORLD, s.length, s.periodic, s.interaction_range(2 * s.skin));
 }
 }  // namespace
 
@@ -44,7 +44,7 @@ TEST_CASE("each rank's ghosts are exactly the brute-force set, with periodic ima
   for (int e = sim.particles().n_local; e < sim.particles().n_total(); ++e) mine.insert({gid(e), img(e)});
   const HostParticles all = sim.particles_by_gid();
   const Slabs& sl = sim.slabs();
-  const double range = 2 * s.max_radius() + s.skin, length = s.length;
+  const double range = s.interaction_range(s.skin), length = s.length;
   std::set<std::pair<GlobalId, int>> expected;
   for (std::size_t i = 0; i < all.size(); ++i) {
     double x = all.x[3 * i];

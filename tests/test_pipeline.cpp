@@ -117,16 +117,15 @@ TEST_CASE("a float build of the pipeline runs", "[pipeline][float]") {
   CHECK(worst < 1e-3);  // same physics, differences from chaos and rounding only
 }
 
-TEMPLATE_LIST_TEST_CASE("a step's second half kick left pending for the next step gives bitwise the trajectory of one "
-                        "applied at once", "[pipeline][integrate]", EnabledBackends) {
+TEMPLATE_LIST_TEST_CASE("run_steps' fused kicks (each step's second half kick in the next step's first pass) give "
+                        "bitwise the trajectory of single steps", "[pipeline][integrate]", EnabledBackends) {
   const Scene s = walled_bed({"tumbler.ends=periodic", "tumbler.length=0.024"});
   const HostParticles initial = insert_particles(s);
   Simulation<double, TestType> pending(s, initial), finished(s, initial);
-  for (int k = 0; k < 1500; ++k) {
-    pending.step();
-    finished.step();
-    finished.finish_step();  // the state complete after every step: no fused passes
-  }
+  pending.run_steps(1000);
+  for (int k = 0; k < 1000; ++k) finished.step();  // the state complete after every step: no fused passes
+  for (int k = 0; k < 5; ++k) pending.run_steps(100);  // and a run in pieces
+  finished.run_steps(500);
   const auto pa = pending.particles_by_gid(), pb = finished.particles_by_gid();
   CHECK(pending.measure().n_contacts > 50);
   CHECK(pending.n_rebuilds() > 1);

@@ -27,6 +27,7 @@
 #include "../io/run_output.hpp"
 #include "../scene/contact_params.hpp"
 #include "../comm/slabs.hpp"
+#include "../sim/memory_estimate.hpp"
 #include "progress.hpp"
 
 #include <mpi.h>
@@ -36,6 +37,10 @@ namespace fs = std::filesystem;
 namespace {
 
 std::atomic<int> g_signal{0};
+// The run loop looks for a signal (and, with several ranks, agrees on it)
+// every kPoll steps; it checks the state every 4 kPoll steps between series
+// rows.
+constexpr long kPoll = 50;
 
 int world_rank() {
   int r = 0;
@@ -49,22 +54,9 @@ long steps_for(double interval, double dt) { return interval > 0 ? std::max(1L, 
 
 std::string human_bytes(double b) {
   char buf[32];
-  if (b > 1e9) std::snprintf(buf, sizeof buf, "%.2f GB", b / 1e9);
-  else std::snprintf(buf, sizeof buf, "%.1f MB", b / 1e6);
+  if (b > 1e9) std::snprintf(buf, sizeof buf, "%.3g GB", b / 1e9);
+  else std::snprintf(buf, sizeof buf, "%.3g MB", b / 1e6);
   return buf;
-}
-
-// Device memory per particle: fields (~30 Reals) + neighbor slots with history.
-double memory_estimate(const Scene& s, double n) {
-  const double real = s.precision == "float" ? 4 : 8;
-  const double per_particle = 30 * real + 24;
-  const double slots = 40;  // typical full-list row length with the default skin
-  // neighbor index and gid, kn, history; "once" adds the mirror slot, and for half the slots a packed
-  // canonical copy (index, kn, history, target, touched) or a result (6 Reals)
-  const double hist = s.tangential ? 3 * real : 0;
-  const bool once = evaluates_pairs_once<Kokkos::DefaultExecutionSpace>(s.pair_evaluation);
-  const double per_slot = 4 + 8 + real + hist + (once ? 4 + 0.5 * (4 + real + hist + 4 + 4) + 0.5 * 6 * real : 4);
-  return n * (per_particle + slots * per_slot) * 1.3;  // growth margin and ghosts
 }
 
 void print_header(const Scene& s, const DerivedConstants& c, double n) {
@@ -73,8 +65,12 @@ void print_header(const Scene& s, const DerivedConstants& c, double n) {
               s.dt, s.duration);
   if (s.time_start > 0) std::printf(" (t = %.6g to %.6g s)", s.time_start, s.time_end());
   std::printf("\n");
-  std::printf("particles: about %.0f (solid volume %.4g m^3); device memory about %s\n", n,
-              target_solid_volume(s), human_bytes(memory_estimate(s, n)).c_str());
+  const MemoryEstimate m = estimate_memory(s, n);
+  std::printf("particles: about %.0f (solid volume %.4g m^3); device memory about %s (%s after a restart)\n", n,
+              target_solid_volume(s), human_bytes(m.total()).c_str(), human_bytes(m.after_restart()).c_str());
+  std::printf("  (particles %s, neighbor lists %s, pair strategy %s, search %s; %.1f neighbors per particle "
+              "when packed)\n", human_bytes(m.particles).c_str(), human_bytes(m.neighbor_lists).c_str(),
+              human_bytes(m.pair_strategy).c_str(), human_bytes(m.search).c_str(), m.neighbors_per_particle);
   std::printf("%s", describe_constants(s, c).c_str());
 }
 
@@ -95,7 +91,7 @@ void check_resources(const Scene& s, double n) {
       << " of this tumbler): raise tumbler.fill, or make the tumbler larger or the particles smaller";
     throw SceneError(o.str());
   }
-  const double particles = memory_estimate(s, n), fields = LayerFields::memory_bytes(s);
+  const double particles = estimate_memory(s, n).after_restart(), fields = LayerFields::memory_bytes(s);
   const double have = physical_memory();
   if (have > 0 && particles + fields > have) {
     std::ostringstream o;
@@ -236,12 +232,12 @@ int run_loop(const Scene& scene, const RunOptions& opt, const std::string& out_d
     std::map<std::string, std::string> units = {
         {"time", "s"}, {"step", "1"}, {"kinetic_energy", "J"}, {"max_overlap", "overlap / smaller radius"},
         {"contacts", "1"}, {"wall_torque", "N m"}, {"wall_angle", "rad"}, {"particle_steps_per_second", "1/s"}};
-    diag.append(sim, row, units);
+    const SurfaceFrame surface = diag.append(sim, row, units);
     out.append_series(row, units);
     out.flush();
     headline = diag.headline(row);
     if (fields.in_window(sim.time())) {
-      fields.sample(sim, row.at("repose_angle_deg")[0], row.at("surface_height")[0]);
+      fields.sample(sim, surface);
       if (!fields.in_window(sim.time() + scene.series_every)) {  // the window's last sample
         write_fields();
         if (root) std::printf("fields: %ld samples averaged over t = %.4g to %.4g s written to %s/fields\n",
@@ -254,26 +250,29 @@ int run_loop(const Scene& scene, const RunOptions& opt, const std::string& out_d
     write_series();
     if (snapshot_every) snapshot(sim.step_count());
   }
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
-  // mpirun forwards SIGUSR1 to every rank and leaves them running; a SIGTERM
-  // to mpirun is followed by SIGKILL after odls_base_sigkill_timeout (1 s)
-  std::signal(SIGUSR1, on_signal);
   try {
     while (sim.step_count() < total_steps && (opt.max_steps < 0 || steps_done < opt.max_steps)) {
+      // the steps up to the next one at which this loop has something to do
+      // (output, a check, polling for signals every kPoll steps), in one call
+      // so that run_steps fuses their kicks
+      long stop = total_steps;
+      for (long every : {series_every, snapshot_every, checkpoint_every, kPoll})
+        if (every > 0) stop = std::min(stop, (sim.step_count() / every + 1) * every);
+      if (opt.max_steps >= 0) stop = std::min(stop, sim.step_count() + opt.max_steps - steps_done);
+      const long chunk = stop - sim.step_count();
       const double t0 = wall.seconds();
-      sim.step();
+      sim.run_steps(chunk);
       stepping_seconds += wall.seconds() - t0;
-      ++steps_done;
+      steps_done += chunk;
       const long s = sim.step_count();
       if (series_every && s % series_every == 0) write_series();
-      else if (s % 200 == 0) sim.check_state();
+      else if (s % (4 * kPoll) == 0) sim.check_state();
       if (snapshot_every && s % snapshot_every == 0) snapshot(s);
       const double now = wall.seconds();
       // signals and wall-clock checkpoints: ranks agree at the same steps
       int flags[2] = {int(g_signal), scene.checkpoint_wall_seconds > 0 && now - last_checkpoint_wall > scene.checkpoint_wall_seconds};
       if (distributed) {
-        if (s % 50 == 0) MPI_Allreduce(MPI_IN_PLACE, flags, 2, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+        if (s % kPoll == 0) MPI_Allreduce(MPI_IN_PLACE, flags, 2, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
         else flags[0] = flags[1] = 0;
       }
       if ((checkpoint_every && s % checkpoint_every == 0) || flags[1]) {
@@ -332,11 +331,19 @@ int run_loop(const Scene& scene, const RunOptions& opt, const std::string& out_d
 template <class Real>
 int run_with(const Scene& scene, const RunOptions& opt, const std::string& out_dir, const Checkpoint* restart,
              const StateSnapshot* from) {
+  // From here on a signal is only recorded: the step loop acts on it at its
+  // first poll (a checkpoint, then exit 128 + signal), so one that arrives
+  // while the bed is inserted or the first list is built loses nothing either.
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  // mpirun forwards SIGUSR1 to every rank and leaves them running; a SIGTERM
+  // to mpirun is followed by SIGKILL after odls_base_sigkill_timeout (1 s)
+  std::signal(SIGUSR1, on_signal);
   int size = 1;
   MPI_Comm_size(MPI_COMM_WORLD, &size);
   Slabs slabs = Slabs::single(scene.length, scene.periodic);
   try {
-    if (size > 1) slabs = Slabs::uniform(MPI_COMM_WORLD, scene.length, scene.periodic, 2 * scene.max_radius() + 2 * scene.skin);
+    if (size > 1) slabs = Slabs::uniform(MPI_COMM_WORLD, scene.length, scene.periodic, scene.interaction_range(2 * scene.skin));
   } catch (const SceneError& e) {
     throw SceneError(scene.source + ": " + e.what());
   }

@@ -4,7 +4,7 @@
 // the global state (checkpoints, snapshots) and the selection of one slab's
 // particles from a global state (start, restart on any rank count).
 #pragma once
-#include "../sim/state_snapshot.hpp"
+#include "../state/state_snapshot.hpp"
 #include "slabs.hpp"
 
 namespace tumbler {

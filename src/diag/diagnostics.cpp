@@ -60,7 +60,7 @@ Diagnostics::Diagnostics(const Scene& scene) : scene_(scene) {
 }
 
 template <class Sim>
-void Diagnostics::append(const Sim& sim, std::map<std::string, std::vector<double>>& row,
+SurfaceFrame Diagnostics::append(const Sim& sim, std::map<std::string, std::vector<double>>& row,
                          std::map<std::string, std::string>& units) const {
   using Space = typename Sim::Space;
   using Mem = typename Space::memory_space;
@@ -109,7 +109,8 @@ void Diagnostics::append(const Sim& sim, std::map<std::string, std::vector<doubl
   const double cy = sm > 0 ? smy / sm : 0, cz = sm > 0 ? smz / sm : -1;
   const double norm = std::sqrt(cy * cy + cz * cz);
   const double uy = norm > 0 ? -cy / norm : 0, uz = norm > 0 ? -cz / norm : 1;  // up, out of the bed
-  row["repose_angle_deg"] = {std::atan2(cy, -cz) * 180.0 / M_PI};
+  const double repose_deg = std::atan2(cy, -cz) * 180.0 / M_PI;
+  row["repose_angle_deg"] = {repose_deg};
   units["repose_angle_deg"] = "degree";
 
   // free surface: solid volume in slabs parallel to it, 1 small diameter thick
@@ -239,6 +240,7 @@ void Diagnostics::append(const Sim& sim, std::map<std::string, std::vector<doubl
   row["bed_speed"] = {n_deep > 0 ? v_deep / n_deep : 0.0};
   units["surface_speed"] = "m/s";
   units["bed_speed"] = "m/s";
+  return SurfaceFrame{repose_deg, surface};
 }
 
 std::string Diagnostics::headline(const std::map<std::string, std::vector<double>>& row) const {
@@ -253,9 +255,9 @@ std::string Diagnostics::headline(const std::map<std::string, std::vector<double
   return buf;
 }
 
-template void Diagnostics::append(const Simulation<double>&, std::map<std::string, std::vector<double>>&,
+template SurfaceFrame Diagnostics::append(const Simulation<double>&, std::map<std::string, std::vector<double>>&,
                                   std::map<std::string, std::string>&) const;
-template void Diagnostics::append(const Simulation<float>&, std::map<std::string, std::vector<double>>&,
+template SurfaceFrame Diagnostics::append(const Simulation<float>&, std::map<std::string, std::vector<double>>&,
                                   std::map<std::string, std::string>&) const;
 
 }  // namespace tumbler

@@ -33,14 +33,16 @@
 #include <vector>
 
 #include "../sim/simulation.hpp"
+#include "surface_frame.hpp"
 
 namespace tumbler {
 
 class Diagnostics {
  public:
   explicit Diagnostics(const Scene& scene);
+  // Returns the free surface it measured (repose_angle_deg, surface_height).
   template <class Sim>
-  void append(const Sim& sim, std::map<std::string, std::vector<double>>& row,
+  SurfaceFrame append(const Sim& sim, std::map<std::string, std::vector<double>>& row,
               std::map<std::string, std::string>& units) const;
   std::string headline(const std::map<std::string, std::vector<double>>& row) const;
   int n_slices() const { return n_slices_; }

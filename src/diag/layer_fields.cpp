@@ -41,17 +41,17 @@ bool LayerFields::in_window(double t) const {
 }
 
 template <class Sim>
-void LayerFields::sample(const Sim& sim, double repose_angle_deg, double surface_height) {
+void LayerFields::sample(const Sim& sim, const SurfaceFrame& surface) {
   using Space = typename Sim::Space;
   using Mem = typename Space::memory_space;
   const auto& p = sim.particles();
   const int n = p.n_local;
-  const double theta = repose_angle_deg * M_PI / 180.0;
+  const double theta = surface.repose_angle_deg * M_PI / 180.0;
   const double uy = -std::sin(theta), uz = std::cos(theta);  // surface normal, out of the bed
   // downhill: against the direction the wall carries the bed up
   const double sense = scene_.rpm < 0 ? -1.0 : 1.0;
   const double dy = -sense * uz, dz = sense * uy;
-  const double h_s = surface_height, length = scene_.length;
+  const double h_s = surface.height, length = scene_.length;
   const int nx = nx_, ny = ny_, nz = nz_, large = large_;
   const double hy = hy_, hz = hz_, y_lo = y_lo_, z_lo = z_lo_;
   Kokkos::View<double*, Mem> acc("tumbler::fields::sample", sums_.size());
@@ -298,7 +298,7 @@ FieldsResult LayerFields::result(const std::vector<double>& s, long n_samples) c
   return out;
 }
 
-template void LayerFields::sample(const Simulation<double>&, double, double);
-template void LayerFields::sample(const Simulation<float>&, double, double);
+template void LayerFields::sample(const Simulation<double>&, const SurfaceFrame&);
+template void LayerFields::sample(const Simulation<float>&, const SurfaceFrame&);
 
 }  // namespace tumbler

@@ -34,6 +34,7 @@
 #include <vector>
 
 #include "../sim/simulation.hpp"
+#include "surface_frame.hpp"
 
 namespace tumbler {
 
@@ -58,10 +59,10 @@ class LayerFields {
   explicit LayerFields(const Scene& scene);
   bool enabled() const { return scene_.fields; }
   bool in_window(double t) const;
-  // Add one sample of the current state; angle and surface height from the
-  // same row's diagnostics (repose_angle_deg, surface_height).
+  // Add one sample of the current state, in the frame of the free surface
+  // the same series row measured.
   template <class Sim>
-  void sample(const Sim& sim, double repose_angle_deg, double surface_height);
+  void sample(const Sim& sim, const SurfaceFrame& surface);
   long n_samples() const { return n_samples_; }
   // This rank's sums (host copy); the global field is their sum over ranks.
   const std::vector<double>& local_sums() const { return sums_; }

@@ -10,7 +10,10 @@
 #include <string>
 #include <vector>
 
-#include "../sim/simulation.hpp"
+#include <cstdint>
+#include <stdexcept>
+
+#include "../state/state_snapshot.hpp"
 
 namespace tumbler {
 

@@ -462,7 +462,7 @@ Scene build(toml::table& root, const std::string& file) {
   if (2 * r_max >= s.cyl_radius())
     r.fail("tumbler.diameter", "the tumbler (D = " + fmt(s.diameter) + " m) must be wider than 4 particle radii (largest diameter " +
                                    fmt(2 * r_max) + " m)");
-  const double range = 2 * r_max + s.skin;
+  const double range = s.interaction_range(s.skin);
   if (s.periodic && s.length < 4 * range)
     r.fail("tumbler.length", "a periodic tumbler must be at least 4 interaction ranges long (4 x " + fmt(range) +
                                  " m = " + fmt(4 * range) + " m); got " + fmt(s.length) + " m");

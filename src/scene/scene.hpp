@@ -81,6 +81,10 @@ struct Scene {
   double omega() const;        // rad/s
   double cyl_radius() const { return 0.5 * diameter; }
   double max_radius() const;   // largest radius any particle can have
+  // How far a neighbor list built with this skin reaches: 2 r_max + skin
+  // (ghost layers, cells; a slab is at least as wide with the 2 skin of the
+  // list a restart builds).
+  double interaction_range(double list_skin) const { return 2 * max_radius() + list_skin; }
   double min_radius() const;
 };
 

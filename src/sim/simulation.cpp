@@ -137,7 +137,7 @@ template <class Real, class ExecSpace>
 void Simulation<Real, ExecSpace>::rebuild(bool wrap, bool reset_build_positions, Real build_skin) {
   const Space space;
   const Real length = Real(scene_.length);
-  const Real range = Real(2 * scene_.max_radius()) + build_skin;
+  const Real range = Real(scene_.interaction_range(double(build_skin)));
   const bool migrating = wrap && slabs_.distributed();
   // before rows move (when migrating, snapshot() does it)
   if (scene_.tangential && !migrating) write_list_history(space, list_, pairs_);
@@ -151,7 +151,7 @@ void Simulation<Real, ExecSpace>::rebuild(bool wrap, bool reset_build_positions,
       if (rebalance) {  // move the slab edges to equal particle counts, then everyone migrates
         std::vector<double> xs;
         for (std::size_t i = 0; i < local.particles.size(); ++i) xs.push_back(local.particles.x[3 * i]);
-        slabs_.bounds = balanced_bounds(slabs_, xs, 2 * scene_.max_radius() + 2 * scene_.skin);
+        slabs_.bounds = balanced_bounds(slabs_, xs, scene_.interaction_range(2 * scene_.skin));
       }
       load_snapshot(migrate(slabs_, local, rebalance));
     });
@@ -221,42 +221,53 @@ void Simulation<Real, ExecSpace>::compute_forces_now() {
   });
 }
 
+// Velocity Verlet, n times: half kick, drift, neighbors, forces, half kick.
+// Within the call each step's second half kick rides on the next step's
+// first pass (the same operations in the same order: bitwise the split
+// kicks); the last step's is applied before returning.
 template <class Real, class ExecSpace>
-void Simulation<Real, ExecSpace>::step() {
-  const Space space;
-  const Real dt = Real(scene_.dt);
+void Simulation<Real, ExecSpace>::run_steps(long n) {
+  for (long k = 0; k < n; ++k) {
+    const bool moved_half_skin = kick_and_drift(k > 0);
+    update_neighbors(moved_half_skin);
+    wall_angle_ += omega_at(time()) * scene_.dt;  // rotation over this step
+    ++step_;
+    compute_forces_now();
+  }
+  if (n > 0) second_half_kick();
+}
+
+template <class Real, class ExecSpace>
+bool Simulation<Real, ExecSpace>::kick_and_drift(bool with_last_kick) {
   Real max_disp_sq = 0;
-  timed("integrate", [&] { max_disp_sq = integrate_first_half(space, dt, p_, last_kick_pending_); });
-  last_kick_pending_ = false;
+  timed("integrate", [&] { max_disp_sq = integrate_first_half(Space(), Real(scene_.dt), p_, with_last_kick); });
   if (slabs_.distributed()) {  // every rank rebuilds at the same steps
     double local = max_disp_sq, global = 0;
     MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_MAX, slabs_.comm);
     max_disp_sq = Real(global);
   }
   const Real half_skin = Real(0.5 * scene_.skin);
-  if (max_disp_sq > half_skin * half_skin) {
+  return max_disp_sq > half_skin * half_skin;
+}
+
+template <class Real, class ExecSpace>
+void Simulation<Real, ExecSpace>::update_neighbors(bool rebuild_now) {
+  if (rebuild_now) {
     rebuild(true, true, Real(scene_.skin));
   } else if (slabs_.distributed()) {
     timed("halo", [&] { exchange_.refresh(slabs_, p_); });
   } else if (scene_.periodic) {
-    timed("halo", [&] { refresh_self_halo(space, halo_, p_, false); });
+    timed("halo", [&] { refresh_self_halo(Space(), halo_, p_, false); });
   }
-  wall_angle_ += omega_at(time()) * scene_.dt;  // rotation over this step
-  ++step_;
-  compute_forces_now();
-  last_kick_pending_ = true;  // the second half kick rides on the next step's first pass
 }
 
 template <class Real, class ExecSpace>
-void Simulation<Real, ExecSpace>::finish_step() const {
-  if (!last_kick_pending_) return;
-  integrate_second_half(Space(), Real(scene_.dt), p_);
-  last_kick_pending_ = false;
+void Simulation<Real, ExecSpace>::second_half_kick() {
+  timed("integrate", [&] { integrate_second_half(Space(), Real(scene_.dt), p_); });
 }
 
 template <class Real, class ExecSpace>
 void Simulation<Real, ExecSpace>::check_state() {
-  finish_step();
   const Space space;
   const FaultReport fault = find_fault(space, p_, Real(scene_.cyl_radius()), Real(scene_.length), !scene_.periodic);
   auto describe = [&](int i) {
@@ -292,7 +303,6 @@ void Simulation<Real, ExecSpace>::check_state() {
 
 template <class Real, class ExecSpace>
 StateMeasures<Real> Simulation<Real, ExecSpace>::measure() const {
-  finish_step();
   StateMeasures<Real> m = measure_state(Space(), p_, list_, Real(scene_.length));
   if (slabs_.distributed()) {
     double sums[2] = {m.kinetic_energy, m.wall_torque}, gsums[2];
@@ -330,7 +340,6 @@ StateSnapshot Simulation<Real, ExecSpace>::global_snapshot() const {
 
 template <class Real, class ExecSpace>
 StateSnapshot Simulation<Real, ExecSpace>::snapshot() const {
-  finish_step();
   StateSnapshot s;
   s.step = step_;
   s.wall_angle = wall_angle_;

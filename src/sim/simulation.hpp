@@ -5,9 +5,10 @@
 //      bin, rebuild the neighbor list and carry histories over
 //      otherwise refresh the ghost copies
 //   3. contact forces, walls, gravity (kernels/forces.hpp)
-//   4. second half kick: left pending and done by the next step's first
-//      kernel in the same pass (bitwise the same), or by finish_step(),
-//      which every accessor of the state calls first
+//   4. second half kick
+// run_steps(n) fuses each step's second half kick into the next step's
+// first pass (bitwise the same, one pass over the particles fewer) and ends
+// with the last one, so the state is always a finished step between calls.
 // Real is float or double; everything is on Kokkos' default execution space.
 #pragma once
 #include <map>
@@ -23,7 +24,7 @@
 #include "../comm/halo_exchange.hpp"
 #include "../comm/slabs.hpp"
 #include "../state/insertion.hpp"
-#include "state_snapshot.hpp"
+#include "../state/state_snapshot.hpp"
 #include "backends.hpp"
 
 namespace tumbler {
@@ -59,11 +60,8 @@ class Simulation {
   Simulation(const Scene& scene, const StateSnapshot& restart)
       : Simulation(scene, restart, Slabs::single(scene.length, scene.periodic)) {}
 
-  void step();
-  void run_steps(long n) { for (long k = 0; k < n; ++k) step(); }
-  // Apply the last step's pending second half kick now (the accessors below
-  // do; const because it completes the step the state already stands for).
-  void finish_step() const;
+  void step() { run_steps(1); }
+  void run_steps(long n);
 
   long step_count() const { return step_; }
   double time() const { return scene_.time_start + double(step_) * scene_.dt; }
@@ -87,21 +85,27 @@ class Simulation {
 
   void set_profiling(bool on) { profile_ = on; }
   const StageTimes& stage_times() const { return times_; }
-  const Particles<Real, Space>& particles() const { finish_step(); return p_; }
+  const Particles<Real, Space>& particles() const { return p_; }
   const NeighborList<Real, Space>& neighbor_list() const { return list_; }
   const PairStrategy<Real, Space>& pair_strategy() const { return pairs_; }
   bool pairs_once() const { return std::holds_alternative<PairsOnce<Real, Space>>(pairs_); }
   const ForceParams<Real>& force_params() const { return params_; }  // as of the last force evaluation
   const Scene& scene() const { return scene_; }
   // Rebuild now (tests: forced rebuild must not change the trajectory).
-  void force_rebuild() { finish_step(); rebuild(true, true, Real(scene_.skin)); }
+  void force_rebuild() { rebuild(true, true, Real(scene_.skin)); }
 
  private:
   void upload(const HostParticles& hp);
   void load_snapshot(const StateSnapshot& s);  // state + contact history as the "old" list
   bool needs_rebalance() const;                 // collective
   void rebuild(bool wrap, bool reset_build_positions, Real build_skin);
+  // the parts of a step (run_steps)
+  // [the previous step's second half kick +] first half kick + drift; true
+  // when a particle has moved more than skin/2 since the last build (all ranks)
+  bool kick_and_drift(bool with_last_kick);
+  void update_neighbors(bool rebuild_now);  // rebuild the list, or refresh the ghosts
   void compute_forces_now();
+  void second_half_kick();
   double omega_at(double t) const { return t >= scene_.rotation_start ? scene_.omega() : 0.0; }
   template <class F> void timed(const char* stage, F&& f);
 
@@ -116,7 +120,6 @@ class Simulation {
   PairStrategy<Real, Space> pairs_;  // owns what its way of evaluating the pairs needs
   Kokkos::View<int*, typename Space::memory_space> old_row_;
   long step_ = 0;
-  mutable bool last_kick_pending_ = false;  // step 4 not yet applied (see finish_step)
   long n_rebuilds_ = 0;
   double wall_angle_ = 0;
   bool profile_ = false;

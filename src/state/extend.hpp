@@ -4,7 +4,7 @@
 // original, within rounding, until the longer period lets them part.
 #pragma once
 
-#include "../sim/state_snapshot.hpp"
+#include "state_snapshot.hpp"
 
 namespace tumbler {
 

@@ -7,7 +7,8 @@ TIMER=$(dirname "$TUMBLER")/libtumbler_kernel_timer.so
 "$TUMBLER" run "$SCENE" --out plain --max-steps 400 > plain.log
 KOKKOS_PROFILE_LIBRARY=$TIMER "$TUMBLER" run "$SCENE" --out timed --max-steps 400 > timed.log 2>&1
 grep -q "^kernel times (s, fenced)" timed.log || fail "no kernel table: $(tail -5 timed.log)"
-# (a step's kernels; the unfused half kicks run only where the state is read)
+# (a step's kernels; the unfused second half kick runs only at the end of each
+# stretch of steps run_steps is given)
 for k in tumbler::forces::pairs tumbler::forces::sum tumbler::integrate::both_halves; do
   grep -Eq " calls  $k\$" timed.log || fail "kernel $k missing from the table: $(grep -A30 '^kernel times' timed.log)"
 done

@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "../state/insertion.hpp"
+#include "insertion.hpp"
 
 namespace tumbler {
 
