@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""tumbler vs LIGGGHTS 3.8, side by side, on settled tumbler beds.
+"""tumbler vs LIGGGHTS 3.8 and LAMMPS, side by side, on settled tumbler beds.
 
     perf/bench.py [--scenes inputs/demo.toml inputs/bench_20k.toml] [--steps 2000] [--set KEY=VALUE ...]
                   [--settle 0.25] [--repeat 3] [--np 2] [--out perf/results]
@@ -9,8 +9,10 @@ with the drum turning (--settle seconds); from that state (positions,
 velocities, spins) both codes run the same number of steps with the same
 contact model, wall, time step and skin: tumbler on all cores (OpenMP;
 OMP_NUM_THREADS=1 with --np 1 compares one core each),
-LIGGGHTS on --np MPI ranks (perf/liggghts/run.py, meshed rotating wall).
-The two codes take turns (tumbler, LIGGGHTS, tumbler, ... --repeat rounds),
+LIGGGHTS on --np MPI ranks (perf/liggghts/run.py, meshed rotating wall),
+Debian's LAMMPS on --np ranks (perf/lammps/run.py: pair_style granular hooke
++ linear_history, fix wall/gran/region on a turning cylinder region).
+The codes take turns (tumbler, LIGGGHTS, LAMMPS, tumbler, ... --repeat rounds),
 so that the shared machine's slow and fast periods hit both alike; the
 fastest run of each is kept, and the ratio within each round is reported
 too (its median and range). A tumbler run with --profile gives the
@@ -54,7 +56,7 @@ def main():
     rows = []
     for scene in a.scenes:
         name, settled = settled_bed_for(scene, a.work, a.settle, tag="bench")
-        best, best_lg, round_ratios = None, None, []
+        best, best_lg, best_lm, round_ratios, round_ratios_lm = None, None, None, [], []
         for k in range(a.repeat):
             r = tumbler_run(scene, settled, a.steps, os.path.join(a.work, name + "-t"), False, a.set)
             best = r if best is None or r[1] < best[1] else best
@@ -64,14 +66,23 @@ def main():
             line = [l for l in lg.splitlines() if l.startswith("liggghts,")][-1].split(",")
             best_lg = line if best_lg is None or float(line[4]) > float(best_lg[4]) else best_lg
             round_ratios.append(r[2] / float(line[4]))
+            lm = run(["/usr/bin/python3", os.path.join(ROOT, "perf", "lammps", "run.py"), scene,
+                      os.path.join(settled, "tumbler.h5"), "--snapshot", "last", "--steps", str(a.steps),
+                      "--np", str(a.np)])
+            lm_line = [l for l in lm.splitlines() if l.startswith("lammps,")][-1].split(",")
+            best_lm = lm_line if best_lm is None or float(lm_line[4]) > float(best_lm[4]) else best_lm
+            round_ratios_lm.append(r[2] / float(lm_line[4]))
             print(f"[bench] {name} round {k + 1}/{a.repeat}: tumbler {r[2]:.4g}, LIGGGHTS {float(line[4]):.4g} "
-                  f"particle-steps/s ({round_ratios[-1]:.2f}x)", flush=True)
+                  f"({round_ratios[-1]:.2f}x), LAMMPS {float(lm_line[4]):.4g} ({round_ratios_lm[-1]:.2f}x) "
+                  "particle-steps/s", flush=True)
         n, secs, rate, nbrs, _ = best
         _, _, _, _, stages = tumbler_run(scene, settled, a.steps, os.path.join(a.work, name + "-p"), True, a.set)
         total = sum(stages.values()) or 1.0
         split = " ".join(f"{k}={100 * v / total:.0f}%" for k, v in sorted(stages.items(), key=lambda kv: -kv[1]))
         rounds = (f"round ratios median {statistics.median(round_ratios):.2f}x, "
                   f"range {min(round_ratios):.2f}-{max(round_ratios):.2f}x")
+        rounds_lm = (f"round ratios median {statistics.median(round_ratios_lm):.2f}x, "
+                     f"range {min(round_ratios_lm):.2f}-{max(round_ratios_lm):.2f}x")
         rows.append(dict(date=stamp, machine=host, scene=name, code="tumbler", backend="OpenMP",
                          workers=os.cpu_count(), n_particles=n, steps=a.steps, seconds=f"{secs:.4f}",
                          particle_steps_per_second=f"{rate:.4g}",
@@ -79,8 +90,13 @@ def main():
         rows.append(dict(date=stamp, machine=host, scene=name, code="liggghts-3.8", backend="MPI",
                          workers=a.np, n_particles=int(best_lg[1]), steps=int(best_lg[2]), seconds=best_lg[3],
                          particle_steps_per_second=best_lg[4], note="meshed rotating wall (surface_ang_vel)"))
-        print(f"[bench] {name}: tumbler {rate:.4g}, LIGGGHTS {float(best_lg[4]):.4g} particle-steps/s (best of "
-              f"{a.repeat}); {rounds}", flush=True)
+        rows.append(dict(date=stamp, machine=host, scene=name, code="lammps", backend="MPI",
+                         workers=a.np, n_particles=int(best_lm[1]), steps=int(best_lm[2]), seconds=best_lm[3],
+                         particle_steps_per_second=best_lm[4],
+                         note=f"granular hooke + linear_history, wall/gran/region; tumbler against it: {rounds_lm}"))
+        print(f"[bench] {name}: tumbler {rate:.4g}, LIGGGHTS {float(best_lg[4]):.4g}, LAMMPS {float(best_lm[4]):.4g} "
+              f"particle-steps/s (best of {a.repeat}); against LIGGGHTS {rounds}; against LAMMPS {rounds_lm}",
+              flush=True)
     path = os.path.join(a.out, "bench.csv")
     new = not os.path.exists(path)
     with open(path, "a", newline="") as f:
@@ -93,13 +109,18 @@ def main():
                 f"{a.repeat} alternating rounds, fastest of each code.\n\n")
         threads = os.environ["OMP_NUM_THREADS"] + " threads" if "OMP_NUM_THREADS" in os.environ else "all cores"
         f.write("| scene | particles | tumbler (OpenMP, %s) | LIGGGHTS 3.8 (%d ranks) | ratio of fastest | "
-                "ratio per round |\n|---|---|---|---|---|---|\n" % (threads, a.np))
-        for t, l in zip(rows[0::2], rows[1::2]):
-            ratio = float(t["particle_steps_per_second"]) / float(l["particle_steps_per_second"])
+                "ratio per round | LAMMPS (%d ranks) | ratio of fastest | ratio per round |\n"
+                "|---|---|---|---|---|---|---|---|---|\n" % (threads, a.np, a.np))
+        for t, l, m in zip(rows[0::3], rows[1::3], rows[2::3]):
+            rate_t = float(t["particle_steps_per_second"])
             per_round = t["note"].split("round ratios ")[1].split(";")[0]
-            f.write(f"| {t['scene']} | {t['n_particles']} | {float(t['particle_steps_per_second']):.3g} | "
-                    f"{float(l['particle_steps_per_second']):.3g} | {ratio:.2f}x | {per_round} |\n")
-        f.write("\nKernel split (tumbler, fenced): " + "; ".join(f"{t['scene']}: {t['note']}" for t in rows[0::2]) + "\n")
+            per_round_lm = m["note"].split("round ratios ")[1]
+            f.write(f"| {t['scene']} | {t['n_particles']} | {rate_t:.3g} | "
+                    f"{float(l['particle_steps_per_second']):.3g} | "
+                    f"{rate_t / float(l['particle_steps_per_second']):.2f}x | {per_round} | "
+                    f"{float(m['particle_steps_per_second']):.3g} | "
+                    f"{rate_t / float(m['particle_steps_per_second']):.2f}x | {per_round_lm} |\n")
+        f.write("\nKernel split (tumbler, fenced): " + "; ".join(f"{t['scene']}: {t['note']}" for t in rows[0::3]) + "\n")
     print(open(os.path.join(a.out, "bench.md")).read())
 
 
