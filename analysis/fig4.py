@@ -32,6 +32,12 @@ between the halves), the summary gives:
   u_surface    the largest u_y' in the flowing layer
 For a one-species run only phi_flow (mean phi in the flowing layer), depth and
 u_surface are defined.
+With the one-species control (d_l/d = 1) among the runs, each mixed layer is
+also compared with it at the same depths under the surface (phi rises with
+depth in a flowing layer):
+  phi_control     the control's phi over the mixed layer's depth range
+                  (mixed_bottom..mixed_top)
+  excess_control  phi_mixed / phi_control - 1
 
 --keep PROFILES SUMMARY reads the cases of an earlier analysis (the CSVs this
 script wrote, e.g. analysis/results/fig4.csv and fig4_summary.csv) and keeps
@@ -135,13 +141,14 @@ def flow_bottom(z, u):
 
 def summarize(avg, large, phi_key="phi"):
     z, phi = avg["z"], avg[phi_key]
-    fl = f_large(avg, large)
+    fl = avg["fl"] if "fl" in avg else f_large(avg, large)
     bottom = flow_bottom(z, avg["u"])
     flow = (z >= bottom) & (z <= 0) & (phi >= 0.3) if np.isfinite(bottom) else np.zeros_like(z, bool)
     out = dict(depth=-bottom if np.isfinite(bottom) else np.nan,
                u_surface=float(np.nanmax(avg["u"][flow])) if avg["u"] is not None and flow.any() else np.nan)
     out["phi_flow"] = float(np.mean(phi[flow])) if flow.any() else np.nan
-    for k in ("phi_mixed", "phi_peak", "z_peak", "fl_peak", "phi_small", "phi_large", "excess"):
+    for k in ("phi_mixed", "phi_peak", "z_peak", "fl_peak", "phi_small", "phi_large", "excess", "mixed_top",
+              "mixed_bottom", "phi_control", "excess_control"):
         out[k] = np.nan
     if fl is None:
         return out
@@ -151,6 +158,7 @@ def summarize(avg, large, phi_key="phi"):
     k = np.where(mixed)[0][np.argmax(phi[mixed])]
     out.update(phi_mixed=float(np.mean(phi[mixed])), phi_peak=float(phi[k]), z_peak=float(z[k]), fl_peak=float(fl[k]))
     z_lo, z_hi = z[mixed].min(), z[mixed].max()
+    out.update(mixed_top=float(z_hi), mixed_bottom=float(z_lo))
     small = flow & (fl < 0.1) & (z < z_lo)
     large_top = (z <= 0) & (z > z_hi) & (phi >= 0.3) & (fl > 0.9)
     if small.any():
@@ -183,8 +191,9 @@ def analyse(path, window, dz, half_width):
     half = len(profs) // 2
     full, first, second = average(profs), average(profs[:half]), average(profs[half:])
     full["fl"] = f_large(full, large)
+    halves = {"phi": [first["phi"], second["phi"]], "centre": [first["centre"], second["centre"]]}
     res = dict(label=ratio_label(run), window=(profs[0]["time"], profs[-1]["time"]), avg=full,
-               has_large=large is not None, n=len(profs))
+               has_large=large is not None, n=len(profs), halves=halves)
     for key in ("phi", "centre"):
         s_full, s1, s2 = summarize(full, large, key), summarize(first, large, key), summarize(second, large, key)
         res[key] = {k: (v, 0.5 * abs(s1[k] - s2[k])) for k, v in s_full.items()}
@@ -213,7 +222,7 @@ def write_csv(results, path):
 
 
 SUMMARY_KEYS = ("phi_mixed", "phi_peak", "z_peak", "fl_peak", "phi_small", "phi_large", "excess", "phi_flow",
-                "depth", "u_surface")
+                "depth", "u_surface", "mixed_top", "mixed_bottom", "phi_control", "excess_control")
 
 
 def write_summary(results, path):
@@ -229,8 +238,9 @@ def write_summary(results, path):
 
 def print_table(results):
     print("| d_l/d | phi | mixed layer (0.4 <= f_l <= 0.85) | peak (z', f_l) | pure small in flow | "
-          "pure large at surface | excess | flowing depth (cm) | u_surface (m/s) | snapshots |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+          "pure large at surface | excess | control at the mixed layer's depth | excess over it | "
+          "flowing depth (cm) | u_surface (m/s) | snapshots |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in results:
         for key, name in (("phi", "split"), ("centre", "centre")):
             s = r[key]
@@ -239,17 +249,20 @@ def print_table(results):
             mixed = fmt(*s["phi_mixed"]) if r["has_large"] else f"flow: {fmt(*s['phi_flow'])}"
             exc = "-" if not np.isfinite(s["excess"][0]) else \
                 f"{100 * s['excess'][0]:+.1f} ± {100 * s['excess'][1]:.1f} %"
+            exc_c = "-" if not np.isfinite(s["excess_control"][0]) else \
+                f"{100 * s['excess_control'][0]:+.1f} ± {100 * s['excess_control'][1]:.1f} %"
             print(f"| {r['label']} | {name} | {mixed} | {peak} | {fmt(*s['phi_small'])} | {fmt(*s['phi_large'])} | "
-                  f"{exc} | {fmt(s['depth'][0] * CM, s['depth'][1] * CM, 2)} | {fmt(*s['u_surface'], 2)} | "
+                  f"{exc} | {fmt(*s['phi_control'])} | {exc_c} | "
+                  f"{fmt(s['depth'][0] * CM, s['depth'][1] * CM, 2)} | {fmt(*s['u_surface'], 2)} | "
                   f"{r['n']} ({r['window'][0]:g}-{r['window'][1]:g} s) |")
 
 
 def figure(results, path):
     fig, axes = plt.subplots(1, 2, figsize=(10, 5.5), sharey=True)
-    cmap = plt.get_cmap("viridis")
+    cmap = plt.get_cmap("tab10")
     for i, r in enumerate(results):
         a = r["avg"]
-        c = cmap(i / max(1, len(results) - 1)) if len(results) > 1 else "k"
+        c = cmap(i % 10)
         w = f"{r['window'][0]:g}-{r['window'][1]:g} s"
         axes[0].plot(a["phi"], a["z"] * CM, color=c, lw=1.4, label=f"d_l/d = {r['label']} (split, {w})")
         axes[0].plot(a["centre"], a["z"] * CM, color=c, lw=0.8, ls=":", label=f"d_l/d = {r['label']} (centres)")
@@ -279,6 +292,34 @@ def figure(results, path):
     plt.close(fig)
 
 
+def compare_with_control(results):
+    """With the one-species control (d_l/d = 1) among the results: its phi over
+    the same depths as each mixed layer (mixed_bottom..mixed_top), and the
+    mixed layer's excess over it, so that the size mixing is compared with a
+    flow of one size at the same depth under the surface (phi rises with
+    depth in the flowing layer). Uncertainty: the control's, from its window
+    halves where known, added to the mixed layer's."""
+    control = next((r for r in results if r["label"] == "1"), None)
+    if control is None:
+        return
+    z = control["avg"]["z"]
+    for r in results:
+        if r is control or not r["has_large"]:
+            continue
+        for key in ("phi", "centre"):
+            s = r[key]
+            lo, hi = s["mixed_bottom"][0], s["mixed_top"][0]
+            if not (np.isfinite(lo) and np.isfinite(hi)):
+                continue
+            sel = (z >= lo - 1e-9) & (z <= hi + 1e-9)
+            vals = [float(np.mean(prof[sel])) for prof in control.get("halves", {}).get(key, [])]
+            c = float(np.mean(control["avg"][key][sel]))
+            c_err = 0.5 * abs(vals[0] - vals[1]) if len(vals) == 2 else control[key]["phi_flow"][1]
+            m, m_err = s["phi_mixed"]
+            s["phi_control"] = (c, c_err)
+            s["excess_control"] = (m / c - 1, (m / c) * np.hypot(m_err / m, c_err / c))
+
+
 def _num(x):
     return float(x) if x != "" else np.nan
 
@@ -306,7 +347,12 @@ def load_kept(profiles_csv, summary_csv, half_width):
         res = dict(label=label, avg=avg, has_large=has_large, n=int(rs[0]["snapshots"]),
                    window=(float(rs[0]["t_start_s"]), float(rs[0]["t_end_s"])), half_width=half_width)
         for key, name in (("phi", "split"), ("centre", "centre")):
-            res[key] = {k: (_num(srow[name][k]), _num(srow[name][k + "_err"])) for k in SUMMARY_KEYS}
+            res[key] = {k: (_num(srow[name].get(k, "")), _num(srow[name].get(k + "_err", ""))) for k in SUMMARY_KEYS}
+            # what an older summary lacks, from the kept profile (no window halves: no uncertainty)
+            again = summarize(avg, 1 if has_large else None, key)
+            for k in SUMMARY_KEYS:
+                if k not in srow[name] and k in again:
+                    res[key][k] = (again[k], np.nan)
         out.append(res)
     return out
 
@@ -334,6 +380,7 @@ def main(argv=None) -> int:
         new = {r["label"] for r in results}
         results += [r for r in load_kept(*a.keep, a.half_width) if r["label"] not in new]
     results.sort(key=lambda r: float(r["label"]))
+    compare_with_control(results)
     print_table(results)
     if a.csv:
         write_csv(results, a.csv)

@@ -83,5 +83,27 @@ def test_kept_cases_read_back_what_was_written():
         assert abs(k[key]["depth"][0] - 0.04) < 1e-9 and k[key]["depth"][1] == 0.01
 
 
+def test_excess_over_the_control_at_the_same_depth():
+    """The control's phi over the mixed layer's depths, and the excess over it."""
+    mixed = layered_profile()
+    mixed["fl"] = fig4.f_large(mixed, 1)
+    control = layered_profile()
+    control["phi"] = np.where(control["z"] > 0, 0.0, 0.56)   # one size: 0.56 all through the flow
+    control["centre"] = control["phi"].copy()
+    control["fl"] = None
+    runs = []
+    for label, avg, large in (("1", control, None), ("2.5", mixed, 1)):
+        r = dict(label=label, avg=avg, has_large=large is not None, n=2, window=(0.0, 1.0))
+        for key in ("phi", "centre"):
+            r[key] = {k: (v, 0.0) for k, v in fig4.summarize(avg, large, key).items()}
+        runs.append(r)
+    runs[0]["halves"] = {"phi": [control["phi"], control["phi"]], "centre": [control["centre"], control["centre"]]}
+    fig4.compare_with_control(runs)
+    s = runs[1]["phi"]
+    assert abs(s["phi_control"][0] - 0.56) < 1e-12 and s["phi_control"][1] == 0, s["phi_control"]
+    assert abs(s["excess_control"][0] - (0.62 / 0.56 - 1)) < 1e-12, s["excess_control"]
+    assert -0.01 <= s["mixed_bottom"][0] < s["mixed_top"][0] <= -0.005
+
+
 if __name__ == "__main__":
     sys.exit(run_tests(globals()))
