@@ -38,7 +38,7 @@ void prepare_rows(const Space& space, const ContactTable<Real>& table, const Par
         for (int k = offsets(i); k < offsets(i + 1); ++k) {
           const int j = nbr(k);
           const bool i_is_a = k >= first_higher;
-          if constexpr (Once) {
+          if (Once) {  // (not constexpr: CUDA lambdas cannot first capture inside one)
             int m = -1;
             if (j < n_local) {  // binary search for gid i in j's gid-sorted row
               int lo = offsets(j), hi = offsets(j + 1) - 1;
@@ -63,7 +63,7 @@ void prepare_rows(const Space& space, const ContactTable<Real>& table, const Par
           const Real r_eff = ra * rb / (ra + rb);
           kn(k) = hooke_kn(table.pair[p.species(a)][p.species(b)], r_eff, pair_mass(p.mass(a), p.mass(b)));
         }
-        if constexpr (Once) lower_ghosts(i) = n_lower_ghosts;
+        if (Once) lower_ghosts(i) = n_lower_ghosts;
       });
 }
 
