@@ -13,7 +13,7 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
   fail "$single was built with simd lanes: $("$single" info | grep 'contact law')"
 "$lanes" info | grep -q "contact law on the host: 1 pairs" && echo "note: $lanes has no simd lanes either on this CPU"
 scene=$tests/../inputs/ci.toml
-common=(--set output.snapshot_every=0.01 --max-steps 20000)
+common=(--set time.duration=0.1 --set output.snapshot_every=0.01)
 OMP_NUM_THREADS=2 "$lanes" run "$scene" "${common[@]}" --set neighbor.evaluate_pairs=once --out "$work/lanes" > "$work/lanes.log" 2>&1 ||
   fail "lanes run: $(tail -3 "$work/lanes.log")"
 OMP_NUM_THREADS=2 "$single" run "$scene" "${common[@]}" --set neighbor.evaluate_pairs=both --out "$work/single" > "$work/single.log" 2>&1 ||
