@@ -3,11 +3,12 @@
 # GPU time in all, so one call of about 5 minutes with room to rerun it):
 #  1. backend parity: the CUDA build runs inputs/ci.toml for 20000 steps and
 #     its final state is compared with this machine's OpenMP run of the same;
-#     (GPU_CHECK_SCENES, GPU_CHECK_SETTLE, GPU_CHECK_1M=0 trim the rest, for a dry run)
+#     (GPU_CHECK_SCENES, GPU_CHECK_SETTLE, GPU_CHECK_1M=0, GPU_CHECK_TESTS=0 trim the rest, for a dry run)
 #  2. speed: bench_20k and bench_50k settled on the GPU (0.25 s), then 2000
 #     steps timed with evaluate_pairs = both and = once (--profile splits);
 #  3. scale: paper_1m (about 970k particles) inserted and run 1000 steps;
-#  and first, a kernel's launch cost at the demo's and bench_20k's sizes
+#  and first the Catch2 suite on the GPU (when the kit has it), then a
+#  kernel's launch cost at the demo's and bench_20k's sizes
 #  (tumbler_launch_cost, when the kit has it).
 # Logs and a summary go to $OUT (the device tool's folder) or runs/gpu-check.
 #
@@ -51,6 +52,19 @@ if [ -x "$kit/bin/tumbler_launch_cost" ]; then
     cat "$work/launch.log" >>"$out/launch_cost.log"
     log "launch cost, n = $n (us per call): $(grep -E '^\| [a-z].*\| [0-9.]+ \|$' "$work/launch.log" | awk -F'|' '{printf "%s:%s;", $2, $3}')"
   done
+fi
+
+# 0. the Catch2 suite on the GPU (every backend of the build: Cuda, and Serial
+# and OpenMP on the host), first, at most 4 minutes
+if [ "${GPU_CHECK_TESTS:-1}" = 0 ]; then
+  log "test suite: skipped (GPU_CHECK_TESTS=0)"
+elif [ -x "$kit/bin/tumbler_tests" ]; then
+  TUMBLER_SOURCE_DIR=$top OMP_PROC_BIND=false OMP_NUM_THREADS=2 timeout 240 "$kit/run" tumbler_tests \
+    --reporter compact >"$out/tests.log" 2>&1
+  rc=$?
+  log "test suite on the GPU: exit $rc ($([ $rc = 124 ] && echo 'cut at 240 s' || tail -1 "$out/tests.log"))"
+else
+  log "test suite: not in the kit (build-cuda with TUMBLER_BUILD_TESTS=ON, then scripts/gpu-kit)"
 fi
 
 # 1. parity with the OpenMP reference

@@ -23,7 +23,15 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
 endif()
 target_compile_definitions(tumbler_tests PRIVATE TUMBLER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 set(TUMBLER_TEST_ENV "OMP_PROC_BIND=false;OMP_NUM_THREADS=2")
-catch_discover_tests(tumbler_tests PROPERTIES ENVIRONMENT "${TUMBLER_TEST_ENV}")
+if(TUMBLER_GPU_BUILD)
+  # Listing the tests runs the binary, which needs the GPU: a GPU build (made
+  # where there may be none) registers the whole suite as one test, for a
+  # device machine to run (perf/gpu_check.sh)
+  add_test(NAME tumbler_tests_gpu COMMAND tumbler_tests)
+  set_tests_properties(tumbler_tests_gpu PROPERTIES ENVIRONMENT "${TUMBLER_TEST_ENV}")
+else()
+  catch_discover_tests(tumbler_tests PROPERTIES ENVIRONMENT "${TUMBLER_TEST_ENV}")
+endif()
 
 # MPI: the same binary's [mpi] tests at 2 ranks
 find_program(TUMBLER_MPIEXEC NAMES mpirun mpiexec REQUIRED)

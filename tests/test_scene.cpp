@@ -3,6 +3,8 @@
 #include <Kokkos_Macros.hpp>
 #include <catch2/catch.hpp>
 
+#include <cstdlib>
+
 #include <fstream>
 
 #include "helpers.hpp"
@@ -25,11 +27,14 @@ TEST_CASE("the base scene and every shipped scene load", "[scene]") {
   CHECK_NOTHROW(make_scene());
   CHECK(species_index(make_scene(), "small") == kSmall);  // alphabetical order
   CHECK(species_index(make_scene(), "large") == kLarge);
+  // the tree's own path, or TUMBLER_SOURCE_DIR where the binary runs elsewhere (perf/gpu_check.sh)
+  const char* moved = std::getenv("TUMBLER_SOURCE_DIR");
+  const std::string root = moved ? moved : TUMBLER_SOURCE_DIR;
   for (const char* f : {"demo.toml", "ci.toml", "bench_20k.toml", "bench_50k.toml", "paper_1m.toml",
                         "paper_short.toml", "short_scaled.toml", "fig4_d10.toml", "fig4_d15.toml", "fig4_d25.toml",
                         "fig4_d40.toml"}) {
     INFO(f);
-    CHECK_NOTHROW(load_scene(std::string(TUMBLER_SOURCE_DIR) + "/inputs/" + f));
+    CHECK_NOTHROW(load_scene(root + "/inputs/" + f));
   }
 }
 

@@ -10,7 +10,10 @@ if [ -x "$(dirname "$TUMBLER")/tumbler_launch_cost" ]; then
   [ -x "$WORK/kit/bin/tumbler_launch_cost" ] || fail "the kit lacks tumbler_launch_cost"
 fi
 TUMBLER_GPU_KIT=$WORK/kit TUMBLER_REFERENCE_BINARY=$TUMBLER bash "$top/perf/gpu_check.sh" --reference > ref.log 2>&1 || fail "--reference failed: $(tail -5 ref.log)"
-TUMBLER_GPU_KIT=$WORK/kit GPU_CHECK_SCENES= GPU_CHECK_1M=0 OUT=$WORK/out \
+if [ -x "$(dirname "$TUMBLER")/tests/tumbler_tests" ]; then
+  [ -x "$WORK/kit/bin/tumbler_tests" ] || fail "the kit lacks the test suite"
+fi
+TUMBLER_GPU_KIT=$WORK/kit GPU_CHECK_SCENES= GPU_CHECK_1M=0 GPU_CHECK_TESTS=0 OUT=$WORK/out \
   bash "$top/perf/gpu_check.sh" > check.log 2>&1 || fail "the check failed: $(tail -5 check.log)"
 grep -q "parity step 20000 .* max |dx| = 0, max |dv| = 0, max |dw| = 0" out/summary.txt \
   || fail "no bitwise parity in the summary: $(cat out/summary.txt)"
