@@ -5,6 +5,7 @@ add_executable(tumbler_tests
   test_main.cpp
   test_backends.cpp
   test_contact_constants.cpp
+  test_contact_law.cpp
   test_contact_physics.cpp
   test_binning_neighbors.cpp
   test_pipeline.cpp
