@@ -21,9 +21,8 @@ int extend_command(const ExtendOptions& opt) {
   if (opt.copies < 2)
     throw SceneError("--copies " + std::to_string(opt.copies) + ": give at least 2 (the number of copies laid end to end)");
   check_output_path(opt.out_dir);
-  if (fs::exists(opt.out_dir) && !fs::is_empty(opt.out_dir) && !opt.force) {
-    std::fprintf(stderr, "tumbler: --out %s: exists and is not empty; use --force to replace tumbler's files there, "
-                         "or another --out\n", opt.out_dir.c_str());
+  if (out_dir_occupied(opt.out_dir, opt.force)) {
+    report_occupied_out_dir(opt.out_dir, "or another --out");
     return 2;
   }
   std::string used;

@@ -139,6 +139,15 @@ bool is_tumbler_output(const fs::path& p) {
   return false;
 }
 
+bool out_dir_occupied(const std::string& dir, bool force) {
+  return !force && fs::exists(dir) && !fs::is_empty(dir);
+}
+
+void report_occupied_out_dir(const std::string& dir, const std::string& instead) {
+  std::fprintf(stderr, "tumbler: --out %s: exists and is not empty; use --force to replace tumbler's files there "
+                       "(other files are left alone), %s\n", dir.c_str(), instead.c_str());
+}
+
 // --force: remove what an earlier run wrote there, nothing else, and never the
 // directory itself (--out . must not wipe the working directory).
 void remove_tumbler_output(const std::string& dir) {
@@ -519,11 +528,8 @@ int run_command(const RunOptions& opt) {
     if (out_dir.empty()) out_dir = run_dir.string();
     check_output_path(out_dir);
     if (!out_dir.empty() && !same_directory(out_dir, run_dir)) {  // continued into another directory
-      const int refuse = fs::exists(out_dir) && !fs::is_empty(out_dir) && !opt.force;
-      if (refuse) {
-        if (is_root())
-          std::fprintf(stderr, "tumbler: --out %s: exists and is not empty; use --force to replace tumbler's files "
-                               "there, or another --out\n", out_dir.c_str());
+      if (out_dir_occupied(out_dir, opt.force)) {
+        if (is_root()) report_occupied_out_dir(out_dir, "or another --out");
         return 2;
       }
       if (is_root()) remove_tumbler_output(out_dir);
@@ -539,14 +545,10 @@ int run_command(const RunOptions& opt) {
     if (out_dir.empty()) out_dir = scene.out_dir;
     if (out_dir.empty()) out_dir = (fs::path("runs") / fs::path(opt.scene_path).stem()).string();
     check_output_path(out_dir);
-    int refuse = fs::exists(out_dir) && !fs::is_empty(out_dir) && !opt.force;
-    MPI_Bcast(&refuse, 1, MPI_INT, 0, MPI_COMM_WORLD);
+    int refuse = out_dir_occupied(out_dir, opt.force);
+    MPI_Bcast(&refuse, 1, MPI_INT, 0, MPI_COMM_WORLD);  // the printing rank's view decides for all
     if (refuse) {
-      if (is_root())
-        std::fprintf(stderr,
-                     "tumbler: output directory '%s' exists and is not empty; use --force to replace tumbler's files "
-                     "there (other files are left alone), --out DIR for another, or --restart %s to continue it\n",
-                     out_dir.c_str(), out_dir.c_str());
+      if (is_root()) report_occupied_out_dir(out_dir, "--out DIR for another, or --restart " + out_dir + " to continue it");
       return 2;
     }
     if (is_root()) remove_tumbler_output(out_dir);

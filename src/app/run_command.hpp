@@ -28,5 +28,8 @@ struct Scene;
 void check_resources(const Scene& s, double particles);  // no particle, or more memory than this machine has
 void check_output_path(const std::string& dir);          // an --out the file system refuses
 void remove_tumbler_output(const std::string& dir);      // --force: tumbler's own files only
+// An --out that holds files, without --force: refused, with what to do instead.
+bool out_dir_occupied(const std::string& dir, bool force);
+void report_occupied_out_dir(const std::string& dir, const std::string& instead);
 
 }  // namespace tumbler
