@@ -36,6 +36,13 @@ def tumbler_run(scene, settled_dir, steps, out, profile, sets=()):
     return r["n"], r["seconds"], r["rate"], r["neighbors"], r["stages"]
 
 
+def peer_run(code, scene, settled, steps, ranks):
+    """One run of a peer (perf/CODE/run.py) from the settled bed: its CSV fields."""
+    out = run(["/usr/bin/python3", os.path.join(ROOT, "perf", code, "run.py"), scene,
+               os.path.join(settled, "tumbler.h5"), "--snapshot", "last", "--steps", str(steps), "--np", str(ranks)])
+    return [l for l in out.splitlines() if l.startswith(code + ",")][-1].split(",")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--scenes", nargs="+", default=["inputs/demo.toml", "inputs/bench_20k.toml"])
@@ -60,16 +67,10 @@ def main():
         for k in range(a.repeat):
             r = tumbler_run(scene, settled, a.steps, os.path.join(a.work, name + "-t"), False, a.set)
             best = r if best is None or r[1] < best[1] else best
-            lg = run(["/usr/bin/python3", os.path.join(ROOT, "perf", "liggghts", "run.py"), scene,
-                      os.path.join(settled, "tumbler.h5"), "--snapshot", "last", "--steps", str(a.steps),
-                      "--np", str(a.np)])
-            line = [l for l in lg.splitlines() if l.startswith("liggghts,")][-1].split(",")
+            line = peer_run("liggghts", scene, settled, a.steps, a.np)
             best_lg = line if best_lg is None or float(line[4]) > float(best_lg[4]) else best_lg
             round_ratios.append(r[2] / float(line[4]))
-            lm = run(["/usr/bin/python3", os.path.join(ROOT, "perf", "lammps", "run.py"), scene,
-                      os.path.join(settled, "tumbler.h5"), "--snapshot", "last", "--steps", str(a.steps),
-                      "--np", str(a.np)])
-            lm_line = [l for l in lm.splitlines() if l.startswith("lammps,")][-1].split(",")
+            lm_line = peer_run("lammps", scene, settled, a.steps, a.np)
             best_lm = lm_line if best_lm is None or float(lm_line[4]) > float(best_lm[4]) else best_lm
             round_ratios_lm.append(r[2] / float(lm_line[4]))
             print(f"[bench] {name} round {k + 1}/{a.repeat}: tumbler {r[2]:.4g}, LIGGGHTS {float(line[4]):.4g} "

@@ -59,32 +59,6 @@ def hooke_constants(sc, i, j, wall=False):
     return kn, gamma_n / m_eff, sc["kt_ratio"] * kn
 
 
-def write_data(path, sc, st, box):
-    n = len(st["radius"])
-    nsp = len(sc["species_names"])
-    sp = st["species"].astype(np.int64)
-    ids = st["id"].astype(np.int64) + 1
-    pos = st["position"].astype(np.float64).copy()
-    if sc["ends"] == "periodic":
-        pos[:, 0] = np.mod(pos[:, 0], sc["length"])
-        pos[pos[:, 0] >= sc["length"], 0] = 0.0
-    lo, hi = np.asarray(box[0]), np.asarray(box[1])
-    if np.any((pos < lo) | (pos > hi)):
-        raise SceneError("particles lie outside the box")
-    dens = np.asarray(sc["density"])[sp]
-    with open(path, "w") as f:
-        f.write(f"LAMMPS data file written by perf/lammps/make_input.py from {sc['path']}\n\n")
-        f.write(f"{n} atoms\n{nsp} atom types\n\n")
-        for d, (a, b) in zip("xyz", zip(lo, hi)):
-            f.write(f"{float(a)!r} {float(b)!r} {d}lo {d}hi\n")
-        f.write("\nAtoms # sphere\n\n")
-        np.savetxt(f, np.column_stack([ids, sp + 1, 2.0 * st["radius"], dens, pos]),
-                   fmt=["%d", "%d", "%.17g", "%.17g", "%.17g", "%.17g", "%.17g"])
-        f.write("\nVelocities\n\n")
-        np.savetxt(f, np.column_stack([ids, st["velocity"], st["omega"]]), fmt=["%d"] + ["%.17g"] * 6)
-    return n
-
-
 def make(scene_path, h5_path, outdir, steps=2000, snapshot="first"):
     sc = lg.load_scene(scene_path)
     st = lg.load_initial(h5_path, snapshot)
@@ -101,7 +75,8 @@ def make(scene_path, h5_path, outdir, steps=2000, snapshot="first"):
     else:
         xlo, xhi, boundary = -pad, L + pad, "f f f"
     box = ((xlo, -R - pad, -R - pad), (xhi, R + pad, R + pad))
-    n = write_data(os.path.join(outdir, "data.tumbler"), sc, st, box)
+    n = lg.write_data(os.path.join(outdir, "data.tumbler"), sc, st, box, wall_type=False,
+                      writer="LAMMPS data file written by perf/lammps/make_input.py")
     omega = sc["rpm"] * 2 * math.pi / 60.0
 
     def law(kn, eta, kt, mu):

@@ -281,9 +281,11 @@ def check_species(sc, st):
                          f" (try --species-order {other})")
 
 
-def write_data(path, sc, st, box):
+def write_data(path, sc, st, box, wall_type=True, writer="LIGGGHTS data file written by perf/liggghts/make_input.py"):
+    """read_data file of the particles (atom_style sphere); wall_type: one atom
+    type more than species, for the wall material (LIGGGHTS), else none (LAMMPS)."""
     n = len(st["radius"])
-    ntypes = len(sc["species_names"]) + 1
+    ntypes = len(sc["species_names"]) + (1 if wall_type else 0)
     sp = st["species"].astype(np.int64)
     if n and (sp.min() < 0 or sp.max() >= len(sc["species_names"])):
         raise SceneError(f"species index out of range [0, {len(sc['species_names'])})")
@@ -302,7 +304,7 @@ def write_data(path, sc, st, box):
         raise SceneError(f"{bad.sum()} particles lie outside the box, e.g. id {ids[i]-1} at {pos[i]}")
     dens = np.asarray(sc["density"])[sp]
     with open(path, "w") as f:
-        f.write(f"LIGGGHTS data file written by perf/liggghts/make_input.py from {sc['path']}\n\n")
+        f.write(f"{writer} from {sc['path']}\n\n")
         f.write(f"{n} atoms\n{ntypes} atom types\n\n")
         for d, (a, b) in zip("xyz", zip(lo, hi)):
             f.write(f"{float(a)!r} {float(b)!r} {d}lo {d}hi\n")
