@@ -6,7 +6,9 @@
 #     (GPU_CHECK_SCENES, GPU_CHECK_SETTLE, GPU_CHECK_1M=0, GPU_CHECK_TESTS=0 trim the rest, for a dry run)
 #  2. speed: bench_20k and bench_50k settled on the GPU (0.25 s), then 2000
 #     steps timed with evaluate_pairs = both and = once (--profile splits);
-#  3. scale: paper_1m (about 970k particles) inserted and run 1000 steps;
+#  3. scale: the paper's 1 m tumbler, 25 copies of a settled 4 cm bed carried
+#     in the kit (GPU_KIT_BED=runs/fig4_d25 scripts/gpu-kit), or paper_1m
+#     (about 970k particles) inserted, run 1000 steps;
 #  and first the Catch2 suite on the GPU (when the kit has it), then a
 #  kernel's launch cost at the demo's and bench_20k's sizes
 #  (tumbler_launch_cost, when the kit has it).
@@ -97,7 +99,19 @@ for scene in $scenes; do
   done
 done
 
-# 3. a million particles
-[ "$million" = 1 ] && tum run inputs/paper_1m.toml --out "$work/p1m" --force --max-steps 1000 --profile "${common[@]}" >"$out/paper_1m.log" 2>&1
-[ "$million" = 1 ] && log "paper_1m: $(grep -E '^(stepping|done)' "$out/paper_1m.log" | tr '\n' ' ')"
+# 3. a million particles: the paper's 1 m tumbler laid end to end from a
+# settled short bed in the kit (scripts/gpu-kit with GPU_KIT_BED; tumbler
+# extend, GPU_CHECK_COPIES copies), else a fresh insertion of paper_1m
+bed=${GPU_CHECK_BED:-$kit/bed}
+if [ "$million" = 1 ] && ls "$bed"/checkpoint-*.h5 > /dev/null 2>&1; then
+  copies=${GPU_CHECK_COPIES:-25}
+  tum extend "$bed" --copies "$copies" --out "$work/p1m-bed" --force >"$out/extend.log" 2>&1 \
+    || log "extend failed (see extend.log)"
+  tum run --restart "$work/p1m-bed" --out "$work/p1m" --force --max-steps 1000 --profile \
+    --set time.duration=1e6 --set output.series_every=1e6 "${common[@]}" >"$out/paper_1m.log" 2>&1
+  log "settled bed x $copies: $(grep -E '^(stepping|done)' "$out/paper_1m.log" | tr '\n' ' ')"
+elif [ "$million" = 1 ]; then
+  tum run inputs/paper_1m.toml --out "$work/p1m" --force --max-steps 1000 --profile "${common[@]}" >"$out/paper_1m.log" 2>&1
+  log "paper_1m (fresh insertion): $(grep -E '^(stepping|done)' "$out/paper_1m.log" | tr '\n' ' ')"
+fi
 log "== done $(date -u '+%T')"
