@@ -59,7 +59,7 @@ Simulation<Real, ExecSpace>::Simulation(const Scene& scene, const HostParticles&
   } else {
     upload(initial);
   }
-  rebuild(true, true, Real(scene_.skin));
+  rebuild(RebuildOptions::regular(scene_.skin));
   compute_forces_now();
 }
 
@@ -68,11 +68,7 @@ Simulation<Real, ExecSpace>::Simulation(const Scene& scene, const StateSnapshot&
     : scene_(scene), slabs_(slabs),
       pairs_(make_pair_strategy<Real, Space>(evaluates_pairs_once<Space>(scene.pair_evaluation))) {
   load_snapshot(slabs_.distributed() ? select_slab(slabs_, s) : s);
-  // No wrap (raw positions stay bitwise as saved), keep x_build so the next
-  // regular rebuild happens at the same step as in an uninterrupted run, and
-  // list with twice the skin: every particle may be skin/2 from x_build now
-  // and skin/2 from it at the next rebuild.
-  rebuild(false, false, Real(2 * scene_.skin));
+  rebuild(RebuildOptions::after_restart(scene_.skin));
 }
 
 template <class Real, class ExecSpace>
@@ -134,7 +130,9 @@ void Simulation<Real, ExecSpace>::upload(const HostParticles& hp) {
 }
 
 template <class Real, class ExecSpace>
-void Simulation<Real, ExecSpace>::rebuild(bool wrap, bool reset_build_positions, Real build_skin) {
+void Simulation<Real, ExecSpace>::rebuild(const RebuildOptions& how) {
+  const bool wrap = how.wrap, reset_build_positions = how.reset_build_positions;
+  const Real build_skin = Real(how.skin);
   const Space space;
   const Real length = Real(scene_.length);
   const Real range = Real(scene_.interaction_range(double(build_skin)));
@@ -253,7 +251,7 @@ bool Simulation<Real, ExecSpace>::kick_and_drift(bool with_last_kick) {
 template <class Real, class ExecSpace>
 void Simulation<Real, ExecSpace>::update_neighbors(bool rebuild_now) {
   if (rebuild_now) {
-    rebuild(true, true, Real(scene_.skin));
+    rebuild(RebuildOptions::regular(scene_.skin));
   } else if (slabs_.distributed()) {
     timed("halo", [&] { exchange_.refresh(slabs_, p_); });
   } else if (scene_.periodic) {

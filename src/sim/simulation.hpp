@@ -38,6 +38,20 @@ constexpr bool evaluates_pairs_once(PairEvaluation e) {
   return Kokkos::SpaceAccessibility<Kokkos::HostSpace, typename Space::memory_space>::accessible;
 }
 
+// What a neighbor rebuild does besides building the list.
+struct RebuildOptions {
+  bool wrap;                   // wrap positions into the period first (and, with ranks, migrate)
+  bool reset_build_positions;  // the new list's reference positions are the current ones
+  double skin;                 // the new list's skin
+  // a rebuild of the run: wrap, migrate, new reference positions, the scene's skin
+  static RebuildOptions regular(double skin) { return {true, true, skin}; }
+  // the first list of a restart: raw positions stay bitwise as saved, and the
+  // saved reference positions are kept so the next regular rebuild comes at
+  // the step it would have come at; every particle may be skin/2 from them
+  // now and skin/2 more at that rebuild, so the list reaches twice the skin
+  static RebuildOptions after_restart(double skin) { return {false, false, 2 * skin}; }
+};
+
 // A run that went wrong: what, where and what to change.
 struct RunFault : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -92,13 +106,13 @@ class Simulation {
   const ForceParams<Real>& force_params() const { return params_; }  // as of the last force evaluation
   const Scene& scene() const { return scene_; }
   // Rebuild now (tests: forced rebuild must not change the trajectory).
-  void force_rebuild() { rebuild(true, true, Real(scene_.skin)); }
+  void force_rebuild() { rebuild(RebuildOptions::regular(scene_.skin)); }
 
  private:
   void upload(const HostParticles& hp);
   void load_snapshot(const StateSnapshot& s);  // state + contact history as the "old" list
   bool needs_rebalance() const;                 // collective
-  void rebuild(bool wrap, bool reset_build_positions, Real build_skin);
+  void rebuild(const RebuildOptions& how);
   // the parts of a step (run_steps)
   // [the previous step's second half kick +] first half kick + drift; true
   // when a particle has moved more than skin/2 since the last build (all ranks)
