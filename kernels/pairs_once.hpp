@@ -148,9 +148,6 @@ class PairsOnce {
         });
   }
 
-  // The packed pairs (tests read their histories).
-  const CanonicalPairs<Real, Space>& canonical() const { return pairs_; }
-
   // Device bytes per slot of the list (of the capacity): its mirror, and
   // for half the slots a packed pair, for the other half a partner's share.
   static std::size_t bytes_per_slot() {
