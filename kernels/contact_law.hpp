@@ -64,16 +64,44 @@ KOKKOS_INLINE_FUNCTION Real hooke_gamma_n(const ContactCoeffs<Real>& c, Real m_e
   return hooke_gamma_n(c.damp_factor, m_eff, kn);
 }
 
-// One contact with overlap delta > 0, given its kn and gamma_n. dv = v_i - v_j
-// at the centres. c_i, c_j: contact arms (R - delta/2; 0 for a wall's side).
-// w_i, w_j spins. s: tangential history (elastic displacement) before the
-// step; the result carries it after. mu, kt/kn and gamma_t/gamma_n are
-// those of ContactCoeffs. Real may be a simd type (host pair kernels), so
-// the law is branch-free.
+// The law's coefficients for one contact: its kn and gamma_n, and the
+// ratios of its ContactCoeffs. Real may be a simd type (host pair kernels).
+template <class Real>
+struct LawCoeffs {
+  Real mu;                  // Coulomb friction coefficient
+  Real kt_over_kn;          // kt = kt_over_kn kn
+  Real gammat_over_gamman;  // gamma_t = gammat_over_gamman gamma_n
+  Real kn;
+  Real gamma_n;
+};
+template <class Real>
+KOKKOS_INLINE_FUNCTION LawCoeffs<Real> law_coeffs(const ContactCoeffs<Real>& c, Real kn, Real gamma_n) {
+  return {c.mu, c.kt_over_kn, c.gammat_over_gamman, kn, gamma_n};
+}
+
+// Where and how two bodies meet: overlap delta > 0, unit normal n from j to
+// i, dv = v_i - v_j at the centres, contact arms c_i, c_j (R - delta/2; 0
+// for a wall's side) and spins w_i, w_j.
+template <class Real>
+struct ContactKinematics {
+  Real delta;
+  Vec3<Real> n, dv;
+  Real c_i;
+  Vec3<Real> w_i;
+  Real c_j;
+  Vec3<Real> w_j;
+};
+
+// One contact over one step dt. s: tangential history (elastic
+// displacement) before the step; the result carries it after. Real may be a
+// simd type, so the law is branch-free.
 template <class Real, bool HasTangential>
-KOKKOS_FORCEINLINE_FUNCTION ContactResult<Real> hooke_history_k(
-    Real mu, Real kt_over_kn, Real gammat_over_gamman, Real kn, Real gamma_n, Real delta, Vec3<Real> n,
-    Vec3<Real> dv, Real c_i, Vec3<Real> w_i, Real c_j, Vec3<Real> w_j, Real dt, Vec3<Real> s) {
+KOKKOS_FORCEINLINE_FUNCTION ContactResult<Real> hooke_history_k(const LawCoeffs<Real>& k,
+                                                                const ContactKinematics<Real>& q, Real dt,
+                                                                Vec3<Real> s) {
+  const Vec3<Real>& n = q.n;
+  const Vec3<Real>& dv = q.dv;
+  const Real kn = k.kn, gamma_n = k.gamma_n, delta = q.delta;
   const Real v_n = dot(dv, n);
   const Real f_n = kn * delta - gamma_n * v_n;  // may turn slightly attractive
   ContactResult<Real> r;
@@ -81,12 +109,12 @@ KOKKOS_FORCEINLINE_FUNCTION ContactResult<Real> hooke_history_k(
   r.torque_i = {0, 0, 0};
   r.torque_j = {0, 0, 0};
   if constexpr (HasTangential) {
-    const Vec3<Real> v_t = dv - v_n * n - cross(c_i * w_i + c_j * w_j, n);
-    const Real kt = kt_over_kn * kn;
-    const Real gamma_t = gammat_over_gamman * gamma_n;
+    const Vec3<Real> v_t = dv - v_n * n - cross(q.c_i * q.w_i + q.c_j * q.w_j, n);
+    const Real kt = k.kt_over_kn * kn;
+    const Real gamma_t = k.gammat_over_gamman * gamma_n;
     s = s + dt * v_t;
     s = s - dot(s, n) * n;  // project onto the tangent plane, no rescaling
-    const Real ft_max = mu * tfabs(f_n);
+    const Real ft_max = k.mu * tfabs(f_n);
     const Real s_sq = dot(s, s);
     // slip: capped at mu |F_n|, no damping, and the history follows the cap
     // (s = -f_t / kt). Both branches are computed and one is selected, so the
@@ -99,8 +127,8 @@ KOKKOS_FORCEINLINE_FUNCTION ContactResult<Real> hooke_history_k(
     s = select(slip, s_slip, s);
     r.force_i = r.force_i + f_t;
     const Vec3<Real> nxft = cross(n, f_t);
-    r.torque_i = (-c_i) * nxft;
-    r.torque_j = (-c_j) * nxft;
+    r.torque_i = (-q.c_i) * nxft;
+    r.torque_j = (-q.c_j) * nxft;
   }
   r.history = s;
   return r;

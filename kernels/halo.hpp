@@ -1,10 +1,11 @@
-// Periodic halo along the tumbler axis (x). A HaloPlan lists, for each ghost
-// slot, the owned particle it copies and the image shift (+1: the copy sits at
-// x + L, -1: at x - L). With one rank the plan is built here, from the
-// process's own particles near the two axial faces; with several ranks the
-// MPI layer (src/comm) fills ghost slots from received buffers instead, but
-// the ghost format (raw position + image) is the same, so kernels do not
-// care where a ghost came from.
+// Halo along the tumbler axis (x), the device half. A HaloPlan lists, for one
+// face of a slab, the owned particles within the interaction range of it and
+// the image shift of their copies (+1: the copy sits at x + L, -1: at x - L,
+// 0 away from the periodic seam). The copies go to the neighbor slab, packed
+// and sent (src/comm/halo_exchange.hpp), or, when the neighbor is this rank
+// (one rank, periodic), straight into its own ghost slots (copy_ghosts). A
+// ghost is a raw position + image either way, so kernels do not care where
+// it came from.
 #pragma once
 #include "particles.hpp"
 
@@ -24,68 +25,31 @@ struct HaloPlan {
   }
 };
 
-// Plan the self-halo: every owned particle within `range` of a face gets a
-// copy shifted by one period. Deterministic order (scan over owned indices).
+// Fill ghost slots [first, first + plan.n) from this process's own owned
+// particles: the self-copy of a halo whose destination is this rank (one
+// rank, periodic), in place of pack, message and unpack. Everything at a
+// rebuild (with_static), only x, v, w every step.
 template <class Space, class Real>
-void plan_periodic_halo(const Space& space, Real length, Real range,
-                        const Particles<Real, Space>& p, HaloPlan<Space>& plan) {
-  const int n_local = p.n_local;
-  const auto x = p.x;
-  auto flags = [=] KOKKOS_FUNCTION(int i, int& lo, int& hi) {
-    lo = x(i, 0) < range ? 1 : 0;            // near x = 0: copy at x + L
-    hi = x(i, 0) >= length - range ? 1 : 0;  // near x = L: copy at x - L
-  };
-  int n_ghost = 0;
-  Kokkos::parallel_reduce(
-      "tumbler::halo::count", Kokkos::RangePolicy<Space>(space, 0, n_local),
-      KOKKOS_LAMBDA(int i, int& acc) {
-        int lo, hi;
-        flags(i, lo, hi);
-        acc += lo + hi;
-      },
-      n_ghost);
-  plan.reserve(n_ghost);
+void copy_ghosts(const Space& space, const HaloPlan<Space>& plan, int first, const Particles<Real, Space>& p,
+                 bool with_static) {
   auto src = plan.src;
   auto shift = plan.shift;
-  Kokkos::parallel_scan(
-      "tumbler::halo::fill", Kokkos::RangePolicy<Space>(space, 0, n_local),
-      KOKKOS_LAMBDA(int i, int& offset, bool final) {
-        int lo, hi;
-        flags(i, lo, hi);
-        if (final) {
-          if (lo) { src(offset) = i; shift(offset) = +1; }
-          if (hi) { src(offset + lo) = i; shift(offset + lo) = -1; }
-        }
-        offset += lo + hi;
-      });
-  plan.n = n_ghost;
-}
-
-// Fill ghost slots [n_local, n_local + plan.n) from their owned sources:
-// everything at a rebuild (with_static), only x, v, w every step.
-template <class Space, class Real>
-void refresh_self_halo(const Space& space, const HaloPlan<Space>& plan,
-                       Particles<Real, Space>& p, bool with_static) {
-  const int n_local = p.n_local;
-  auto src = plan.src;
-  auto shift = plan.shift;
-  auto pp = p;
   Kokkos::parallel_for(
       with_static ? "tumbler::halo::copy_all" : "tumbler::halo::copy_motion",
       Kokkos::RangePolicy<Space>(space, 0, plan.n), KOKKOS_LAMBDA(int g) {
         const int i = src(g);
-        const int e = n_local + g;
+        const int e = first + g;
         for (int d = 0; d < 3; ++d) {
-          pp.x(e, d) = pp.x(i, d);
-          pp.v(e, d) = pp.v(i, d);
-          pp.w(e, d) = pp.w(i, d);
+          p.x(e, d) = p.x(i, d);
+          p.v(e, d) = p.v(i, d);
+          p.w(e, d) = p.w(i, d);
         }
         if (with_static) {
-          pp.radius(e) = pp.radius(i);
-          pp.mass(e) = pp.mass(i);
-          pp.species(e) = pp.species(i);
-          pp.gid(e) = pp.gid(i);
-          pp.image(e) = pp.image(i) + shift(g);
+          p.radius(e) = p.radius(i);
+          p.mass(e) = p.mass(i);
+          p.species(e) = p.species(i);
+          p.gid(e) = p.gid(i);
+          p.image(e) = p.image(i) + shift(g);
         }
       });
 }

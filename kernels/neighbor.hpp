@@ -136,15 +136,39 @@ KOKKOS_INLINE_FUNCTION void carry_history(const NeighborList<Real, Space>& old, 
 // = entry indices) after an unsorted fill. Both give the same lists.
 enum class RowSort { fused, kokkos_kernels };
 
-// Build `out` for owned rows [0, n_local). `old` is the previous list and
-// old_row[i] the row that particle i had in it (-1: none, e.g. new arrival);
-// histories of pairs present in both lists are carried over, others start at 0.
+// Where a build looks: particles binned on `grid`, pairs within `skin` of
+// touching, positions taken modulo the period `length` (periodic images are
+// ghost particles).
+template <class Real, class Space>
+struct NeighborSearch {
+  CellGrid<Real> grid;
+  Bins<Space> bins;
+  Real length;
+  Real skin;
+};
+
+// What a build carries the tangential histories from: the previous list and
+// old_row[i], the row particle i had in it (-1: none, e.g. a new arrival).
+// Pairs in both lists keep their history, others start at 0. `enabled` is
+// false when the scene has no tangential history (the list then has none).
+template <class Real, class Space>
+struct HistoryCarry {
+  NeighborList<Real, Space> old;
+  Kokkos::View<const int*, typename Space::memory_space> old_row;
+  bool enabled;
+};
+
+// Build `out` for owned rows [0, n_local).
 template <class Space, class Real>
-void build_neighbor_list(const Space& space, const CellGrid<Real>& grid, const Bins<Space>& bins,
-                         const Particles<Real, Space>& p, Real length, Real skin,
-                         const NeighborList<Real, Space>& old,
-                         Kokkos::View<const int*, typename Space::memory_space> old_row,
-                         bool has_history, NeighborList<Real, Space>& out, RowSort row_sort = RowSort::fused) {
+void build_neighbor_list(const Space& space, const NeighborSearch<Real, Space>& search,
+                         const Particles<Real, Space>& p, const HistoryCarry<Real, Space>& from,
+                         NeighborList<Real, Space>& out, RowSort row_sort = RowSort::fused) {
+  const CellGrid<Real> grid = search.grid;
+  const Bins<Space> bins = search.bins;
+  const Real length = search.length, skin = search.skin;
+  const NeighborList<Real, Space> old = from.old;
+  const auto old_row = from.old_row;
+  const bool has_history = from.enabled;
   using Mem = typename Space::memory_space;
   const int n = p.n_local;
   if (int(out.offsets.extent(0)) < n + 1)

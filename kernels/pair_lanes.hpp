@@ -118,8 +118,7 @@ KOKKOS_FORCEINLINE_FUNCTION void drop_history(const List& list, int k) {
 }
 
 // The contact law on all lanes at once (docs/model.md section 2, contact law,
-// through
-// hooke_history_k, branch-free), for pairs that touch.
+// through hooke_history_k, branch-free), for pairs that touch.
 template <class Model, class Real, int W>
 KOKKOS_FORCEINLINE_FUNCTION void contact_lanes(PairBatch<Real, W>& b, const ForceParams<Real>& prm) {
   using L = Lanes<Real, W>;
@@ -140,10 +139,10 @@ KOKKOS_FORCEINLINE_FUNCTION void contact_lanes(PairBatch<Real, W>& b, const Forc
   const V mu = uniform ? V(one.mu) : L::load(b.mu), kt_over_kn = uniform ? V(one.kt_over_kn) : L::load(b.kt_over_kn);
   const V gt_over_gn = uniform ? V(one.gammat_over_gamman) : L::load(b.gt_over_gn);
   const V damp = uniform ? V(one.damp_factor) : L::load(b.damp);
-  const ContactResult<V> res = hooke_history_k<V, Model::has_tangential>(
-      mu, kt_over_kn, gt_over_gn, kn, hooke_gamma_n(damp, pair_mass(L::load(b.ma), L::load(b.mb)), kn), delta, n,
-      load3(b.dv), ra - V(Real(0.5)) * delta, load3(b.wa), rb - V(Real(0.5)) * delta, load3(b.wb), V(prm.dt),
-      load3(b.s_old));
+  const LawCoeffs<V> law{mu, kt_over_kn, gt_over_gn, kn, hooke_gamma_n(damp, pair_mass(L::load(b.ma), L::load(b.mb)), kn)};
+  const ContactKinematics<V> meet{delta, n, load3(b.dv), ra - V(Real(0.5)) * delta, load3(b.wa),
+                                  rb - V(Real(0.5)) * delta, load3(b.wb)};
+  const ContactResult<V> res = hooke_history_k<V, Model::has_tangential>(law, meet, V(prm.dt), load3(b.s_old));
   store3(res.force_i, b.fa);
   store3(res.torque_i, b.ta);
   store3(res.torque_j, b.tb);

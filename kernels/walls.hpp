@@ -41,8 +41,8 @@ KOKKOS_FORCEINLINE_FUNCTION WallContact<Real> cylinder_contact(const ContactCoef
   const Vec3<Real> v_wall{0, -omega * p.z, omega * p.y};      // (omega, 0, 0) x p
   const Real arm = r - Real(0.5) * delta;
   const ContactResult<Real> res = hooke_history_k<Real, HasTangential>(
-      c.mu, c.kt_over_kn, c.gammat_over_gamman, kn, hooke_gamma_n(c, m, kn), delta, n, v - v_wall, arm, w, Real(0),
-      Vec3<Real>{0, 0, 0}, dt, s);
+      law_coeffs(c, kn, hooke_gamma_n(c, m, kn)),
+      ContactKinematics<Real>{delta, n, v - v_wall, arm, w, Real(0), Vec3<Real>{0, 0, 0}}, dt, s);
   s = res.history;
   out.force = res.force_i;
   out.torque = res.torque_i;
@@ -67,8 +67,8 @@ KOKKOS_INLINE_FUNCTION WallContact<Real> plate_contact(const ContactCoeffs<Real>
   }
   const Real arm = r - Real(0.5) * delta;
   const ContactResult<Real> res = hooke_history_k<Real, HasTangential>(
-      c.mu, c.kt_over_kn, c.gammat_over_gamman, kn, hooke_gamma_n(c, m, kn), delta, n, v, arm, w, Real(0),
-      Vec3<Real>{0, 0, 0}, dt, s);
+      law_coeffs(c, kn, hooke_gamma_n(c, m, kn)), ContactKinematics<Real>{delta, n, v, arm, w, Real(0), Vec3<Real>{0, 0, 0}},
+      dt, s);
   s = res.history;
   out.force = res.force_i;
   out.torque = res.torque_i;

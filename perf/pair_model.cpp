@@ -101,10 +101,12 @@ void law_on_lanes(Lanes& b, const ContactCoeffs<double>& c, double dt) {
   const V dx = L(b.dx), dy = L(b.dy), dz = L(b.dz), ra = L(b.ra), rb = L(b.rb), kn = L(b.kn);
   const V dist = sqrt(dx * dx + dy * dy + dz * dz), delta = (ra + rb) - dist, inv = V(1.0) / dist;
   const ContactResult<V> res = hooke_history_k<V, true>(
-      V(c.mu), V(c.kt_over_kn), V(c.gammat_over_gamman), kn, hooke_gamma_n(V(c.damp_factor), pair_mass(L(b.ma), L(b.mb)), kn),
-      delta, Vec3<V>{dx * inv, dy * inv, dz * inv}, Vec3<V>{L(b.dv[0]), L(b.dv[1]), L(b.dv[2])}, ra - V(0.5) * delta,
-      Vec3<V>{L(b.wa[0]), L(b.wa[1]), L(b.wa[2])}, rb - V(0.5) * delta, Vec3<V>{L(b.wb[0]), L(b.wb[1]), L(b.wb[2])}, V(dt),
-      Vec3<V>{L(b.s[0]), L(b.s[1]), L(b.s[2])});
+      LawCoeffs<V>{V(c.mu), V(c.kt_over_kn), V(c.gammat_over_gamman), kn,
+                   hooke_gamma_n(V(c.damp_factor), pair_mass(L(b.ma), L(b.mb)), kn)},
+      ContactKinematics<V>{delta, Vec3<V>{dx * inv, dy * inv, dz * inv}, Vec3<V>{L(b.dv[0]), L(b.dv[1]), L(b.dv[2])},
+                           ra - V(0.5) * delta, Vec3<V>{L(b.wa[0]), L(b.wa[1]), L(b.wa[2])}, rb - V(0.5) * delta,
+                           Vec3<V>{L(b.wb[0]), L(b.wb[1]), L(b.wb[2])}},
+      V(dt), Vec3<V>{L(b.s[0]), L(b.s[1]), L(b.s[2])});
   const Vec3<V>* outs[4] = {&res.force_i, &res.torque_i, &res.torque_j, &res.history};
   double (*dst[4])[W] = {b.fa, b.ta, b.tb, b.s_new};
   for (int o = 0; o < 4; ++o) { S(outs[o]->x, dst[o][0]); S(outs[o]->y, dst[o][1]); S(outs[o]->z, dst[o][2]); }
@@ -331,11 +333,12 @@ struct Model {
         const double kn = pairs.kn[k];
         const Vec3<double> vi{bed.v[3 * i], bed.v[3 * i + 1], bed.v[3 * i + 2]}, vj{bed.v[3 * j], bed.v[3 * j + 1], bed.v[3 * j + 2]};
         const ContactResult<double> res = hooke_history_k<double, true>(
-            c.mu, c.kt_over_kn, c.gammat_over_gamman, kn, hooke_gamma_n(c.damp_factor, pair_mass(bed.m[i], bed.m[j]), kn), delta,
-            Vec3<double>{dx * inv, dy * inv, dz * inv}, vi - vj, bed.r[i] - 0.5 * delta,
-            Vec3<double>{bed.w[3 * i], bed.w[3 * i + 1], bed.w[3 * i + 2]}, bed.r[j] - 0.5 * delta,
-            Vec3<double>{bed.w[3 * j], bed.w[3 * j + 1], bed.w[3 * j + 2]}, dt,
-            Vec3<double>{pairs.hist[3 * k], pairs.hist[3 * k + 1], pairs.hist[3 * k + 2]});
+            law_coeffs(c, kn, hooke_gamma_n(c.damp_factor, pair_mass(bed.m[i], bed.m[j]), kn)),
+            ContactKinematics<double>{delta, Vec3<double>{dx * inv, dy * inv, dz * inv}, vi - vj, bed.r[i] - 0.5 * delta,
+                                      Vec3<double>{bed.w[3 * i], bed.w[3 * i + 1], bed.w[3 * i + 2]},
+                                      bed.r[j] - 0.5 * delta,
+                                      Vec3<double>{bed.w[3 * j], bed.w[3 * j + 1], bed.w[3 * j + 2]}},
+            dt, Vec3<double>{pairs.hist[3 * k], pairs.hist[3 * k + 1], pairs.hist[3 * k + 2]});
         pairs.hist[3 * k] = res.history.x; pairs.hist[3 * k + 1] = res.history.y; pairs.hist[3 * k + 2] = res.history.z;
         const double fa[3] = {res.force_i.x, res.force_i.y, res.force_i.z}, ta[3] = {res.torque_i.x, res.torque_i.y, res.torque_i.z},
                      tb[3] = {res.torque_j.x, res.torque_j.y, res.torque_j.z};

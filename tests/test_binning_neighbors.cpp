@@ -7,8 +7,8 @@
 #include <random>
 #include <set>
 
-#include "../kernels/halo.hpp"
 #include "../kernels/neighbor.hpp"
+#include "../src/comm/halo_exchange.hpp"
 #include "helpers.hpp"
 
 using namespace tumbler;
@@ -100,10 +100,8 @@ TEMPLATE_LIST_TEST_CASE("neighbor list equals a brute-force search with periodic
   auto p = random_particles<TestType>(n, length, big_r, 5);
   const double r_max = 0.0025;
   const double range = 2 * r_max + skin;
-  HaloPlan<TestType> halo;
-  plan_periodic_halo(TestType(), length, range, p, halo);
-  p.n_ghost = halo.n;
-  refresh_self_halo(TestType(), halo, p, true);
+  HaloExchange<double, TestType> halo;  // one rank, periodic: the ghosts are self-copies
+  halo.plan(Slabs::single(length, true), range, p);
   // the grid ends inside the bed radially (particles reach 0.7 big_r, the grid 0.4 big_r), so
   // some particles lie outside it and are clamped into the edge cells, as
   // strays are in a run
@@ -121,8 +119,8 @@ TEMPLATE_LIST_TEST_CASE("neighbor list equals a brute-force search with periodic
   bin_particles(TestType(), grid, length, p, p.n_total(), bins);
   NeighborList<double, TestType> none, list;
   Kokkos::View<int*, typename TestType::memory_space> old_row("old_row", n);
-  build_neighbor_list(TestType(), grid, bins, p, length, skin, none,
-                      Kokkos::View<const int*, typename TestType::memory_space>(old_row), true, list);
+  build_neighbor_list(TestType(), NeighborSearch<double, TestType>{grid, bins, length, skin}, p,
+                      HistoryCarry<double, TestType>{none, old_row, true}, list);
 
   auto hx = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.x);
   auto hr = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.radius);
@@ -150,5 +148,6 @@ TEMPLATE_LIST_TEST_CASE("neighbor list equals a brute-force search with periodic
   int seam_pairs = 0;  // pairs found through a ghost image
   for (int k = 0; k < off(n); ++k) seam_pairs += nb(k) >= n ? 1 : 0;
   CHECK(seam_pairs > 10);
-  CHECK(halo.n > 0);
+  CHECK(halo.n_ghosts() > 0);
+  CHECK(p.n_ghost == halo.n_ghosts());
 }

@@ -15,7 +15,8 @@ double norm(V a) { return std::sqrt(dot(a, a)); }
 // one contact along n = +z: i above j, overlap delta, relative velocity dv = v_i - v_j
 ContactResult<double> contact(double delta, V dv, V s, double kt_over_kn = 1, V w_i = {0, 0, 0}, V w_j = {0, 0, 0},
                               double c = 1e-3) {
-  return hooke_history_k<double, true>(mu, kt_over_kn, 1.0, kn, gamma_n, delta, V{0, 0, 1}, dv, c, w_i, c, w_j, dt, s);
+  return hooke_history_k<double, true>(LawCoeffs<double>{mu, kt_over_kn, 1.0, kn, gamma_n},
+                                       ContactKinematics<double>{delta, V{0, 0, 1}, dv, c, w_i, c, w_j}, dt, s);
 }
 }  // namespace
 
@@ -27,8 +28,9 @@ TEST_CASE("the normal force is kn delta - gamma_n v_n along n", "[law]") {
   const auto apart = contact(1e-6, {0, 0, 0.5}, {0, 0, 0});  // separating fast: slightly attractive, as LIGGGHTS
   CHECK(apart.force_i.z == Approx(kn * 1e-6 - gamma_n * 0.5).epsilon(1e-14));
   CHECK(apart.force_i.z < 0);
-  const auto none = hooke_history_k<double, false>(mu, 1.0, 1.0, kn, gamma_n, 1e-5, V{0, 0, 1}, V{0.3, 0, -0.2}, 1e-3,
-                                                   V{0, 0, 0}, 1e-3, V{0, 0, 0}, dt, V{0, 0, 0});
+  const auto none = hooke_history_k<double, false>(
+      LawCoeffs<double>{mu, 1.0, 1.0, kn, gamma_n},
+      ContactKinematics<double>{1e-5, V{0, 0, 1}, V{0.3, 0, -0.2}, 1e-3, V{0, 0, 0}, 1e-3, V{0, 0, 0}}, dt, V{0, 0, 0});
   CHECK(none.force_i.x == 0);  // no tangential model: normal force only, no torque
   CHECK(none.torque_i.y == 0);
 }

@@ -1,11 +1,14 @@
-// Multi-rank halo along the slab axis: ghost copies of the particles within
-// the interaction range of each slab face, from both neighbors, with the
-// periodic image shift applied at the seam. Plans are made at neighbor
-// rebuilds (with the static fields); every step only x, v, w move. Packing
-// and unpacking are device kernels; messages go through host buffers that
-// persist and grow geometrically (or, with gpu_aware, the device buffers go
-// to MPI directly). Ghost slots: [n_local, +from_right) then the ones from
-// the left neighbor.
+// The halo along the slab axis, for one rank and for many: ghost copies of
+// the particles within the interaction range of each slab face, from both
+// neighbors, with the periodic image shift applied at the seam. One plan per
+// face (export ids, shift, destination rank) is made at neighbor rebuilds
+// (with the static fields); every step only x, v, w move. A face whose
+// destination is this rank (one rank, periodic) is a device self-copy; any
+// other is packed and unpacked by device kernels, with messages through host
+// buffers that persist and grow geometrically (or, with gpu_aware, the
+// device buffers go to MPI directly). A face with no neighbor (closed ends)
+// sends nothing. Ghost slots: [n_local, +from_right) then the ones from the
+// left neighbor.
 #pragma once
 #include <mpi.h>
 
@@ -42,8 +45,8 @@ class HaloExchange {
     if (with_static) {  // counts first: what each neighbor sends us
       int send_l = to_left_.n, send_r = to_right_.n;
       n_from_right_ = n_from_left_ = 0;
-      sendrecv_int(slabs, send_l, slabs.left(), n_from_right_, slabs.right(), 1);
-      sendrecv_int(slabs, send_r, slabs.right(), n_from_left_, slabs.left(), 2);
+      n_from_right_ = exchange_count(slabs, send_l, slabs.left(), slabs.right(), 1);
+      n_from_left_ = exchange_count(slabs, send_r, slabs.right(), slabs.left(), 2);
       p.n_ghost = n_from_right_ + n_from_left_;
       p.reserve(p.n_total(), !slabs.periodic);
     }
@@ -52,9 +55,15 @@ class HaloExchange {
     move(slabs, to_right_, slabs.right(), n_from_left_, slabs.left(), p.n_local + n_from_right_, w, p, with_static, 2);
   }
 
-  void sendrecv_int(const Slabs& s, int send, int to, int& recv, int from, int tag) {
+  // How many ghosts `from` sends us while we send `send` to `to`. A rank is
+  // either its own neighbor on both sides (one rank, periodic) or on none.
+  int exchange_count(const Slabs& s, int send, int to, int from, int tag) {
+    if (to == s.rank) return send;
+    if (to < 0 && from < 0) return 0;
+    int recv = 0;
     MPI_Sendrecv(&send, 1, MPI_INT, to >= 0 ? to : MPI_PROC_NULL, tag, &recv, 1, MPI_INT,
                  from >= 0 ? from : MPI_PROC_NULL, tag, s.comm, MPI_STATUS_IGNORE);
+    return recv;
   }
 
   void grow(Kokkos::View<double*, Mem>& dev, typename Kokkos::View<double*, Mem>::HostMirror& host, std::size_t n) {
@@ -67,6 +76,11 @@ class HaloExchange {
   void move(const Slabs& s, const HaloPlan<Space>& plan, int to, int n_recv, int from, int first, int w,
             Particles<Real, Space>& p, bool with_static, int tag) {
     const Space space;
+    if (to == s.rank) {  // our own neighbor: no buffers, no message
+      copy_ghosts(space, plan, first, p, with_static);
+      return;
+    }
+    if (to < 0 && from < 0) return;
     grow(send_, send_host_, std::size_t(plan.n) * w);
     grow(recv_, recv_host_, std::size_t(n_recv) * w);
     if (plan.n > 0) {

@@ -177,22 +177,13 @@ void Simulation<Real, ExecSpace>::rebuild(const RebuildOptions& how) {
     }
   });
   timed("rebuild::halo", [&] {
-    if (slabs_.distributed()) {
-      exchange_.set_gpu_aware(scene_.gpu_aware_mpi);
-      exchange_.plan(slabs_, range, p_);
-    } else if (scene_.periodic) {
-      plan_periodic_halo(space, length, range, p_, halo_);
-      p_.n_ghost = halo_.n;
-      p_.reserve(p_.n_total(), !scene_.periodic);
-      refresh_self_halo(space, halo_, p_, true);
-    } else {
-      p_.n_ghost = 0;
-    }
+    exchange_.set_gpu_aware(scene_.gpu_aware_mpi);
+    exchange_.plan(slabs_, range, p_);
   });
   timed("rebuild::bin", [&] { bin_particles(space, grid, length, p_, p_.n_total(), bins_); });
   timed("rebuild::neighbor", [&] {
-    build_neighbor_list(space, grid, bins_, p_, length, build_skin, list_,
-                        Kokkos::View<const int*, Mem>(old_row_), scene_.tangential, spare_,
+    build_neighbor_list(space, NeighborSearch<Real, Space>{grid, bins_, length, build_skin}, p_,
+                        HistoryCarry<Real, Space>{list_, old_row_, scene_.tangential}, spare_,
                         scene_.row_sort_kk ? RowSort::kokkos_kernels : RowSort::fused);
     std::swap(list_, spare_);
     prepare_pairs(space, params_.table, p_, list_, pairs_);
@@ -252,10 +243,8 @@ template <class Real, class ExecSpace>
 void Simulation<Real, ExecSpace>::update_neighbors(bool rebuild_now) {
   if (rebuild_now) {
     rebuild(RebuildOptions::regular(scene_.skin));
-  } else if (slabs_.distributed()) {
+  } else if (slabs_.left() >= 0 || slabs_.right() >= 0) {  // a neighbor, or itself (periodic)
     timed("halo", [&] { exchange_.refresh(slabs_, p_); });
-  } else if (scene_.periodic) {
-    timed("halo", [&] { refresh_self_halo(Space(), halo_, p_, false); });
   }
 }
 

@@ -1,4 +1,4 @@
-// Simulation<Real>: the one owner of the run state (particles, halo plan,
+// Simulation<Real>: the one owner of the run state (particles, halo plans,
 // bins, neighbor list with contact history) and the step pipeline:
 //   1. half kick + drift (kernels/integrate.hpp)
 //   2. if any particle moved more than skin/2: wrap, reorder, halo plan,
@@ -127,8 +127,7 @@ class Simulation {
   ForceParams<Real> params_;
   Particles<Real, Space> p_;
   Slabs slabs_;
-  HaloPlan<Space> halo_;          // one rank: the periodic self-halo
-  HaloExchange<Real, Space> exchange_;  // several ranks
+  HaloExchange<Real, Space> exchange_;  // the ghosts, from this rank or its neighbors
   Bins<Space> bins_, order_bins_;
   NeighborList<Real, Space> list_, spare_;
   PairStrategy<Real, Space> pairs_;  // owns what its way of evaluating the pairs needs
