@@ -8,7 +8,10 @@ add_executable(tumbler_tests
   test_contact_law.cpp
   test_contact_physics.cpp
   test_binning_neighbors.cpp
-  test_pipeline.cpp
+  test_history.cpp
+  test_walls.cpp
+  test_guards.cpp
+  test_strategies.cpp
   test_scene.cpp
   test_io.cpp
   test_extend.cpp

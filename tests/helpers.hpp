@@ -1,7 +1,9 @@
 // Shared test fixtures: a base scene (large still tumbler, no gravity) with
 // overrides, hand-placed particles, and small measuring loops.
 #pragma once
+#include <array>
 #include <cmath>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -105,6 +107,26 @@ inline double ref_contact_time(double e, double m_eff, double kn) {
 inline double sphere_mass(const Scene& s, int sp) {
   const double r = 0.5 * s.species[sp].diameter;
   return s.species[sp].density * 4.0 / 3.0 * M_PI * r * r * r;
+}
+
+// A small bed in a closed 3 cm drum under strong gravity: settles in a few
+// thousand steps, so pipeline tests see many contacts early. `extra`
+// overrides keys after these.
+inline Scene walled_bed(std::vector<std::string> extra = {}) {
+  std::vector<std::string> o = {"tumbler.ends=walls", "tumbler.diameter=0.03", "tumbler.length=0.02",
+                                "tumbler.rpm=20.0", "tumbler.fill=0.4", "gravity.g=200.0",
+                                "species.large.diameter=0.003"};
+  o.insert(o.end(), extra.begin(), extra.end());
+  return make_scene(o);
+}
+// Every list slot's tangential history, keyed by (particle gid, partner gid).
+inline std::map<std::pair<GlobalId, GlobalId>, std::array<double, 3>> histories(const StateSnapshot& s) {
+  std::map<std::pair<GlobalId, GlobalId>, std::array<double, 3>> out;
+  const auto& p = s.particles;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (int k = s.list_offsets[i]; k < s.list_offsets[i + 1]; ++k)
+      out[{p.gid[i], s.list_gid[k]}] = {s.list_hist[3 * k], s.list_hist[3 * k + 1], s.list_hist[3 * k + 2]};
+  return out;
 }
 
 }  // namespace tumbler::test

@@ -1,106 +1,18 @@
-// Pipeline properties: contact history survives rebuilds and reordering,
-// a rotating wall drags a resting particle to no-slip, and the run guards
-// stop a run that goes wrong with a message naming the particle.
+// Ways of computing the same step give bitwise the same trajectory: pairs
+// evaluated once or from both sides, the fused or Kokkos Kernels' row sort,
+// simd lanes or one pair at a time, run_steps' fused kicks or single steps;
+// the strategy "auto" picks by execution space; and a float build follows
+// the double one within rounding and chaos.
 #include <catch2/catch.hpp>
 
-#include <map>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "helpers.hpp"
 
 using namespace tumbler;
 using namespace tumbler::test;
-
-namespace {
-Scene walled_bed(std::vector<std::string> extra = {}) {
-  std::vector<std::string> o = {"tumbler.ends=walls", "tumbler.diameter=0.03", "tumbler.length=0.02",
-                                "tumbler.rpm=20.0", "tumbler.fill=0.4", "gravity.g=200.0",
-                                "species.large.diameter=0.003"};
-  o.insert(o.end(), extra.begin(), extra.end());
-  return make_scene(o);
-}
-std::map<std::pair<GlobalId, GlobalId>, std::array<double, 3>> histories(const StateSnapshot& s) {
-  std::map<std::pair<GlobalId, GlobalId>, std::array<double, 3>> out;
-  const auto& p = s.particles;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    for (int k = s.list_offsets[i]; k < s.list_offsets[i + 1]; ++k)
-      out[{p.gid[i], s.list_gid[k]}] = {s.list_hist[3 * k], s.list_hist[3 * k + 1], s.list_hist[3 * k + 2]};
-  return out;
-}
-}  // namespace
-
-TEMPLATE_LIST_TEST_CASE("contact history survives a forced rebuild and a reordering", "[pipeline][history]",
-                        EnabledBackends) {
-  // end walls: no periodic wrap, so a rebuild is the only thing that differs
-  const Scene s = walled_bed();
-  const HostParticles initial = insert_particles(s);
-  Simulation<double, TestType> a(s, initial), b(s, initial);
-  a.run_steps(4000);
-  b.run_steps(4000);
-  const auto before = histories(b.snapshot());
-  b.force_rebuild();  // reorders by cell and rebuilds: histories must follow their pairs
-  const auto after = histories(b.snapshot());
-  REQUIRE(before.size() > 50);
-  CHECK(before == after);
-  for (int k = 0; k < 10; ++k) {
-    a.run_steps(100);
-    b.run_steps(97);
-    b.force_rebuild();
-    b.run_steps(3);
-  }
-  const HostParticles pa = a.particles_by_gid(), pb = b.particles_by_gid();
-  CHECK(pa.x == pb.x);  // bitwise: sums run in global-id order whatever the layout
-  CHECK(pa.w == pb.w);
-}
-
-TEMPLATE_LIST_TEST_CASE("both copies of a pair's history agree", "[pipeline][history]", EnabledBackends) {
-  const Scene s = walled_bed();
-  Simulation<double, TestType> sim(s, insert_particles(s));
-  sim.run_steps(4000);
-  const auto h = histories(sim.snapshot());
-  int touching = 0;
-  for (const auto& [pair, s_ab] : h) {
-    const auto other = h.find({pair.second, pair.first});
-    REQUIRE(other != h.end());
-    CHECK(other->second == s_ab);
-    ++touching;
-  }
-  CHECK(touching > 50);
-}
-
-TEMPLATE_LIST_TEST_CASE("a particle resting on the rotating wall is brought to no-slip", "[pipeline][wall]",
-                        EnabledBackends) {
-  const Scene s = make_scene({"gravity.g=9.81", "tumbler.rpm=10.0"});
-  const double r = 0.001, big_r = s.cyl_radius(), m = sphere_mass(s, kSmall);
-  const double delta_eq = m * 9.81 / ref_kn(s, r, m, true);
-  Simulation<double, TestType> sim(s, make_particles(s, {{kSmall, {0.05, 0, -(big_r - r + delta_eq)}, {0, 0, 0}, {0, 0, 0}}}));
-  sim.run_steps(20000);  // 0.1 s: many slip times 2 v / (7 mu g)
-  const auto p = sim.particles_by_gid();
-  const double omega = s.omega();
-  // wall speed at the contact point is omega R along +y at the bottom; the
-  // sphere's contact point (at -r z) moves at v - r w x z
-  const double v_contact_y = p.v[1] + r * p.w[0];
-  CHECK(v_contact_y == Approx(omega * big_r).epsilon(0.01));
-  CHECK(p.w[0] > 0);  // spins with the drum
-}
-
-TEST_CASE("guards stop a run that goes wrong and name the particle", "[pipeline][guards]") {
-  // a stiff overlap: two spheres inserted deep inside each other
-  const Scene s = make_scene();
-  Simulation<double> sim(s, make_particles(s, {{kSmall, {0.05, 0, 0}, {0, 0, 0}, {0, 0, 0}},
-                                               {kSmall, {0.0504, 0, 0}, {0, 0, 0}, {0, 0, 0}}}));
-  try {
-    sim.check_state();
-    FAIL("no fault raised");
-  } catch (const RunFault& e) {
-    CHECK_THAT(std::string(e.what()), Catch::Contains("overlap"));
-    CHECK_THAT(std::string(e.what()), Catch::Contains("particle"));
-    CHECK_THAT(std::string(e.what()), Catch::Contains("step 0"));
-  }
-  // a particle outside the tumbler
-  Simulation<double> out(s, make_particles(s, {{kSmall, {0.05, 0, 0.1005}, {0, 0, 0}, {0, 0, 0}}}));
-  CHECK_THROWS_WITH(out.check_state(), Catch::Contains("left the tumbler"));
-}
 
 TEST_CASE("a float build of the pipeline runs", "[pipeline][float]") {
   const Scene s = walled_bed();
