@@ -57,21 +57,6 @@ add_library(tumbler_kernels INTERFACE)
 target_include_directories(tumbler_kernels INTERFACE ${CMAKE_SOURCE_DIR}/kernels)
 target_link_libraries(tumbler_kernels INTERFACE Kokkos::kokkos)
 
-# Kokkos Kernels (optional): its CRS row sort is one of the neighbor-list row
-# sorts (neighbor.row_sort). scripts/setup builds one next to the bundled Kokkos.
-if(NOT KokkosKernels_ROOT AND Kokkos_ROOT STREQUAL "${CMAKE_SOURCE_DIR}/.deps/kokkos-openmp"
-   AND EXISTS ${CMAKE_SOURCE_DIR}/.deps/kokkos-kernels-openmp)
-  set(KokkosKernels_ROOT ${CMAKE_SOURCE_DIR}/.deps/kokkos-kernels-openmp)
-endif()
-find_package(KokkosKernels QUIET)
-if(KokkosKernels_FOUND)
-  target_link_libraries(tumbler_kernels INTERFACE Kokkos::kokkoskernels)
-  target_compile_definitions(tumbler_kernels INTERFACE TUMBLER_HAVE_KOKKOS_KERNELS)
-  set(TUMBLER_KK_SUMMARY "yes (${KokkosKernels_VERSION})")
-else()
-  set(TUMBLER_KK_SUMMARY "no (neighbor.row_sort = \"kokkos-kernels\" unavailable)")
-endif()
-
 
 find_package(MPI REQUIRED COMPONENTS CXX)
 set(HDF5_PREFER_PARALLEL TRUE)
@@ -87,9 +72,6 @@ find_path(CLI11_INCLUDE CLI/CLI.hpp REQUIRED)
 add_library(tumbler_scene src/scene/scene.cpp)
 target_include_directories(tumbler_scene PUBLIC ${CMAKE_SOURCE_DIR}/src PRIVATE ${TOMLPP_INCLUDE})
 target_compile_options(tumbler_scene PRIVATE ${TUMBLER_WARNINGS})
-if(KokkosKernels_FOUND)
-  target_compile_definitions(tumbler_scene PRIVATE TUMBLER_HAVE_KOKKOS_KERNELS)
-endif()
 
 add_library(tumbler_core
   src/scene/contact_params.cpp
@@ -153,7 +135,6 @@ endif()
 # configure-time summary
 message(STATUS "tumbler ${PROJECT_VERSION}: Kokkos ${Kokkos_VERSION} at ${Kokkos_DIR}")
 message(STATUS "tumbler: Kokkos devices: ${Kokkos_DEVICES}")
-message(STATUS "tumbler: Kokkos Kernels: ${TUMBLER_KK_SUMMARY}")
 message(STATUS "tumbler: CPU code: ${TUMBLER_NATIVE_SUMMARY}")
 message(STATUS "tumbler: MPI ${MPI_CXX_VERSION}, HDF5 ${HDF5_VERSION} (parallel: ${HDF5_IS_PARALLEL})")
 

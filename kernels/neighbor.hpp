@@ -8,9 +8,6 @@
 #pragma once
 #include "bin.hpp"
 #include "math.hpp"
-#ifdef TUMBLER_HAVE_KOKKOS_KERNELS
-#include <KokkosKernels_SparseUtils.hpp>
-#endif
 
 namespace tumbler {
 
@@ -131,11 +128,6 @@ KOKKOS_INLINE_FUNCTION void carry_history(const NeighborList<Real, Space>& old, 
   }
 }
 
-// How the rows get their gid order: an insertion sort fused into the fill
-// kernel, or Kokkos Kernels' CRS sort (sort_crs_matrix, keys = gids, values
-// = entry indices) after an unsorted fill. Both give the same lists.
-enum class RowSort { fused, kokkos_kernels };
-
 // Where a build looks: particles binned on `grid`, pairs within `skin` of
 // touching, positions taken modulo the period `length` (periodic images are
 // ghost particles).
@@ -162,7 +154,7 @@ struct HistoryCarry {
 template <class Space, class Real>
 void build_neighbor_list(const Space& space, const NeighborSearch<Real, Space>& search,
                          const Particles<Real, Space>& p, const HistoryCarry<Real, Space>& from,
-                         NeighborList<Real, Space>& out, RowSort row_sort = RowSort::fused) {
+                         NeighborList<Real, Space>& out) {
   const CellGrid<Real> grid = search.grid;
   const Bins<Space> bins = search.bins;
   const Real length = search.length, skin = search.skin;
@@ -208,7 +200,6 @@ void build_neighbor_list(const Space& space, const NeighborSearch<Real, Space>& 
   auto nbr = out.nbr;
   auto nbr_gid = out.nbr_gid;
   const bool carry = has_history && old.n_slots > 0;
-  const bool fused = row_sort == RowSort::fused;
   const NeighborList<Real, Space> list = out;
   Kokkos::parallel_for(
       "tumbler::neighbor::fill_sort_carry", Kokkos::RangePolicy<Space>(space, 0, n), KOKKOS_LAMBDA(int i) {
@@ -219,7 +210,6 @@ void build_neighbor_list(const Space& space, const NeighborSearch<Real, Space>& 
           nbr_gid(k) = p.gid(j);
           ++k;
         });
-        if (!fused) return;
         const int end = k;
         // rows are short (about 10 to 40 entries): insertion sort by gid
         for (int a = begin + 1; a < end; ++a) {
@@ -231,20 +221,6 @@ void build_neighbor_list(const Space& space, const NeighborSearch<Real, Space>& 
           nbr(b + 1) = val;
         }
         if (has_history) carry_history(old, carry ? old_row(i) : -1, list, begin, end);
-      });
-  if (fused) return;
-#ifdef TUMBLER_HAVE_KOKKOS_KERNELS
-  using Range = Kokkos::pair<int, int>;
-  KokkosKernels::Impl::sort_crs_matrix<Space>(Kokkos::subview(offsets, Range(0, n + 1)),
-                                              Kokkos::subview(nbr_gid, Range(0, total)),
-                                              Kokkos::subview(nbr, Range(0, total)));
-#else
-  Kokkos::abort("tumbler: built without Kokkos Kernels (neighbor.row_sort = kokkos-kernels)");
-#endif
-  if (!has_history) return;
-  Kokkos::parallel_for(
-      "tumbler::neighbor::carry", Kokkos::RangePolicy<Space>(space, 0, n), KOKKOS_LAMBDA(int i) {
-        carry_history(old, carry ? old_row(i) : -1, list, offsets(i), offsets(i + 1));
       });
 }
 

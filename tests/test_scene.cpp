@@ -142,13 +142,9 @@ TEST_CASE("the contact evaluation strategy: once, both, or auto (left to the sim
   CHECK(make_scene().pair_evaluation == PairEvaluation::automatic);  // resolved by the simulation's space
 }
 
-TEST_CASE("the neighbor row sort is one of the known ones", "[scene][errors]") {
+TEST_CASE("neighbor.row_sort still loads as auto or fused, and its removed choice is refused", "[scene][errors]") {
   CHECK_THAT(error_of({"neighbor.row_sort=bubble"}), Catch::Contains("neighbor.row_sort"));
-  CHECK_FALSE(make_scene({"neighbor.row_sort=fused"}).row_sort_kk);
-  CHECK_FALSE(make_scene().row_sort_kk);  // auto: the fused sort, measured faster (perf/row_sort.py)
-#ifdef TUMBLER_HAVE_KOKKOS_KERNELS
-  CHECK(make_scene({"neighbor.row_sort=kokkos-kernels"}).row_sort_kk);
-#else
-  CHECK_THAT(error_of({"neighbor.row_sort=kokkos-kernels"}), Catch::Contains("built without Kokkos Kernels"));
-#endif
+  CHECK_NOTHROW(make_scene({"neighbor.row_sort=fused"}));
+  CHECK_NOTHROW(make_scene({"neighbor.row_sort=auto"}));
+  CHECK_THAT(error_of({"neighbor.row_sort=kokkos-kernels"}), Catch::Contains("was removed"));
 }

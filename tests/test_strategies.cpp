@@ -1,6 +1,5 @@
 // Ways of computing the same step give bitwise the same trajectory: pairs
-// evaluated once or from both sides, the fused or Kokkos Kernels' row sort,
-// simd lanes or one pair at a time, run_steps' fused kicks or single steps;
+// evaluated once or from both sides, simd lanes or one pair at a time, run_steps' fused kicks or single steps;
 // the strategy "auto" picks by execution space; and a float build follows
 // the double one within rounding and chaos.
 #include <catch2/catch.hpp>
@@ -67,25 +66,6 @@ TEMPLATE_LIST_TEST_CASE("evaluating each pair once gives bitwise the forces of e
     CHECK(histories(a.snapshot()) == histories(b.snapshot()));
   }
 }
-
-#ifdef TUMBLER_HAVE_KOKKOS_KERNELS
-TEMPLATE_LIST_TEST_CASE("Kokkos Kernels' CRS row sort gives bitwise the lists and trajectories of the fused sort",
-                        "[pipeline][row_sort]", EnabledBackends) {
-  const Scene kk = walled_bed({"tumbler.ends=periodic", "tumbler.length=0.024", "neighbor.row_sort=kokkos-kernels"});
-  const Scene fused = walled_bed({"tumbler.ends=periodic", "tumbler.length=0.024", "neighbor.row_sort=fused"});
-  const HostParticles initial = insert_particles(kk);
-  Simulation<double, TestType> a(kk, initial), b(fused, initial);
-  a.run_steps(3000);
-  b.run_steps(3000);
-  const auto pa = a.particles_by_gid(), pb = b.particles_by_gid();
-  CHECK(a.measure().n_contacts > 50);
-  CHECK(a.n_rebuilds() == b.n_rebuilds());
-  CHECK(pa.x == pb.x);
-  CHECK(pa.v == pb.v);
-  CHECK(pa.w == pb.w);
-  CHECK(histories(a.snapshot()) == histories(b.snapshot()));
-}
-#endif
 
 namespace {
 template <class V>

@@ -30,11 +30,6 @@ std::string build_info() {
   o << "\n";
   o << "default execution space: " << Kokkos::DefaultExecutionSpace::name()
     << " (concurrency " << Kokkos::DefaultExecutionSpace::concurrency() << ")\n";
-#ifdef TUMBLER_HAVE_KOKKOS_KERNELS
-  o << "Kokkos Kernels: yes (neighbor.row_sort = \"kokkos-kernels\" available)\n";
-#else
-  o << "Kokkos Kernels: no\n";
-#endif
   o << "CPU code: " << TUMBLER_CPU_CODE << "\n";
   using Host = Kokkos::DefaultHostExecutionSpace;
   o << "contact law on the host: " << lanes_of<Host, double>() << " pairs at a time in double, "

@@ -73,7 +73,7 @@ const std::map<std::string, std::vector<KeySpec>>& schema() {
        {{"skin", Kind::real, false, 0, 1, nullptr, "Verlet skin (m), default 0.25 x smallest diameter"},
         {"reorder", Kind::boolean, false, 0, 0, nullptr, "sort particles by cell at rebuilds"},
         {"evaluate_pairs", Kind::text, false, 0, 0, "auto|once|both", "contact evaluation strategy (same results)"},
-        {"row_sort", Kind::text, false, 0, 0, "auto|fused|kokkos-kernels", "how list rows are sorted by gid (same results)"}}},
+        {"row_sort", Kind::text, false, 0, 0, "auto|fused|kokkos-kernels", "kept for old scenes: rows are always sorted by the fused sort"}}},
       {"output",
        {{"dir", Kind::text, false, 0, 0, nullptr, "output directory"},
         {"series_every", Kind::real, false, 0, kInf, nullptr, "time-series interval (s)"},
@@ -409,17 +409,13 @@ Scene build(toml::table& root, const std::string& file) {
   const std::string pairs = r.text("neighbor", "evaluate_pairs", "auto");
   s.pair_evaluation = pairs == "once" ? PairEvaluation::once
                       : pairs == "both" ? PairEvaluation::both : PairEvaluation::automatic;
-  // auto: the fused sort, measured faster than Kokkos Kernels' (1.09x and
-  // 1.13x per build, perf/row_sort.py); Kokkos Kernels' on request
-  const std::string row_sort = r.text("neighbor", "row_sort", "auto");
-#ifdef TUMBLER_HAVE_KOKKOS_KERNELS
-  s.row_sort_kk = row_sort == "kokkos-kernels";
-#else
-  s.row_sort_kk = false;
-  if (row_sort == "kokkos-kernels")
-    r.fail("neighbor.row_sort", "this tumbler was built without Kokkos Kernels; use \"fused\" or rebuild with "
-                                "scripts/setup (it builds Kokkos Kernels) or -DKokkosKernels_ROOT=...");
-#endif
+  // Rows get their gid order from the sort fused into the fill kernel only:
+  // Kokkos Kernels' CRS sort, the other choice, was slower in 3 of 4
+  // measurements and was removed (docs/performance.md, "Neighbor-list row
+  // sort"). The key stays so that scenes and checkpoints naming it load.
+  if (r.text("neighbor", "row_sort", "auto") == "kokkos-kernels")
+    r.fail("neighbor.row_sort", "\"kokkos-kernels\" was removed on 2026-12-19 (faster than the fused sort in "
+                                "one measurement of four); use \"fused\" or leave the key out");
 
   s.out_dir = r.text("output", "dir", "");
   s.series_every = r.real("output", "series_every", 0.01);

@@ -59,7 +59,6 @@ struct Scene {
 
   double skin = 0;
   bool reorder = true;
-  bool row_sort_kk = false;    // neighbor.row_sort = "kokkos-kernels" | "fused" (bitwise the same lists)
   PairEvaluation pair_evaluation = PairEvaluation::automatic;  // neighbor.evaluate_pairs (same forces bitwise)
 
   std::string out_dir;

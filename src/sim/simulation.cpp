@@ -183,8 +183,7 @@ void Simulation<Real, ExecSpace>::rebuild(const RebuildOptions& how) {
   timed("rebuild::bin", [&] { bin_particles(space, grid, length, p_, p_.n_total(), bins_); });
   timed("rebuild::neighbor", [&] {
     build_neighbor_list(space, NeighborSearch<Real, Space>{grid, bins_, length, build_skin}, p_,
-                        HistoryCarry<Real, Space>{list_, old_row_, scene_.tangential}, spare_,
-                        scene_.row_sort_kk ? RowSort::kokkos_kernels : RowSort::fused);
+                        HistoryCarry<Real, Space>{list_, old_row_, scene_.tangential}, spare_);
     std::swap(list_, spare_);
     prepare_pairs(space, params_.table, p_, list_, pairs_);
     set_wall_stiffness(space, params_.table, p_);
