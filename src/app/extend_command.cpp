@@ -55,7 +55,7 @@ int extend_command(const ExtendOptions& opt) {
   const std::string written = write_checkpoint(opt.out_dir, out, 2, MPI_COMM_SELF);
   std::printf("extended %s: %zu particles x %d copies = %zu particles, L = %.6g m -> %.6g m, t = %.6g s\n",
               used.c_str(), c.state.particles.size(), opt.copies, out.state.particles.size(), saved.length,
-              longer.length, saved.time_start + double(c.state.step) * saved.dt);
+              longer.length, saved.time_at(c.state.step));
   if (c.field_samples > 0) std::printf("the [fields] averages start again (the longer bed has another grid)\n");
   std::printf("wrote %s; continue with: tumbler run --restart %s\n", written.c_str(), opt.out_dir.c_str());
   return 0;

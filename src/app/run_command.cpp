@@ -453,7 +453,7 @@ StateSnapshot state_to_start_from(const RunOptions& opt, Scene& scene) {
   }
   const Scene saved = load_scene_from_string(c.scene_toml, c.scene_source, {});
   char t0[64];
-  std::snprintf(t0, sizeof t0, "time.start=%.17g", saved.time_start + double(c.state.step) * saved.dt);
+  std::snprintf(t0, sizeof t0, "time.start=%.17g", saved.time_at(c.state.step));
   std::vector<std::string> overrides = opt.overrides;
   overrides.push_back(t0);
   scene = load_scene(opt.scene_path, overrides);

@@ -56,6 +56,7 @@ struct Scene {
   double time_start = 0;       // simulated time at step 0 (a run --from a saved state starts there)
   double duration = 0;         // simulated seconds of this run (from time.duration or time.turns)
   double time_end() const { return time_start + duration; }
+  double time_at(long step) const { return time_start + double(step) * dt; }  // simulated time after `step` steps
 
   double skin = 0;
   bool reorder = true;

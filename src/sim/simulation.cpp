@@ -131,16 +131,15 @@ void Simulation<Real, ExecSpace>::upload(const HostParticles& hp) {
 
 template <class Real, class ExecSpace>
 void Simulation<Real, ExecSpace>::rebuild(const RebuildOptions& how) {
-  const bool wrap = how.wrap, reset_build_positions = how.reset_build_positions;
   const Real build_skin = Real(how.skin);
   const Space space;
   const Real length = Real(scene_.length);
   const Real range = Real(scene_.interaction_range(double(build_skin)));
-  const bool migrating = wrap && slabs_.distributed();
+  const bool migrating = how.wrap && slabs_.distributed();
   // before rows move (when migrating, snapshot() does it)
   if (scene_.tangential && !migrating) write_list_history(space, list_, pairs_);
   timed("rebuild::wrap_reorder", [&] {
-    if (wrap && scene_.periodic) wrap_axial(space, length, p_);
+    if (how.wrap && scene_.periodic) wrap_axial(space, length, p_);
   });
   if (migrating) {  // regular rebuild: particles move to their slab's rank
     timed("rebuild::migrate", [&] {
@@ -188,7 +187,7 @@ void Simulation<Real, ExecSpace>::rebuild(const RebuildOptions& how) {
     prepare_pairs(space, params_.table, p_, list_, pairs_);
     set_wall_stiffness(space, params_.table, p_);
   });
-  if (reset_build_positions) save_build_positions(space, p_);
+  if (how.reset_build_positions) save_build_positions(space, p_);
   ++n_rebuilds_;
 }
 

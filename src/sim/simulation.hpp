@@ -78,7 +78,7 @@ class Simulation {
   void run_steps(long n);
 
   long step_count() const { return step_; }
-  double time() const { return scene_.time_start + double(step_) * scene_.dt; }
+  double time() const { return scene_.time_at(step_); }
   double wall_angle() const { return wall_angle_; }
   double omega_now() const { return omega_at(time()); }
   long n_rebuilds() const { return n_rebuilds_; }
