@@ -94,7 +94,7 @@ void bin_particles(const Space& space, const CellGrid<Real>& grid, Real length,
       "tumbler::bin::count", Kokkos::RangePolicy<Space>(space, 0, n), KOKKOS_LAMBDA(int e) {
         const int c = cell_of_entry(grid, p, length, e);
         cell_of(e) = c;
-        Kokkos::atomic_increment(&offsets(c + 1));
+        Kokkos::atomic_add(&offsets(c + 1), 1);  // (atomic_increment is deprecated in Kokkos 4)
       });
   Kokkos::parallel_scan(
       "tumbler::bin::scan", Kokkos::RangePolicy<Space>(space, 0, n_cells + 1),

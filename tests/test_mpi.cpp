@@ -1,6 +1,7 @@
 // Multi-rank tests (CTest runs the [mpi] cases under mpirun -np 2 and 3):
 // halo ghosts against a brute-force selection from the whole system, load
-// balance on a deliberately uneven bed, identical results to one rank.
+// balance on a deliberately uneven bed, particles migrating on the device
+// (and none when nobody leaves), identical results to one rank.
 #include <catch2/catch.hpp>
 #include <mpi.h>
 
@@ -105,4 +106,38 @@ TEST_CASE("load balance evens an uneven bed and leaves the results unchanged", "
   const auto ha = histories(one.global_snapshot()), hb = histories(many.global_snapshot());
   CHECK(ha.size() > 100);
   CHECK(ha == hb);
+}
+
+TEST_CASE("particles change slab on the device; a rebuild where none leaves moves nothing", "[mpi]") {
+  for (const char* ends : {"periodic", "walls"}) {  // with end walls their plate histories travel too
+    INFO(ends);
+    const Scene s = mpi_scene({"gravity.g=100.0", std::string("tumbler.ends=") + ends});
+    HostParticles drifting = insert_particles(s);
+    for (std::size_t i = 0; i < drifting.size(); ++i) drifting.v[3 * i] = 0.3;  // the whole bed drifts along the axis
+    Simulation<double> one(s, drifting, Slabs::single(s.length, s.periodic));
+    Simulation<double> many(s, drifting, world_slabs(s));
+    auto everywhere = [](long v) {
+      long sum = 0;
+      MPI_Allreduce(&v, &sum, 1, MPI_LONG, MPI_SUM, MPI_COMM_WORLD);
+      return sum;
+    };
+    many.force_rebuild();  // nobody has moved since the first build
+    CHECK(everywhere(many.n_migrated()) == 0);
+    one.force_rebuild();
+    long moved = 0;
+    for (int k = 0; k < 30; ++k) {
+      const long before = many.n_rebuilds();
+      one.run_steps(100);
+      many.run_steps(100);
+      if (many.n_rebuilds() > before) moved += many.n_migrated();  // at the chunk's last rebuild
+    }
+    INFO("particles sent + received at the sampled rebuilds: " << everywhere(moved));
+    CHECK(everywhere(moved) > 100);
+    CHECK(many.n_particles_total() == long(drifting.size()));
+    const HostParticles a = one.particles_by_gid(), b = many.particles_by_gid();
+    CHECK(a.gid == b.gid);
+    CHECK(a.x == b.x);  // bitwise the one-rank run
+    CHECK(a.v == b.v);
+    CHECK(a.w == b.w);
+  }
 }

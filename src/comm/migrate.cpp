@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
-#include <stdexcept>
 
 namespace tumbler {
 namespace {
@@ -75,36 +73,6 @@ StateSnapshot select_slab(const Slabs& slabs, const StateSnapshot& global) {
     if (slabs.owner(wrapped(global.particles.x[3 * i], slabs.length())) == slabs.rank) append_record(global, i, mine);
   read_records(mine, !global.hist_end_lo.empty(), out);
   return out;
-}
-
-StateSnapshot migrate(const Slabs& slabs, const StateSnapshot& local, bool any_rank) {
-  std::vector<std::vector<double>> out(slabs.size);
-  for (std::size_t i = 0; i < local.particles.size(); ++i) {
-    const int owner = slabs.owner(wrapped(local.particles.x[3 * i], slabs.length()));
-    if (!any_rank && owner != slabs.rank && owner != slabs.left() && owner != slabs.right()) {
-      std::ostringstream o;
-      o << "particle " << local.particles.gid[i] << " at x = " << local.particles.x[3 * i] << " m jumped from slab "
-        << slabs.rank << " to slab " << owner << " between two neighbor rebuilds (more than one slab); the time step "
-        << "or the skin is too large for slabs this narrow";
-      throw std::runtime_error(o.str());
-    }
-    append_record(local, i, out[owner]);
-  }
-  std::vector<int> send_counts(slabs.size), recv_counts(slabs.size), send_displs(slabs.size, 0), recv_displs(slabs.size, 0);
-  for (int r = 0; r < slabs.size; ++r) send_counts[r] = int(out[r].size());
-  MPI_Alltoall(send_counts.data(), 1, MPI_INT, recv_counts.data(), 1, MPI_INT, slabs.comm);
-  std::vector<double> send;
-  for (int r = 0; r < slabs.size; ++r) {
-    send_displs[r] = int(send.size());
-    send.insert(send.end(), out[r].begin(), out[r].end());
-  }
-  for (int r = 1; r < slabs.size; ++r) recv_displs[r] = recv_displs[r - 1] + recv_counts[r - 1];
-  std::vector<double> recv(static_cast<std::size_t>(recv_displs.back() + recv_counts.back()));
-  MPI_Alltoallv(send.data(), send_counts.data(), send_displs.data(), MPI_DOUBLE, recv.data(), recv_counts.data(),
-                recv_displs.data(), MPI_DOUBLE, slabs.comm);
-  StateSnapshot result = empty_like(local);
-  read_records(recv, !slabs.periodic, result);
-  return result;
 }
 
 std::vector<double> balanced_bounds(const Slabs& slabs, const std::vector<double>& x_local, double min_width) {

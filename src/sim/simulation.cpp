@@ -136,21 +136,22 @@ void Simulation<Real, ExecSpace>::rebuild(const RebuildOptions& how) {
   const Real length = Real(scene_.length);
   const Real range = Real(scene_.interaction_range(double(build_skin)));
   const bool migrating = how.wrap && slabs_.distributed();
-  // before rows move (when migrating, snapshot() does it)
-  if (scene_.tangential && !migrating) write_list_history(space, list_, pairs_);
+  // the strategy's histories into the list, before rows move
+  if (scene_.tangential) write_list_history(space, list_, pairs_);
   timed("rebuild::wrap_reorder", [&] {
     if (how.wrap && scene_.periodic) wrap_axial(space, length, p_);
   });
   if (migrating) {  // regular rebuild: particles move to their slab's rank
     timed("rebuild::migrate", [&] {
-      const StateSnapshot local = snapshot();
       const bool rebalance = needs_rebalance();
       if (rebalance) {  // move the slab edges to equal particle counts, then everyone migrates
+        const std::vector<double> x = to_host3(p_.x, p_.n_local);
         std::vector<double> xs;
-        for (std::size_t i = 0; i < local.particles.size(); ++i) xs.push_back(local.particles.x[3 * i]);
+        for (std::size_t i = 0; i < x.size(); i += 3) xs.push_back(x[i]);
         slabs_.bounds = balanced_bounds(slabs_, xs, scene_.interaction_range(2 * scene_.skin));
       }
-      load_snapshot(migrate(slabs_, local, rebalance));
+      n_migrated_ = migration_.migrate(slabs_, p_, list_, scene_.tangential, !scene_.periodic, rebalance,
+                                       scene_.gpu_aware_mpi);
     });
   }
   // grid over the tumbler plus ghost layers and a margin for unwrapped strays

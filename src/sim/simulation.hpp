@@ -22,6 +22,7 @@
 #include "../../kernels/reorder.hpp"
 #include "../scene/contact_params.hpp"
 #include "../comm/halo_exchange.hpp"
+#include "../comm/migrate_device.hpp"
 #include "../comm/slabs.hpp"
 #include "../state/insertion.hpp"
 #include "../state/state_snapshot.hpp"
@@ -87,6 +88,7 @@ class Simulation {
   const Slabs& slabs() const { return slabs_; }
   int n_ghosts() const { return p_.n_ghost; }
   int n_neighbor_slots() const { return list_.n_slots; }
+  long n_migrated() const { return n_migrated_; }  // particles this rank sent and received at the last rebuild
 
   // Raise RunFault if a particle is non-finite, outside the tumbler, or an
   // overlap exceeds the scene's limit.
@@ -128,6 +130,8 @@ class Simulation {
   Particles<Real, Space> p_;
   Slabs slabs_;
   HaloExchange<Real, Space> exchange_;  // the ghosts, from this rank or its neighbors
+  DeviceMigration<Real, Space> migration_;  // particles that change slab, at rebuilds
+  long n_migrated_ = 0;                      // sent + received at the last rebuild (this rank)
   Bins<Space> bins_, order_bins_;
   NeighborList<Real, Space> list_, spare_;
   PairStrategy<Real, Space> pairs_;  // owns what its way of evaluating the pairs needs
