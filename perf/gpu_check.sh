@@ -65,6 +65,7 @@ elif [ -x "$kit/bin/tumbler_tests" ]; then
     --reporter compact >"$out/tests.log" 2>&1
   rc=$?
   log "test suite on the GPU: exit $rc ($([ $rc = 124 ] && echo 'cut at 240 s' || tail -1 "$out/tests.log"))"
+  log "tests that skip themselves on the GPU (reason in tests.log): $(grep -c 'skipped on' "$out/tests.log")"
 else
   log "test suite: not in the kit (build-cuda with TUMBLER_BUILD_TESTS=ON, then scripts/gpu-kit)"
 fi

@@ -10,6 +10,15 @@
 #include "scene/scene.hpp"
 #include "sim/simulation.hpp"
 
+// A test whose claim cannot hold on a GPU execution space says why and
+// stops there (Catch2 2 has no SKIP; WARN is reported in every run, passing
+// or not), so the GPU run of the suite shows what it skipped.
+#define TUMBLER_SKIP_ON_GPU(SPACE, REASON)                                                                   \
+  if constexpr (!Kokkos::SpaceAccessibility<Kokkos::HostSpace, typename SPACE::memory_space>::accessible) { \
+    WARN("skipped on " << SPACE::name() << ": " << REASON);                                                \
+    return;                                                                                                 \
+  }
+
 namespace tumbler::test {
 
 inline std::string base_scene_toml() {

@@ -73,6 +73,10 @@ Scene small_tumbler() {
 
 #if TUMBLER_HAS_EXTRA_SERIAL
 TEST_CASE("Serial and the default backend give bitwise the same trajectory", "[backend][bitwise]") {
+  TUMBLER_SKIP_ON_GPU(Kokkos::DefaultExecutionSpace,
+                      "device code contracts multiply-adds into FMAs and has its own pow and sqrt, so a GPU "
+                      "trajectory follows the host's to rounding, not bitwise (perf/gpu_check.sh compares the two "
+                      "final states, perf/parity.py)");
   const Scene s = small_tumbler();
   HostParticles initial = insert_particles(s);
   REQUIRE(initial.size() > 400);

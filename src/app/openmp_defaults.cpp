@@ -8,6 +8,7 @@
 
 namespace tumbler {
 
+#ifdef KOKKOS_ENABLE_OPENMP
 namespace {
 // the environment variable that marks the restarted program and lists what tumbler set
 constexpr const char* kMarker = "TUMBLER_OPENMP_DEFAULTS";
@@ -19,6 +20,7 @@ bool under_valgrind() {
   return preload && std::strstr(preload, "vgpreload");
 }
 }  // namespace
+#endif
 
 void apply_openmp_defaults(char** argv) {
 #ifdef KOKKOS_ENABLE_OPENMP

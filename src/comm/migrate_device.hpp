@@ -56,10 +56,10 @@ class DeviceMigration {
     std::vector<int> send(2 * ranks), recv(2 * ranks);
     for (int k = 0; k < 2 * ranks; ++k) send[k] = int(hc(k));
     MPI_Alltoall(send.data(), 2, MPI_INT, recv.data(), 2, MPI_INT, slabs.comm);
-    long n_send = 0, n_recv = 0, slots_send = 0, slots_recv = 0;
+    long n_send = 0, n_recv = 0, slots_send = 0;
     for (int r = 0; r < ranks; ++r) {
       n_send += send[2 * r]; slots_send += send[2 * r + 1];
-      n_recv += recv[2 * r]; slots_recv += recv[2 * r + 1];
+      n_recv += recv[2 * r];
     }
     // The exchange is collective: every rank takes part, with zero counts
     // where it has nothing to move.
@@ -83,7 +83,8 @@ class DeviceMigration {
     return n_send + n_recv;
   }
 
- private:
+  // The steps of migrate(), public only because nvcc requires the function
+  // that encloses a device lambda to be public.
   // A particle record: x v w (9), radius mass species gid (4), f t x_build
   // hist_cyl (12), the two end-plate histories (6, with end walls), the
   // length of its history row; a history slot: partner gid, 3 components.
@@ -320,6 +321,7 @@ class DeviceMigration {
                          KOKKOS_LAMBDA(int i) { stayer(i) = i; });
   }
 
+ private:
   View<double*> bounds_;
   View<int*> dest_, leaver_, stayer_, slot_at_;
   View<double*> send_p_, recv_p_, send_s_, recv_s_;
