@@ -298,7 +298,9 @@ def compare_with_control(results):
     mixed layer's excess over it, so that the size mixing is compared with a
     flow of one size at the same depth under the surface (phi rises with
     depth in the flowing layer). Uncertainty: the control's, from its window
-    halves where known, added to the mixed layer's."""
+    halves where known, added to the mixed layer's. A kept case compared
+    while the control's run was still on disk keeps that comparison (the
+    halves are not in the CSVs)."""
     control = next((r for r in results if r["label"] == "1"), None)
     if control is None:
         return
@@ -310,6 +312,8 @@ def compare_with_control(results):
             s = r[key]
             lo, hi = s["mixed_bottom"][0], s["mixed_top"][0]
             if not (np.isfinite(lo) and np.isfinite(hi)):
+                continue
+            if r.get("kept") and not control.get("halves") and all(np.isfinite(s["excess_control"])):
                 continue
             sel = (z >= lo - 1e-9) & (z <= hi + 1e-9)
             vals = [float(np.mean(prof[sel])) for prof in control.get("halves", {}).get(key, [])]
@@ -344,7 +348,7 @@ def load_kept(profiles_csv, summary_csv, half_width):
                    centre=np.array([float(r["phi_centre"]) for r in rs]),
                    u=np.array([_num(r["u_downhill_m_per_s"]) for r in rs]), fl=fl if has_large else None)
         srow = sums[label]
-        res = dict(label=label, avg=avg, has_large=has_large, n=int(rs[0]["snapshots"]),
+        res = dict(label=label, avg=avg, has_large=has_large, kept=True, n=int(rs[0]["snapshots"]),
                    window=(float(rs[0]["t_start_s"]), float(rs[0]["t_end_s"])), half_width=half_width)
         for key, name in (("phi", "split"), ("centre", "centre")):
             res[key] = {k: (_num(srow[name].get(k, "")), _num(srow[name].get(k + "_err", ""))) for k in SUMMARY_KEYS}
