@@ -10,7 +10,7 @@
 
 namespace tumbler {
 
-std::string build_info() {
+std::string compiled_info() {
   std::ostringstream o;
   o << "tumbler " << TUMBLER_VERSION << "\n";
   o << "Kokkos " << KOKKOS_VERSION / 10000 << "." << KOKKOS_VERSION / 100 % 100 << "." << KOKKOS_VERSION % 100 << "\n";
@@ -28,6 +28,12 @@ std::string build_info() {
   o << " HIP";
 #endif
   o << "\n";
+  return o.str();
+}
+
+std::string build_info() {
+  std::ostringstream o;
+  o << compiled_info();
   o << "default execution space: " << Kokkos::DefaultExecutionSpace::name()
     << " (concurrency " << Kokkos::DefaultExecutionSpace::concurrency() << ")\n";
   o << "CPU code: " << TUMBLER_CPU_CODE << "\n";

@@ -5,4 +5,7 @@
 
 namespace tumbler {
 std::string build_info();
+// What the binary was built with (tumbler and Kokkos versions, backends):
+// known without starting Kokkos, so it can be said where a backend cannot start.
+std::string compiled_info();
 }

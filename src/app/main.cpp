@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
+#include <exception>
 #include <string>
 #include <vector>
 
@@ -45,7 +46,21 @@ int main(int argc, char** argv) {
   kokkos_args.push_back(nullptr);
   bool kokkos_help = false;
   for (int i = 0; i < argc; ++i) kokkos_help = kokkos_help || std::strcmp(argv[i], "--kokkos-help") == 0;
-  Kokkos::initialize(kokkos_argc, kokkos_args.data());
+  try {
+    Kokkos::initialize(kokkos_argc, kokkos_args.data());
+  } catch (const std::exception& e) {  // e.g. a GPU build on a machine without its GPU
+    bool asks_info = false;
+    for (int i = 1; i < argc; ++i)
+      asks_info = asks_info || std::strcmp(argv[i], "info") == 0 || std::strcmp(argv[i], "--version") == 0;
+    if (asks_info) std::printf("%s", tumbler::compiled_info().c_str());
+    std::fprintf(stderr,
+                 "tumbler: Kokkos could not start its backends: %s\n"
+                 "tumbler: this build runs on %s by default and needs that device: here, use a build for "
+                 "this machine (scripts/build); this one runs where the device is\n",
+                 e.what(), Kokkos::DefaultExecutionSpace::name());
+    MPI_Finalize();
+    return 1;
+  }
   if (kokkos_help) {  // Kokkos printed its options: nothing else to do
     Kokkos::finalize();
     MPI_Finalize();
