@@ -43,8 +43,7 @@ class HaloExchange {
   void exchange(const Slabs& slabs, Particles<Real, Space>& p, bool with_static) {
     const int w = with_static ? kGhostAll : kGhostMotion;
     if (with_static) {  // counts first: what each neighbor sends us
-      int send_l = to_left_.n, send_r = to_right_.n;
-      n_from_right_ = n_from_left_ = 0;
+      const int send_l = to_left_.n, send_r = to_right_.n;
       n_from_right_ = exchange_count(slabs, send_l, slabs.left(), slabs.right(), 1);
       n_from_left_ = exchange_count(slabs, send_r, slabs.right(), slabs.left(), 2);
       p.n_ghost = n_from_right_ + n_from_left_;

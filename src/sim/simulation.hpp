@@ -88,7 +88,7 @@ class Simulation {
   const Slabs& slabs() const { return slabs_; }
   int n_ghosts() const { return p_.n_ghost; }
   int n_neighbor_slots() const { return list_.n_slots; }
-  long n_migrated() const { return n_migrated_; }  // particles this rank sent and received at the last rebuild
+  long n_migrated() const { return n_migrated_; }  // sent + received by this rank at the last migrating rebuild
 
   // Raise RunFault if a particle is non-finite, outside the tumbler, or an
   // overlap exceeds the scene's limit.
@@ -131,7 +131,7 @@ class Simulation {
   Slabs slabs_;
   HaloExchange<Real, Space> exchange_;  // the ghosts, from this rank or its neighbors
   DeviceMigration<Real, Space> migration_;  // particles that change slab, at rebuilds
-  long n_migrated_ = 0;                      // sent + received at the last rebuild (this rank)
+  long n_migrated_ = 0;
   Bins<Space> bins_, order_bins_;
   NeighborList<Real, Space> list_, spare_;
   PairStrategy<Real, Space> pairs_;  // owns what its way of evaluating the pairs needs
