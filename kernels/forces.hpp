@@ -31,10 +31,13 @@ const char* pair_strategy_name(const PairStrategy<Real, Space>& s) {
   return std::visit([](const auto& x) { return x.name; }, s);
 }
 
+// After every new list: what the strategy keeps per pair, with the
+// tangential histories carried from the old list's.
 template <class Real, class Space>
 void prepare_pairs(const Space& space, const ContactTable<Real>& table, const Particles<Real, Space>& p,
-                   const NeighborList<Real, Space>& list, PairStrategy<Real, Space>& s) {
-  std::visit([&](auto& x) { x.prepare(space, table, p, list); }, s);
+                   const NeighborList<Real, Space>& list, const HistoryCarry<Real, Space>& carry,
+                   PairStrategy<Real, Space>& s) {
+  std::visit([&](auto& x) { x.prepare(space, table, p, list, carry); }, s);
 }
 
 template <class Model, class Space, class Real>
@@ -43,11 +46,12 @@ void compute_forces(const Space& space, const ForceParams<Real>& prm, const Part
   std::visit([&](const auto& x) { x.template compute<Model>(space, prm, p, list); }, s);
 }
 
-// Bring the list's histories up to date (before a rebuild carries them or a
-// snapshot saves them).
+// The current pair histories by gid (before a rebuild carries them, a
+// migration moves them or a snapshot saves them); none before the first list.
 template <class Real, class Space>
-void write_list_history(const Space& space, const NeighborList<Real, Space>& list, const PairStrategy<Real, Space>& s) {
-  std::visit([&](const auto& x) { x.write_history(space, list); }, s);
+PairHistories<Real, Space> pair_histories(const Space& space, const Particles<Real, Space>& p,
+                                          const NeighborList<Real, Space>& list, const PairStrategy<Real, Space>& s) {
+  return std::visit([&](const auto& x) { return x.histories(space, p, list); }, s);
 }
 
 }  // namespace tumbler

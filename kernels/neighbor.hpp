@@ -3,8 +3,8 @@
 // sorted by neighbor global id so forces are summed in a fixed order
 // whatever the particle order, thread count or rank count.
 // Built count -> scan -> fill: capacity is exact, no pair is ever dropped.
-// Tangential history sits beside the list, one 3-vector per slot, and is
-// carried to the new list by matching (owner, neighbor gid) pairs.
+// The list holds only who neighbors whom; what a pair carries (stiffness,
+// tangential history) belongs to the pair strategy that evaluates it.
 #pragma once
 #include "bin.hpp"
 #include "math.hpp"
@@ -15,21 +15,14 @@ template <class Real, class Space>
 struct NeighborList {
   using Mem = typename Space::memory_space;
   Kokkos::View<int*, Mem> offsets;        // n_rows + 1
-  Kokkos::View<int*, Mem> nbr;            // entry index of the neighbor
-  Kokkos::View<GlobalId*, Mem> nbr_gid;   // its global id (row sort key, history key)
-  Kokkos::View<Real* [3], Mem> hist;      // tangential history of the pair (while "once" steps, its
-                                          // packed pairs hold the current one: PairsOnce::write_history)
+  Kokkos::View<int*, Mem> nbr;            // entry index of the neighbor (rows sorted by its gid)
   // filled by the pair strategy's prepare (kernels/pair_prepare.hpp):
-  Kokkos::View<Real*, Mem> kn;            // normal stiffness of the pair
   Kokkos::View<int*, Mem> split;          // per row: its first slot whose neighbor has a higher gid
   int n_rows = 0;
   int n_slots = 0;
 
   // Device bytes per slot and per row (of the capacity).
-  static std::size_t bytes_per_slot(bool history) {
-    return entry_bytes<decltype(nbr)>() + entry_bytes<decltype(nbr_gid)>() + entry_bytes<decltype(kn)>() +
-           (history ? entry_bytes<decltype(hist)>() : 0);
-  }
+  static std::size_t bytes_per_slot() { return entry_bytes<decltype(nbr)>(); }
   static std::size_t bytes_per_row() { return entry_bytes<decltype(offsets)>() + entry_bytes<decltype(split)>(); }
 };
 
@@ -114,20 +107,6 @@ KOKKOS_INLINE_FUNCTION void for_each_candidate(const CellGrid<Real>& g, const Bi
   }
 }
 
-// Carry the tangential histories of row i (gid-sorted, slots [begin, end))
-// from its old row (also gid-sorted) by a merge; pairs not in it start at 0.
-template <class Real, class Space>
-KOKKOS_INLINE_FUNCTION void carry_history(const NeighborList<Real, Space>& old, int old_row, const NeighborList<Real, Space>& out,
-                                          int begin, int end) {
-  int q = 0, q_end = 0;
-  if (old_row >= 0) { q = old.offsets(old_row); q_end = old.offsets(old_row + 1); }
-  for (int a = begin; a < end; ++a) {
-    while (q < q_end && old.nbr_gid(q) < out.nbr_gid(a)) ++q;
-    const bool found = q < q_end && old.nbr_gid(q) == out.nbr_gid(a);
-    for (int d = 0; d < 3; ++d) out.hist(a, d) = found ? old.hist(q, d) : Real(0);
-  }
-}
-
 // Where a build looks: particles binned on `grid`, pairs within `skin` of
 // touching, positions taken modulo the period `length` (periodic images are
 // ghost particles).
@@ -139,28 +118,13 @@ struct NeighborSearch {
   Real skin;
 };
 
-// What a build carries the tangential histories from: the previous list and
-// old_row[i], the row particle i had in it (-1: none, e.g. a new arrival).
-// Pairs in both lists keep their history, others start at 0. `enabled` is
-// false when the scene has no tangential history (the list then has none).
-template <class Real, class Space>
-struct HistoryCarry {
-  NeighborList<Real, Space> old;
-  Kokkos::View<const int*, typename Space::memory_space> old_row;
-  bool enabled;
-};
-
 // Build `out` for owned rows [0, n_local).
 template <class Space, class Real>
 void build_neighbor_list(const Space& space, const NeighborSearch<Real, Space>& search,
-                         const Particles<Real, Space>& p, const HistoryCarry<Real, Space>& from,
-                         NeighborList<Real, Space>& out) {
+                         const Particles<Real, Space>& p, NeighborList<Real, Space>& out) {
   const CellGrid<Real> grid = search.grid;
   const Bins<Space> bins = search.bins;
   const Real length = search.length, skin = search.skin;
-  const NeighborList<Real, Space> old = from.old;
-  const auto old_row = from.old_row;
-  const bool has_history = from.enabled;
   using Mem = typename Space::memory_space;
   const int n = p.n_local;
   if (int(out.offsets.extent(0)) < n + 1)
@@ -186,11 +150,8 @@ void build_neighbor_list(const Space& space, const NeighborSearch<Real, Space>& 
       total);
   if (int(out.nbr.extent(0)) < total) {
     const int cap = total + total / 4 + 64;
+    out.nbr = Kokkos::View<int*, Mem>();  // freed first: a list that grows never holds two copies
     out.nbr = Kokkos::View<int*, Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::nbr"), cap);
-    out.nbr_gid = Kokkos::View<GlobalId*, Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::nbr_gid"), cap);
-    if (has_history)
-      out.hist = Kokkos::View<Real* [3], Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::hist"), cap);
-    out.kn = Kokkos::View<Real*, Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::kn"), cap);
   }
   if (out.split.extent(0) < out.offsets.extent(0))
     out.split = Kokkos::View<int*, Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::split"),
@@ -198,29 +159,20 @@ void build_neighbor_list(const Space& space, const NeighborSearch<Real, Space>& 
   out.n_rows = n;
   out.n_slots = total;
   auto nbr = out.nbr;
-  auto nbr_gid = out.nbr_gid;
-  const bool carry = has_history && old.n_slots > 0;
-  const NeighborList<Real, Space> list = out;
   Kokkos::parallel_for(
-      "tumbler::neighbor::fill_sort_carry", Kokkos::RangePolicy<Space>(space, 0, n), KOKKOS_LAMBDA(int i) {
+      "tumbler::neighbor::fill_sort", Kokkos::RangePolicy<Space>(space, 0, n), KOKKOS_LAMBDA(int i) {
         const int begin = offsets(i);
         int k = begin;
-        for_each_candidate(grid, bins, p, length, skin, r_max, i, [&](int j) {
-          nbr(k) = j;
-          nbr_gid(k) = p.gid(j);
-          ++k;
-        });
+        for_each_candidate(grid, bins, p, length, skin, r_max, i, [&](int j) { nbr(k++) = j; });
         const int end = k;
-        // rows are short (about 10 to 40 entries): insertion sort by gid
+        // rows are short (about 10 to 60 entries): insertion sort by gid
         for (int a = begin + 1; a < end; ++a) {
-          const GlobalId key = nbr_gid(a);
           const int val = nbr(a);
+          const GlobalId key = p.gid(val);
           int b = a - 1;
-          while (b >= begin && nbr_gid(b) > key) { nbr_gid(b + 1) = nbr_gid(b); nbr(b + 1) = nbr(b); --b; }
-          nbr_gid(b + 1) = key;
+          while (b >= begin && p.gid(nbr(b)) > key) { nbr(b + 1) = nbr(b); --b; }
           nbr(b + 1) = val;
         }
-        if (has_history) carry_history(old, carry ? old_row(i) : -1, list, begin, end);
       });
 }
 

@@ -1,7 +1,8 @@
 // Pair strategy "both": every pair in each row is evaluated from the row's
-// side (each owned pair twice, once from each side), in one kernel, with
-// nothing stored per slot but a touched flag. Suits GPUs. It owns what only
-// it needs (the flags); the histories stay in the list, always current.
+// side (each owned pair twice, once from each side), in one kernel. Suits
+// GPUs. It owns what a pair carries, one entry per slot of the list: kn,
+// the tangential history (both copies of an owned pair stay bitwise equal,
+// since both sides compute it in canonical orientation) and a touched flag.
 #pragma once
 #include "body_forces.hpp"
 #include "pair_prepare.hpp"
@@ -10,7 +11,8 @@
 namespace tumbler {
 
 // A list's rows as "both" streams them: the list's views and the strategy's
-// touched flags (1: the pair touched at the last evaluation, or the list is new).
+// per-slot kn, histories and touched flags (1: the pair touched at the last
+// evaluation, or the list is new).
 template <class Real, class Space>
 struct BothRows {
   using Mem = typename Space::memory_space;
@@ -26,13 +28,39 @@ class PairsBoth {
   using Mem = typename Space::memory_space;
   static constexpr const char* name = "both";
 
-  // After every new list (see pair_prepare.hpp).
+  // After every new list (see pair_prepare.hpp): split, kn, touched flags,
+  // and the histories carried from the old list's.
   void prepare(const Space& space, const ContactTable<Real>& table, const Particles<Real, Space>& p,
-               const NeighborList<Real, Space>& list) {
-    if (int(touched_.extent(0)) < list.n_slots)
-      touched_ = Kokkos::View<int*, Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::touched"),
-                                         list.nbr.extent(0));
-    prepare_rows<false>(space, table, p, list, touched_, Kokkos::View<int*, Mem>(), Kokkos::View<int*, Mem>());
+               const NeighborList<Real, Space>& list, const HistoryCarry<Real, Space>& carry) {
+    const std::size_t cap = list.nbr.extent(0);
+    const auto alloc = [](const char* label) { return Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string(label)); };
+    if (touched_.extent(0) < std::size_t(list.n_slots)) {
+      touched_ = Kokkos::View<int*, Mem>();  // freed first: never two copies
+      kn_ = Kokkos::View<Real*, Mem>();
+      hist_ = Kokkos::View<Real* [3], Mem>();
+      touched_ = Kokkos::View<int*, Mem>(alloc("tumbler::neighbor::touched"), cap);
+      kn_ = Kokkos::View<Real*, Mem>(alloc("tumbler::neighbor::kn"), cap);
+    }
+    if (carry.enabled && hist_.extent(0) < touched_.extent(0))
+      hist_ = Kokkos::View<Real* [3], Mem>(alloc("tumbler::neighbor::hist"), touched_.extent(0));
+    prepare_rows<false>(space, p, list, Kokkos::View<int*, Mem>(), Kokkos::View<int*, Mem>());
+    const BothRows<Real, Space> rows{list.offsets, list.split, list.nbr, kn_, hist_, touched_};
+    const bool tangential = carry.enabled;
+    Kokkos::parallel_for(
+        "tumbler::forces::prepare_both", Kokkos::RangePolicy<Space>(space, 0, list.n_rows), KOKKOS_LAMBDA(int i) {
+          for (int k = rows.offsets(i); k < rows.offsets(i + 1); ++k) {
+            const int j = rows.nbr(k);
+            const bool i_is_a = k >= rows.split(i);
+            rows.kn(k) = pair_kn(table, p, i_is_a ? i : j, i_is_a ? j : i);
+            rows.touched(k) = 1;  // a new list: what a pair left behind is cleared at its first apart step
+          }
+          if (!tangential) return;
+          carry_row(
+              carry, i, rows.offsets(i), rows.offsets(i + 1), [&](int k) { return p.gid(rows.nbr(k)); },
+              [&](int k, int q) {
+                for (int d = 0; d < 3; ++d) rows.hist(k, d) = q >= 0 ? carry.old.hist(q, d) : Real(0);
+              });
+        });
   }
 
   // f, t (pairs, walls, gravity) of every owned particle; W: lanes per batch.
@@ -41,7 +69,7 @@ class PairsBoth {
                const NeighborList<Real, Space>& list) const {
     constexpr int R = rows_per_chunk<W>();
     const int n = p.n_local;
-    const BothRows<Real, Space> rows{list.offsets, list.split, list.nbr, list.kn, list.hist, touched_};
+    const BothRows<Real, Space> rows{list.offsets, list.split, list.nbr, kn_, hist_, touched_};
     Kokkos::parallel_for(
         "tumbler::forces", Kokkos::RangePolicy<Space>(space, 0, (n + R - 1) / R), KOKKOS_LAMBDA(int chunk) {
           const int first = chunk * R, last = first + R < n ? first + R : n;
@@ -64,13 +92,33 @@ class PairsBoth {
         });
   }
 
-  // The list's histories are written as the pairs are evaluated: nothing to do.
-  void write_history(const Space&, const NeighborList<Real, Space>&) const {}
+  // The pairs' current histories by gid (each row's slots, in order).
+  PairHistories<Real, Space> histories(const Space& space, const Particles<Real, Space>& p,
+                                       const NeighborList<Real, Space>& list) const {
+    if (list.n_rows == 0 || list.n_rows != p.n_local || hist_.extent(0) == 0) return {};
+    return collect_histories<Real>(space, list.n_rows, SlotWalk{list, p, hist_});
+  }
 
   // Device bytes per slot of the list (of the capacity).
-  static std::size_t bytes_per_slot() { return entry_bytes<decltype(touched_)>(); }
+  static std::size_t bytes_per_slot(bool tangential) {
+    return entry_bytes<decltype(touched_)>() + entry_bytes<decltype(kn_)>() + (tangential ? entry_bytes<decltype(hist_)>() : 0);
+  }
 
  private:
+  // Row i's histories, slot by slot (collect_histories' walk).
+  struct SlotWalk {
+    NeighborList<Real, Space> list;
+    Particles<Real, Space> p;
+    Kokkos::View<Real* [3], Mem> hist;
+    template <class Emit>
+    KOKKOS_INLINE_FUNCTION void operator()(int i, const Emit& emit) const {
+      for (int k = list.offsets(i); k < list.offsets(i + 1); ++k) emit(p.gid(list.nbr(k)), hist(k, 0), hist(k, 1), hist(k, 2));
+    }
+  };
+
+  // per slot, the list's capacity long
+  Kokkos::View<Real*, Mem> kn_;
+  Kokkos::View<Real* [3], Mem> hist_;
   Kokkos::View<int*, Mem> touched_;
 };
 

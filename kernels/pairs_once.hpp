@@ -7,9 +7,9 @@
 // lower part go to the row's own slot. A second kernel sums the lower part of
 // each row from its slots and adds the upper part: bitwise the same forces as
 // "both" with half the contact evaluations, and only half of each row
-// streamed per step. Suits CPUs. It owns everything only it needs; the
-// canonical histories live in its packed pairs while it steps, and
-// write_history puts them back into the list (both slots of each pair).
+// streamed per step. Suits CPUs. It owns what a pair carries (kn, the
+// tangential history), once per pair: in its packed canonical pairs, and
+// for the lower-gid ghosts in a small packed list of their own.
 #pragma once
 #include "body_forces.hpp"
 #include "pair_prepare.hpp"
@@ -34,29 +34,44 @@ struct CanonicalPairs {
   int n_pairs = 0;
 };
 
+// The pairs of each row with a lower-gid ghost (few: at the periodic seam or
+// a slab face), which the row evaluates itself with the ghost as "a": the
+// list slot, kn and the history of each, packed row by row.
+template <class Real, class Space>
+struct GhostPairs {
+  using Mem = typename Space::memory_space;
+  Kokkos::View<int*, Mem> offsets;    // n_rows + 1
+  Kokkos::View<int*, Mem> slot;       // the pair's slot in the list
+  Kokkos::View<Real*, Mem> kn;
+  Kokkos::View<Real* [3], Mem> hist;
+};
+
 template <class Real, class Space>
 class PairsOnce {
  public:
   using Mem = typename Space::memory_space;
   static constexpr const char* name = "once";
 
-  // After every new list (see pair_prepare.hpp): mirrors, then the packing.
+  // After every new list (see pair_prepare.hpp): mirrors, then the packing,
+  // with the histories carried from the old list's.
   void prepare(const Space& space, const ContactTable<Real>& table, const Particles<Real, Space>& p,
-               const NeighborList<Real, Space>& list) {
-    if (int(mirror_.extent(0)) < list.n_slots)
+               const NeighborList<Real, Space>& list, const HistoryCarry<Real, Space>& carry) {
+    if (int(mirror_.extent(0)) < list.n_slots) {
+      mirror_ = Kokkos::View<int*, Mem>();  // freed first: never two copies
       mirror_ = Kokkos::View<int*, Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::mirror"),
                                         list.nbr.extent(0));
+    }
     if (int(row_out_.extent(0)) < list.n_rows) {
       const auto rows = list.offsets.extent(0);
-      row_out_ = Kokkos::View<Real* [6], Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::row_out"), rows);
-      lower_ghosts_ =
-          Kokkos::View<int*, Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::lower_ghosts"), rows);
-      pairs_.offsets = Kokkos::View<int*, Mem>(
-          Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::canonical::offsets"), rows);
+      const auto alloc = [](const char* label) { return Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string(label)); };
+      row_out_ = Kokkos::View<Real* [6], Mem>(alloc("tumbler::neighbor::row_out"), rows);
+      lower_ghosts_ = Kokkos::View<int*, Mem>(alloc("tumbler::neighbor::lower_ghosts"), rows);
+      pairs_.offsets = Kokkos::View<int*, Mem>(alloc("tumbler::neighbor::canonical::offsets"), rows);
       pairs_.split = pairs_.offsets;
+      ghosts_.offsets = Kokkos::View<int*, Mem>(alloc("tumbler::neighbor::ghost_pairs::offsets"), rows);
     }
-    prepare_rows<true>(space, table, p, list, Kokkos::View<int*, Mem>(), mirror_, lower_ghosts_);
-    pack(space, list);
+    prepare_rows<true>(space, p, list, mirror_, lower_ghosts_);
+    pack(space, table, p, list, carry);
   }
 
   // f, t (pairs, walls, gravity) of every owned particle; W: lanes per batch.
@@ -67,9 +82,8 @@ class PairsOnce {
     const int n = p.n_local;
     const auto out = pair_out_;
     const auto upper_sum = row_out_;
-    const auto mirror = mirror_;
-    const auto lower_ghosts = lower_ghosts_;
     const CanonicalPairs<Real, Space> pairs = pairs_;
+    const GhostPairs<Real, Space> ghosts = ghosts_;
     Kokkos::parallel_for(
         "tumbler::forces::pairs", Kokkos::RangePolicy<Space>(space, 0, (n + R - 1) / R), KOKKOS_LAMBDA(int chunk) {
           const int first = chunk * R, last = first + R < n ? first + R : n;
@@ -77,19 +91,19 @@ class PairsOnce {
           // one at a time from the full list; summed by the second kernel from
           // the row's own slot
           for (int r = first; r < last; ++r)
-            for (int k = list.offsets(r); lower_ghosts(r) > 0 && k < list.split(r); ++k) {
-              if (mirror(k) >= 0) continue;  // the partner's thread does this pair
+            for (int q = ghosts.offsets(r); q < ghosts.offsets(r + 1); ++q) {
+              const int k = ghosts.slot(q);
               const int slot = k - pairs.offsets(r);
               const PairGeometry<Real> geo = pair_geometry(prm.length, p, list, r, k, false);
               if (!geo.touching) {
-                drop_history<Model>(list, k);
+                drop_history<Model>(ghosts, q);
                 for (int c = 0; c < 6; ++c) out(slot, c) = 0;
                 continue;
               }
               PairBatch<Real, 1> g{};
-              load_pair<Model>(prm, p, list, geo, k, false, g, 0);
+              load_pair<Model>(prm, p, ghosts, geo, q, false, g, 0);
               contact_lanes<Model>(g, prm);
-              store_history<Model>(list, g, 0, k);
+              store_history<Model>(ghosts, g, 0, q);
               const LaneOutcome<Real, 1> o(g, 0);
               out(slot, 0) = o.f_i.x; out(slot, 1) = o.f_i.y; out(slot, 2) = o.f_i.z;
               out(slot, 3) = o.t_i.x; out(slot, 4) = o.t_i.y; out(slot, 5) = o.t_i.z;
@@ -129,49 +143,44 @@ class PairsOnce {
         });
   }
 
-  // Copy each canonical pair's history to its slot in the list and, for an
-  // owned partner, to the reverse slot (before a rebuild carries histories,
-  // or a snapshot saves them). Lower-gid ghost pairs keep theirs in the list.
-  void write_history(const Space& space, const NeighborList<Real, Space>& list) const {
-    if (list.n_rows == 0 || list.hist.extent(0) == 0 || pairs_.hist.extent(0) == 0) return;
-    const CanonicalPairs<Real, Space> pairs = pairs_;
-    const auto mirror = mirror_;
-    Kokkos::parallel_for(
-        "tumbler::forces::sync_list_history", Kokkos::RangePolicy<Space>(space, 0, list.n_rows), KOKKOS_LAMBDA(int i) {
-          for (int k = list.split(i), h = pairs.offsets(i); k < list.offsets(i + 1); ++k, ++h) {
-            const int m = mirror(k);
-            for (int d = 0; d < 3; ++d) {
-              list.hist(k, d) = pairs.hist(h, d);
-              if (m >= 0) list.hist(m, d) = pairs.hist(h, d);
-            }
-          }
-        });
+  // The pairs' current histories by gid, each row's slots in order: a
+  // canonical pair's from its packed pair (the row's own for its upper slots,
+  // the partner's for an owned lower one), a lower ghost's from GhostPairs.
+  PairHistories<Real, Space> histories(const Space& space, const Particles<Real, Space>& p,
+                                       const NeighborList<Real, Space>& list) const {
+    if (list.n_rows == 0 || list.n_rows != p.n_local || pairs_.hist.extent(0) == 0) return {};
+    return collect_histories<Real>(space, list.n_rows, SlotWalk{list, p, mirror_, pairs_, ghosts_});
   }
 
   // Device bytes per slot of the list (of the capacity): its mirror, and
   // for half the slots a packed pair, for the other half a partner's share.
-  static std::size_t bytes_per_slot() {
+  // (The lower-gid ghost pairs, a few per cent of the slots, are left out.)
+  static std::size_t bytes_per_slot(bool tangential) {
     using C = CanonicalPairs<Real, Space>;
     const std::size_t pair = entry_bytes<decltype(C::nbr)>() + entry_bytes<decltype(C::kn)>() +
-                             entry_bytes<decltype(C::hist)>() + entry_bytes<decltype(C::target)>() +
+                             (tangential ? entry_bytes<decltype(C::hist)>() : 0) + entry_bytes<decltype(C::target)>() +
                              entry_bytes<decltype(C::touched)>();
     return entry_bytes<decltype(mirror_)>() + (pair + entry_bytes<decltype(pair_out_)>()) / 2;
   }
   static std::size_t bytes_per_row() {
     return entry_bytes<decltype(row_out_)>() + entry_bytes<decltype(lower_ghosts_)>() +
-           entry_bytes<decltype(CanonicalPairs<Real, Space>::offsets)>();
+           entry_bytes<decltype(CanonicalPairs<Real, Space>::offsets)>() + entry_bytes<decltype(GhostPairs<Real, Space>::offsets)>();
   }
 
-  // The canonical pairs packed row by row, with their current histories and,
-  // for owned partners, where in the packed lower slots (pair_out) the
-  // partner's share goes. Needs split and mirror. (Public: CUDA allows
-  // no device lambda in a private member function.)
-  void pack(const Space& space, const NeighborList<Real, Space>& list) {
+  // The canonical pairs packed row by row, with kn, the histories carried
+  // from the old list's and, for owned partners, where in the packed lower
+  // slots (pair_out) the partner's share goes; the lower-gid ghost pairs
+  // likewise. Needs split and mirror. (Public: CUDA allows no device lambda
+  // in a private member function.)
+  void pack(const Space& space, const ContactTable<Real>& table, const Particles<Real, Space>& p,
+            const NeighborList<Real, Space>& list, const HistoryCarry<Real, Space>& carry) {
     const auto offsets = list.offsets;
     const auto split = list.split;
     const auto c_offsets = pairs_.offsets;
+    const auto g_offsets = ghosts_.offsets;
+    const auto lower_ghosts = lower_ghosts_;
     const int n_rows = list.n_rows;
-    int n_pairs = 0;
+    int n_pairs = 0, n_ghost_pairs = 0;
     Kokkos::parallel_scan(
         "tumbler::forces::count_canonical", Kokkos::RangePolicy<Space>(space, 0, n_rows + 1),
         KOKKOS_LAMBDA(int i, int& sum, bool final) {
@@ -179,41 +188,105 @@ class PairsOnce {
           if (i < n_rows) sum += offsets(i + 1) - split(i);
         },
         n_pairs);
+    Kokkos::parallel_scan(
+        "tumbler::forces::count_ghost_pairs", Kokkos::RangePolicy<Space>(space, 0, n_rows + 1),
+        KOKKOS_LAMBDA(int i, int& sum, bool final) {
+          if (final) g_offsets(i) = sum;
+          if (i < n_rows) sum += lower_ghosts(i);
+        },
+        n_ghost_pairs);
     pairs_.n_pairs = n_pairs;
     const int n_lower = list.n_slots - n_pairs;
-    if (int(pairs_.nbr.extent(0)) < n_pairs) {
-      const int cap = n_pairs + n_pairs / 4 + 64;
-      const auto alloc = [](const char* label) { return Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string(label)); };
+    const bool tangential = carry.enabled;
+    const auto alloc = [](const char* label) { return Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string(label)); };
+    if (int(pairs_.nbr.extent(0)) < n_pairs || (tangential && pairs_.hist.extent(0) < pairs_.nbr.extent(0))) {
+      const int cap = std::max(n_pairs + n_pairs / 4 + 64, int(pairs_.nbr.extent(0)));
+      pairs_ = CanonicalPairs<Real, Space>{pairs_.offsets, pairs_.split, {}, {}, {}, {}, {}, 0};  // freed first
       pairs_.nbr = Kokkos::View<int*, Mem>(alloc("tumbler::neighbor::canonical::nbr"), cap);
       pairs_.kn = Kokkos::View<Real*, Mem>(alloc("tumbler::neighbor::canonical::kn"), cap);
-      pairs_.hist = Kokkos::View<Real* [3], Mem>(alloc("tumbler::neighbor::canonical::hist"), cap);
+      if (tangential) pairs_.hist = Kokkos::View<Real* [3], Mem>(alloc("tumbler::neighbor::canonical::hist"), cap);
       pairs_.target = Kokkos::View<int*, Mem>(alloc("tumbler::neighbor::canonical::target"), cap);
       pairs_.touched = Kokkos::View<int*, Mem>(alloc("tumbler::neighbor::canonical::touched"), cap);
+      pairs_.n_pairs = n_pairs;
     }
-    if (int(pair_out_.extent(0)) < n_lower)
-      pair_out_ = Kokkos::View<Real* [6], Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::pair_out"),
-                                               n_lower + n_lower / 4 + 64);
+    if (int(ghosts_.slot.extent(0)) < n_ghost_pairs) {
+      const int cap = n_ghost_pairs + n_ghost_pairs / 4 + 16;
+      ghosts_.slot = Kokkos::View<int*, Mem>(alloc("tumbler::neighbor::ghost_pairs::slot"), cap);
+      ghosts_.kn = Kokkos::View<Real*, Mem>(alloc("tumbler::neighbor::ghost_pairs::kn"), cap);
+      if (tangential) ghosts_.hist = Kokkos::View<Real* [3], Mem>(alloc("tumbler::neighbor::ghost_pairs::hist"), cap);
+    }
+    if (int(pair_out_.extent(0)) < n_lower) {
+      pair_out_ = Kokkos::View<Real* [6], Mem>();
+      pair_out_ = Kokkos::View<Real* [6], Mem>(alloc("tumbler::neighbor::pair_out"), n_lower + n_lower / 4 + 64);
+    }
     const NeighborList<Real, Space> full = list;
     const CanonicalPairs<Real, Space> packed = pairs_;
+    const GhostPairs<Real, Space> ghosts = ghosts_;
     const auto mirror = mirror_;
-    const bool has_hist = list.hist.extent(0) > 0;
     Kokkos::parallel_for(
         "tumbler::forces::pack_canonical", Kokkos::RangePolicy<Space>(space, 0, n_rows), KOKKOS_LAMBDA(int i) {
-          for (int k = full.split(i), h = packed.offsets(i); k < full.offsets(i + 1); ++k, ++h) {
+          const int lower_end = full.split(i), row_end = full.offsets(i + 1);
+          int g = ghosts.offsets(i);
+          for (int k = full.offsets(i); k < row_end; ++k) {
             const int j = full.nbr(k), m = mirror(k);
-            packed.nbr(h) = j;
-            packed.kn(h) = full.kn(k);
-            for (int d = 0; d < 3; ++d) packed.hist(h, d) = has_hist ? full.hist(k, d) : Real(0);
-            packed.target(h) = m >= 0 ? m - packed.offsets(j) : -1;  // j's lower slot m, packed
-            packed.touched(h) = 1;  // new layout: the partner's slot holds nothing yet
+            if (k >= lower_end) {
+              const int h = packed.offsets(i) + (k - lower_end);
+              packed.nbr(h) = j;
+              packed.kn(h) = pair_kn(table, p, i, j);
+              packed.target(h) = m >= 0 ? m - packed.offsets(j) : -1;  // j's lower slot m, packed
+              packed.touched(h) = 1;  // new layout: the partner's slot holds nothing yet
+            } else if (m < 0) {  // a lower-gid ghost: this row evaluates it, the ghost as "a"
+              ghosts.slot(g) = k;
+              ghosts.kn(g) = pair_kn(table, p, j, i);
+              ++g;
+            }
           }
+          if (!tangential) return;
+          g = ghosts.offsets(i);
+          carry_row(
+              carry, i, full.offsets(i), row_end, [&](int k) { return p.gid(full.nbr(k)); },
+              [&](int k, int q) {
+                Real h3[3] = {0, 0, 0};
+                if (q >= 0)
+                  for (int d = 0; d < 3; ++d) h3[d] = carry.old.hist(q, d);
+                if (k >= lower_end) {
+                  const int h = packed.offsets(i) + (k - lower_end);
+                  for (int d = 0; d < 3; ++d) packed.hist(h, d) = h3[d];
+                } else if (mirror(k) < 0) {
+                  for (int d = 0; d < 3; ++d) ghosts.hist(g, d) = h3[d];
+                  ++g;
+                }
+              });
         });
   }
 
  private:
+  // Row i's histories, slot by slot (collect_histories' walk).
+  struct SlotWalk {
+    NeighborList<Real, Space> list;
+    Particles<Real, Space> p;
+    Kokkos::View<int*, Mem> mirror;
+    CanonicalPairs<Real, Space> pairs;
+    GhostPairs<Real, Space> ghosts;
+    template <class Emit>
+    KOKKOS_INLINE_FUNCTION void operator()(int i, const Emit& emit) const {
+      int g = ghosts.offsets(i);
+      const int lower_end = list.split(i);
+      for (int k = list.offsets(i); k < list.offsets(i + 1); ++k) {
+        const int j = list.nbr(k), m = mirror(k);
+        int h = -1;
+        if (k >= lower_end) h = pairs.offsets(i) + (k - lower_end);
+        else if (m >= 0) h = pairs.offsets(j) + (m - list.split(j));  // the partner's packed pair
+        if (h >= 0) emit(p.gid(j), pairs.hist(h, 0), pairs.hist(h, 1), pairs.hist(h, 2));
+        else { emit(p.gid(j), ghosts.hist(g, 0), ghosts.hist(g, 1), ghosts.hist(g, 2)); ++g; }
+      }
+    }
+  };
+
   Kokkos::View<int*, Mem> mirror_;        // per slot: the reverse pair's slot in the neighbor's row, -1 for ghosts
   Kokkos::View<int*, Mem> lower_ghosts_;  // per row: how many of its lower-gid neighbors are ghosts
   CanonicalPairs<Real, Space> pairs_;     // the pairs each row evaluates, packed
+  GhostPairs<Real, Space> ghosts_;        // and its lower-gid ghost pairs
   Kokkos::View<Real* [6], Mem> pair_out_; // per lower slot, packed (slot k of row i at k - pairs_.offsets(i)):
                                           // force and torque on the row's particle
   Kokkos::View<Real* [6], Mem> row_out_;  // per row: the same summed over the neighbors with higher gids

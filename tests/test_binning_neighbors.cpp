@@ -117,21 +117,21 @@ TEMPLATE_LIST_TEST_CASE("neighbor list equals a brute-force search with periodic
   const CellGrid<double> grid = z_order ? z_ordered(rows) : rows;
   Bins<TestType> bins;
   bin_particles(TestType(), grid, length, p, p.n_total(), bins);
-  NeighborList<double, TestType> none, list;
-  Kokkos::View<int*, typename TestType::memory_space> old_row("old_row", n);
-  build_neighbor_list(TestType(), NeighborSearch<double, TestType>{grid, bins, length, skin}, p,
-                      HistoryCarry<double, TestType>{none, old_row, true}, list);
+  NeighborList<double, TestType> list;
+  build_neighbor_list(TestType(), NeighborSearch<double, TestType>{grid, bins, length, skin}, p, list);
 
   auto hx = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.x);
   auto hr = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.radius);
   auto hg = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.gid);
   auto off = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.offsets);
-  auto ngid = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.nbr_gid);
+  auto nbr = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.nbr);
+  std::vector<GlobalId> ngid(list.n_slots);
+  for (int k = 0; k < list.n_slots; ++k) ngid[k] = hg(nbr(k));
   std::set<std::pair<GlobalId, GlobalId>> mine, ref;
   for (int i = 0; i < n; ++i) {
     for (int k = off(i); k < off(i + 1); ++k) {
-      mine.insert({hg(i), ngid(k)});
-      if (k > off(i)) CHECK(ngid(k - 1) < ngid(k));  // rows sorted by global id
+      mine.insert({hg(i), ngid[k]});
+      if (k > off(i)) CHECK(ngid[k - 1] < ngid[k]);  // rows sorted by global id
     }
     for (int j = 0; j < n; ++j) {
       if (j == i) continue;

@@ -86,19 +86,21 @@ std::vector<double> forces_with_lanes(const Simulation<double, Space>& sim, bool
   ForceParams<double> prm = sim.force_params();
   if (per_species) prm.table.uniform_pairs = false;
   const auto& p = sim.particles();
-  (void)sim.snapshot();  // brings the list's histories up to date
   NeighborList<double, Space> list = sim.neighbor_list();
-  list.hist = clone(list.hist);
-  list.kn = clone(list.kn);
   list.split = clone(list.split);
+  // the fresh strategy carries the simulation's current histories, rows in place
+  Kokkos::View<int*, typename Space::memory_space> same_row("same_row", p.n_local);
+  const auto rows = Kokkos::create_mirror_view(same_row);
+  for (int i = 0; i < p.n_local; ++i) rows(i) = i;
+  Kokkos::deep_copy(same_row, rows);
   PairStrategy<double, Space> pairs = make_pair_strategy<double, Space>(sim.pairs_once());
-  prepare_pairs(Space(), prm.table, p, list, pairs);
+  prepare_pairs(Space(), prm.table, p, list, HistoryCarry<double, Space>{sim.pair_histories(), same_row, true}, pairs);
   using History = Kokkos::View<double* [3], typename Space::memory_space>;
   const std::vector<History> walls = {p.hist_cyl, p.hist_end_lo, p.hist_end_hi};
   std::vector<History> before;
   for (const auto& h : walls) before.push_back(clone(h));
   std::visit([&](const auto& s) { s.template compute<Model, W>(Space(), prm, p, list); }, pairs);
-  write_list_history(Space(), list, pairs);
+  const PairHistories<double, Space> after = pair_histories(Space(), p, list, pairs);
   Kokkos::fence();
   std::vector<double> out;
   const auto f = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.f);
@@ -110,7 +112,9 @@ std::vector<double> forces_with_lanes(const Simulation<double, Space>& sim, bool
     for (int k = 0; k < used && std::size_t(k) < h.extent(0); ++k)
       for (int d = 0; d < 3; ++d) out.push_back(h(k, d));
   };
-  push(list.hist, list.n_slots);
+  push(after.hist, after.n_slots);
+  const auto gids = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), after.nbr_gid);
+  for (int k = 0; k < after.n_slots; ++k) out.push_back(double(gids(k)));
   for (const auto& h : walls) push(h, p.n_local);
   for (std::size_t q = 0; q < walls.size(); ++q) Kokkos::deep_copy(walls[q], before[q]);
   return out;

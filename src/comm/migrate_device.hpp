@@ -30,12 +30,11 @@ class DeviceMigration {
   // rank's slab to the rank that owns it. `list` holds the current pair
   // histories (gid-sorted rows, one per owned particle, or no rows before
   // the first build); when particles moved it is replaced by their histories
-  // in the new particle order (offsets, nbr_gid and hist only: the "old"
-  // list the rebuild carries histories from). Between two regular rebuilds
+  // in the new particle order, which the rebuild carries them from. Between two regular rebuilds
   // only a neighbor slab can be the new owner, and a longer jump is an error
   // naming the particle; after the bounds moved (any_rank) any rank can be.
   // Returns the number of particles this rank sent and received.
-  long migrate(const Slabs& slabs, Particles<Real, Space>& p, NeighborList<Real, Space>& list, bool tangential,
+  long migrate(const Slabs& slabs, Particles<Real, Space>& p, PairHistories<Real, Space>& list, bool tangential,
                bool end_walls, bool any_rank, bool gpu_aware) {
     const Space space;
     const int n = p.n_local, ranks = slabs.size, me = slabs.rank;
@@ -140,7 +139,7 @@ class DeviceMigration {
 
   // leavers in destination-rank order, index order within a rank; stayers in index order
   void pack(const Space& space, const Slabs& slabs, const Particles<Real, Space>& p,
-            const NeighborList<Real, Space>& list, bool rows, bool end_walls, const std::vector<int>& send, int n_send,
+            const PairHistories<Real, Space>& list, bool rows, bool end_walls, const std::vector<int>& send, int n_send,
             int slots_send) {
     const int n = p.n_local, me = slabs.rank;
     grow(leaver_, std::size_t(n_send));
@@ -236,7 +235,7 @@ class DeviceMigration {
   }
 
   // stayers first (their order kept), then the arrivals; the history rows follow
-  void unpack(const Space& space, Particles<Real, Space>& p, NeighborList<Real, Space>& list, bool rows,
+  void unpack(const Space& space, Particles<Real, Space>& p, PairHistories<Real, Space>& list, bool rows,
               bool end_walls, int n_stay, int n_recv, bool tangential) {
     const int n_new = n_stay + n_recv;
     if (n_stay < p.n_local) {  // someone left: close the gaps (pack listed the stayers)
@@ -271,7 +270,7 @@ class DeviceMigration {
       }
     });
     // the history rows in the new order
-    NeighborList<Real, Space> moved;
+    PairHistories<Real, Space> moved;
     moved.n_rows = n_new;
     moved.offsets = View<int*>("tumbler::migrate::offsets", n_new + 1);
     const auto new_off = moved.offsets;

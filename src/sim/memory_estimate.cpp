@@ -39,16 +39,19 @@ MemoryEstimate estimate(const Scene& s, double n) {
   using List = NeighborList<Real, Space>;
   m.particles = entries * double(Particles<Real, Space>::bytes_per_entry(!s.periodic));
   const auto list_bytes = [&](double n_slots) {
-    return n_slots * double(List::bytes_per_slot(s.tangential)) + rows * double(List::bytes_per_row());
+    return n_slots * double(List::bytes_per_slot()) + rows * double(List::bytes_per_row());
   };
   const bool once = evaluates_pairs_once<Space>(s.pair_evaluation);
   const auto strategy_bytes = [&](double n_slots) {
-    return once ? n_slots * double(PairsOnce<Real, Space>::bytes_per_slot()) +
+    return once ? n_slots * double(PairsOnce<Real, Space>::bytes_per_slot(s.tangential)) +
                       rows * double(PairsOnce<Real, Space>::bytes_per_row())
-                : n_slots * double(PairsBoth<Real, Space>::bytes_per_slot());
+                : n_slots * double(PairsBoth<Real, Space>::bytes_per_slot(s.tangential));
   };
-  // the list and the spare the next build fills (carrying histories from the first)
-  m.neighbor_lists = 2 * list_bytes(slots);
+  // the list, and at each rebuild the pair histories it carries from (at
+  // most one per slot: a bound, since only the pairs with a history are kept)
+  using Histories = PairHistories<Real, Space>;
+  const double histories = s.tangential ? slots * double(Histories::bytes_per_slot()) + rows * double(Histories::bytes_per_row()) : 0;
+  m.neighbor_lists = list_bytes(slots) + histories;
   m.pair_strategy = strategy_bytes(slots);
   const double restart_slots = growth * n * neighbors_in_packing(s, s.fill_packing, 2 * s.skin);
   m.restart_extra = list_bytes(restart_slots) - list_bytes(slots) + strategy_bytes(restart_slots) - strategy_bytes(slots);

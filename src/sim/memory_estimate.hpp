@@ -15,7 +15,7 @@ struct MemoryEstimate {
   // bytes, for all the particles
   double particles = 0, neighbor_lists = 0, pair_strategy = 0, search = 0;
   // what a restart adds: its first list reaches twice the skin, and the
-  // first regular rebuild fills the spare while that list still lives
+  // lists after it keep that list's capacity
   double restart_extra = 0;
   double total() const { return particles + neighbor_lists + pair_strategy + search; }
   double after_restart() const { return total() + restart_extra; }

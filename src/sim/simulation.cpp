@@ -86,9 +86,9 @@ void Simulation<Real, ExecSpace>::load_snapshot(const StateSnapshot& s) {
   step_ = s.step;
   wall_angle_ = s.wall_angle;
   n_rebuilds_ = s.n_rebuilds;
-  // The saved contact history becomes the "old" list, rows in saved order.
+  // The saved pair histories, rows in saved order, for the first build.
   using Mem = typename Space::memory_space;
-  NeighborList<Real, Space> saved;
+  PairHistories<Real, Space> saved;
   saved.n_rows = n;
   saved.n_slots = int(s.list_gid.size());
   saved.offsets = Kokkos::View<int*, Mem>("tumbler::saved::offsets", n + 1);
@@ -101,7 +101,7 @@ void Simulation<Real, ExecSpace>::load_snapshot(const StateSnapshot& s) {
   for (std::size_t k = 0; k < s.list_gid.size(); ++k) hg(k) = s.list_gid[k];
   Kokkos::deep_copy(saved.nbr_gid, hg);
   if (!s.list_gid.empty()) to_device3(saved.hist, s.list_hist, s.list_gid.size());
-  list_ = saved;
+  restored_ = saved;
 }
 
 template <class Real, class ExecSpace>
@@ -136,8 +136,10 @@ void Simulation<Real, ExecSpace>::rebuild(const RebuildOptions& how) {
   const Real length = Real(scene_.length);
   const Real range = Real(scene_.interaction_range(double(build_skin)));
   const bool migrating = how.wrap && slabs_.distributed();
-  // the strategy's histories into the list, before rows move
-  if (scene_.tangential) write_list_history(space, list_, pairs_);
+  // the pair histories by gid, before rows move (a restart's first build: the checkpoint's)
+  PairHistories<Real, Space> histories = restored_;
+  restored_ = PairHistories<Real, Space>();
+  if (scene_.tangential && histories.n_rows == 0) histories = pair_histories();
   timed("rebuild::wrap_reorder", [&] {
     if (how.wrap && scene_.periodic) wrap_axial(space, length, p_);
   });
@@ -150,7 +152,7 @@ void Simulation<Real, ExecSpace>::rebuild(const RebuildOptions& how) {
         for (std::size_t i = 0; i < x.size(); i += 3) xs.push_back(x[i]);
         slabs_.bounds = balanced_bounds(slabs_, xs, scene_.interaction_range(2 * scene_.skin));
       }
-      n_migrated_ = migration_.migrate(slabs_, p_, list_, scene_.tangential, !scene_.periodic, rebalance,
+      n_migrated_ = migration_.migrate(slabs_, p_, histories, scene_.tangential, !scene_.periodic, rebalance,
                                        scene_.gpu_aware_mpi);
     });
   }
@@ -182,10 +184,9 @@ void Simulation<Real, ExecSpace>::rebuild(const RebuildOptions& how) {
   });
   timed("rebuild::bin", [&] { bin_particles(space, grid, length, p_, p_.n_total(), bins_); });
   timed("rebuild::neighbor", [&] {
-    build_neighbor_list(space, NeighborSearch<Real, Space>{grid, bins_, length, build_skin}, p_,
-                        HistoryCarry<Real, Space>{list_, old_row_, scene_.tangential}, spare_);
-    std::swap(list_, spare_);
-    prepare_pairs(space, params_.table, p_, list_, pairs_);
+    build_neighbor_list(space, NeighborSearch<Real, Space>{grid, bins_, length, build_skin}, p_, list_);
+    prepare_pairs(space, params_.table, p_, list_, HistoryCarry<Real, Space>{histories, old_row_, scene_.tangential},
+                  pairs_);
     set_wall_stiffness(space, params_.table, p_);
   });
   if (how.reset_build_positions) save_build_positions(space, p_);
@@ -331,7 +332,6 @@ StateSnapshot Simulation<Real, ExecSpace>::snapshot() const {
   s.wall_angle = wall_angle_;
   s.n_rebuilds = n_rebuilds_;
   const int n = p_.n_local;
-  if (scene_.tangential) write_list_history(Space(), list_, pairs_);
   auto& hp = s.particles;
   hp.x = to_host3(p_.x, n);
   hp.v = to_host3(p_.v, n);
@@ -352,25 +352,16 @@ StateSnapshot Simulation<Real, ExecSpace>::snapshot() const {
     s.list_offsets.assign(std::size_t(n) + 1, 0);
     return s;
   }
-  auto off = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list_.offsets);
-  s.list_offsets.assign(off.data(), off.data() + n + 1);
-  if (scene_.tangential && list_.n_slots > 0) {
-    auto lg = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list_.nbr_gid);
-    auto lh = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list_.hist);
-    // keep only touching pairs (non-zero history): the rest carries nothing
-    std::vector<int> offsets(1, 0);
-    for (int i = 0; i < n; ++i) {
-      for (int k = off(i); k < off(i + 1); ++k) {
-        if (lh(k, 0) == 0 && lh(k, 1) == 0 && lh(k, 2) == 0) continue;
-        s.list_gid.push_back(lg(k));
-        for (int d = 0; d < 3; ++d) s.list_hist.push_back(lh(k, d));
-      }
-      offsets.push_back(int(s.list_gid.size()));
-    }
-    s.list_offsets = offsets;
-  } else {
+  const PairHistories<Real, Space> h = pair_histories();
+  if (!scene_.tangential || h.n_rows == 0) {
     s.list_offsets.assign(std::size_t(n) + 1, 0);
+    return s;
   }
+  auto off = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), h.offsets);
+  s.list_offsets.assign(off.data(), off.data() + n + 1);
+  auto gid = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), h.nbr_gid);
+  s.list_gid.assign(gid.data(), gid.data() + h.n_slots);
+  s.list_hist = to_host3(h.hist, h.n_slots);
   return s;
 }
 

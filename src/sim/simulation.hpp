@@ -103,6 +103,8 @@ class Simulation {
   const StageTimes& stage_times() const { return times_; }
   const Particles<Real, Space>& particles() const { return p_; }
   const NeighborList<Real, Space>& neighbor_list() const { return list_; }
+  // the current pair histories by gid (what a snapshot saves), on the device
+  PairHistories<Real, Space> pair_histories() const { return tumbler::pair_histories(Space(), p_, list_, pairs_); }
   const PairStrategy<Real, Space>& pair_strategy() const { return pairs_; }
   bool pairs_once() const { return std::holds_alternative<PairsOnce<Real, Space>>(pairs_); }
   const ForceParams<Real>& force_params() const { return params_; }  // as of the last force evaluation
@@ -133,7 +135,8 @@ class Simulation {
   DeviceMigration<Real, Space> migration_;  // particles that change slab, at rebuilds
   long n_migrated_ = 0;
   Bins<Space> bins_, order_bins_;
-  NeighborList<Real, Space> list_, spare_;
+  NeighborList<Real, Space> list_;
+  PairHistories<Real, Space> restored_;  // a checkpoint's pair histories, until the first build carries them
   PairStrategy<Real, Space> pairs_;  // owns what its way of evaluating the pairs needs
   Kokkos::View<int*, typename Space::memory_space> old_row_;
   long step_ = 0;
