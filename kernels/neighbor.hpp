@@ -107,6 +107,15 @@ KOKKOS_INLINE_FUNCTION void for_each_candidate(const CellGrid<Real>& g, const Bi
   }
 }
 
+// Capacity of the per-slot and per-pair buffers: the need plus a quarter.
+// A buffer is resized when it is too small, or when it holds more than 1.25
+// times that capacity (as after a restart, whose first list reaches twice
+// the skin: 1.4 to 1.7 times the slots of the lists after it).
+inline int capacity_for(int need) { return need + need / 4 + 64; }
+inline bool should_resize(std::size_t extent, int need) {
+  return extent < std::size_t(need) || double(extent) > 1.25 * double(capacity_for(need));
+}
+
 // Where a build looks: particles binned on `grid`, pairs within `skin` of
 // touching, positions taken modulo the period `length` (periodic images are
 // ghost particles).
@@ -148,8 +157,8 @@ void build_neighbor_list(const Space& space, const NeighborSearch<Real, Space>& 
         if (final) offsets(i) = acc;
       },
       total);
-  if (int(out.nbr.extent(0)) < total) {
-    const int cap = total + total / 4 + 64;
+  if (should_resize(out.nbr.extent(0), total)) {
+    const int cap = capacity_for(total);
     out.nbr = Kokkos::View<int*, Mem>();  // freed first: a list that grows never holds two copies
     out.nbr = Kokkos::View<int*, Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::nbr"), cap);
   }

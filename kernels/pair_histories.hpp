@@ -5,7 +5,8 @@
 // so leaving it out changes no bit. This is what a rebuild carries
 // histories from, what migration moves with its particles and what a
 // checkpoint saves. It is made at each rebuild and freed after it, so a
-// run holds one neighbor list, not two (docs/performance.md, "Memory").
+// run holds one neighbor list, not two (docs/architecture.md, "Pair
+// strategies").
 #pragma once
 #include <cstring>
 

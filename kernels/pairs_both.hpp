@@ -22,6 +22,19 @@ struct BothRows {
   Kokkos::View<int*, Mem> touched;
 };
 
+// Row i's histories, slot by slot (collect_histories' walk; at namespace
+// scope: CUDA allows no private type in a device lambda's captures).
+template <class Real, class Space>
+struct BothSlotWalk {
+  NeighborList<Real, Space> list;
+  Particles<Real, Space> p;
+  Kokkos::View<Real* [3], typename Space::memory_space> hist;
+  template <class Emit>
+  KOKKOS_INLINE_FUNCTION void operator()(int i, const Emit& emit) const {
+    for (int k = list.offsets(i); k < list.offsets(i + 1); ++k) emit(p.gid(list.nbr(k)), hist(k, 0), hist(k, 1), hist(k, 2));
+  }
+};
+
 template <class Real, class Space>
 class PairsBoth {
  public:
@@ -34,7 +47,7 @@ class PairsBoth {
                const NeighborList<Real, Space>& list, const HistoryCarry<Real, Space>& carry) {
     const std::size_t cap = list.nbr.extent(0);
     const auto alloc = [](const char* label) { return Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string(label)); };
-    if (touched_.extent(0) < std::size_t(list.n_slots)) {
+    if (touched_.extent(0) != cap) {  // the list's capacity
       touched_ = Kokkos::View<int*, Mem>();  // freed first: never two copies
       kn_ = Kokkos::View<Real*, Mem>();
       hist_ = Kokkos::View<Real* [3], Mem>();
@@ -96,7 +109,7 @@ class PairsBoth {
   PairHistories<Real, Space> histories(const Space& space, const Particles<Real, Space>& p,
                                        const NeighborList<Real, Space>& list) const {
     if (list.n_rows == 0 || list.n_rows != p.n_local || hist_.extent(0) == 0) return {};
-    return collect_histories<Real>(space, list.n_rows, SlotWalk{list, p, hist_});
+    return collect_histories<Real>(space, list.n_rows, BothSlotWalk<Real, Space>{list, p, hist_});
   }
 
   // Device bytes per slot of the list (of the capacity).
@@ -105,17 +118,6 @@ class PairsBoth {
   }
 
  private:
-  // Row i's histories, slot by slot (collect_histories' walk).
-  struct SlotWalk {
-    NeighborList<Real, Space> list;
-    Particles<Real, Space> p;
-    Kokkos::View<Real* [3], Mem> hist;
-    template <class Emit>
-    KOKKOS_INLINE_FUNCTION void operator()(int i, const Emit& emit) const {
-      for (int k = list.offsets(i); k < list.offsets(i + 1); ++k) emit(p.gid(list.nbr(k)), hist(k, 0), hist(k, 1), hist(k, 2));
-    }
-  };
-
   // per slot, the list's capacity long
   Kokkos::View<Real*, Mem> kn_;
   Kokkos::View<Real* [3], Mem> hist_;

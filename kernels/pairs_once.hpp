@@ -46,6 +46,32 @@ struct GhostPairs {
   Kokkos::View<Real* [3], Mem> hist;
 };
 
+// Row i's histories, slot by slot (collect_histories' walk; at namespace
+// scope: CUDA allows no private type in a device lambda's captures): a
+// canonical pair's from its packed pair (the row's own for its upper slots,
+// the partner's for an owned lower one), a lower ghost's from GhostPairs.
+template <class Real, class Space>
+struct OnceSlotWalk {
+  NeighborList<Real, Space> list;
+  Particles<Real, Space> p;
+  Kokkos::View<int*, typename Space::memory_space> mirror;
+  CanonicalPairs<Real, Space> pairs;
+  GhostPairs<Real, Space> ghosts;
+  template <class Emit>
+  KOKKOS_INLINE_FUNCTION void operator()(int i, const Emit& emit) const {
+    int g = ghosts.offsets(i);
+    const int lower_end = list.split(i);
+    for (int k = list.offsets(i); k < list.offsets(i + 1); ++k) {
+      const int j = list.nbr(k), m = mirror(k);
+      int h = -1;
+      if (k >= lower_end) h = pairs.offsets(i) + (k - lower_end);
+      else if (m >= 0) h = pairs.offsets(j) + (m - list.split(j));
+      if (h >= 0) emit(p.gid(j), pairs.hist(h, 0), pairs.hist(h, 1), pairs.hist(h, 2));
+      else { emit(p.gid(j), ghosts.hist(g, 0), ghosts.hist(g, 1), ghosts.hist(g, 2)); ++g; }
+    }
+  }
+};
+
 template <class Real, class Space>
 class PairsOnce {
  public:
@@ -56,7 +82,7 @@ class PairsOnce {
   // with the histories carried from the old list's.
   void prepare(const Space& space, const ContactTable<Real>& table, const Particles<Real, Space>& p,
                const NeighborList<Real, Space>& list, const HistoryCarry<Real, Space>& carry) {
-    if (int(mirror_.extent(0)) < list.n_slots) {
+    if (mirror_.extent(0) != list.nbr.extent(0)) {  // the list's capacity
       mirror_ = Kokkos::View<int*, Mem>();  // freed first: never two copies
       mirror_ = Kokkos::View<int*, Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::mirror"),
                                         list.nbr.extent(0));
@@ -149,7 +175,7 @@ class PairsOnce {
   PairHistories<Real, Space> histories(const Space& space, const Particles<Real, Space>& p,
                                        const NeighborList<Real, Space>& list) const {
     if (list.n_rows == 0 || list.n_rows != p.n_local || pairs_.hist.extent(0) == 0) return {};
-    return collect_histories<Real>(space, list.n_rows, SlotWalk{list, p, mirror_, pairs_, ghosts_});
+    return collect_histories<Real>(space, list.n_rows, OnceSlotWalk<Real, Space>{list, p, mirror_, pairs_, ghosts_});
   }
 
   // Device bytes per slot of the list (of the capacity): its mirror, and
@@ -199,8 +225,8 @@ class PairsOnce {
     const int n_lower = list.n_slots - n_pairs;
     const bool tangential = carry.enabled;
     const auto alloc = [](const char* label) { return Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string(label)); };
-    if (int(pairs_.nbr.extent(0)) < n_pairs || (tangential && pairs_.hist.extent(0) < pairs_.nbr.extent(0))) {
-      const int cap = std::max(n_pairs + n_pairs / 4 + 64, int(pairs_.nbr.extent(0)));
+    if (should_resize(pairs_.nbr.extent(0), n_pairs) || (tangential && pairs_.hist.extent(0) < pairs_.nbr.extent(0))) {
+      const int cap = capacity_for(n_pairs);
       pairs_ = CanonicalPairs<Real, Space>{pairs_.offsets, pairs_.split, {}, {}, {}, {}, {}, 0};  // freed first
       pairs_.nbr = Kokkos::View<int*, Mem>(alloc("tumbler::neighbor::canonical::nbr"), cap);
       pairs_.kn = Kokkos::View<Real*, Mem>(alloc("tumbler::neighbor::canonical::kn"), cap);
@@ -215,9 +241,9 @@ class PairsOnce {
       ghosts_.kn = Kokkos::View<Real*, Mem>(alloc("tumbler::neighbor::ghost_pairs::kn"), cap);
       if (tangential) ghosts_.hist = Kokkos::View<Real* [3], Mem>(alloc("tumbler::neighbor::ghost_pairs::hist"), cap);
     }
-    if (int(pair_out_.extent(0)) < n_lower) {
+    if (should_resize(pair_out_.extent(0), n_lower)) {
       pair_out_ = Kokkos::View<Real* [6], Mem>();
-      pair_out_ = Kokkos::View<Real* [6], Mem>(alloc("tumbler::neighbor::pair_out"), n_lower + n_lower / 4 + 64);
+      pair_out_ = Kokkos::View<Real* [6], Mem>(alloc("tumbler::neighbor::pair_out"), capacity_for(n_lower));
     }
     const NeighborList<Real, Space> full = list;
     const CanonicalPairs<Real, Space> packed = pairs_;
@@ -261,28 +287,6 @@ class PairsOnce {
   }
 
  private:
-  // Row i's histories, slot by slot (collect_histories' walk).
-  struct SlotWalk {
-    NeighborList<Real, Space> list;
-    Particles<Real, Space> p;
-    Kokkos::View<int*, Mem> mirror;
-    CanonicalPairs<Real, Space> pairs;
-    GhostPairs<Real, Space> ghosts;
-    template <class Emit>
-    KOKKOS_INLINE_FUNCTION void operator()(int i, const Emit& emit) const {
-      int g = ghosts.offsets(i);
-      const int lower_end = list.split(i);
-      for (int k = list.offsets(i); k < list.offsets(i + 1); ++k) {
-        const int j = list.nbr(k), m = mirror(k);
-        int h = -1;
-        if (k >= lower_end) h = pairs.offsets(i) + (k - lower_end);
-        else if (m >= 0) h = pairs.offsets(j) + (m - list.split(j));  // the partner's packed pair
-        if (h >= 0) emit(p.gid(j), pairs.hist(h, 0), pairs.hist(h, 1), pairs.hist(h, 2));
-        else { emit(p.gid(j), ghosts.hist(g, 0), ghosts.hist(g, 1), ghosts.hist(g, 2)); ++g; }
-      }
-    }
-  };
-
   Kokkos::View<int*, Mem> mirror_;        // per slot: the reverse pair's slot in the neighbor's row, -1 for ghosts
   Kokkos::View<int*, Mem> lower_ghosts_;  // per row: how many of its lower-gid neighbors are ghosts
   CanonicalPairs<Real, Space> pairs_;     // the pairs each row evaluates, packed

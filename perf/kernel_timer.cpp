@@ -8,7 +8,10 @@
 // (Kokkos 4 also reads KOKKOS_TOOLS_LIBS.) At exit it prints, to stderr, one
 // line per kernel above 0.2 % of the total: seconds, share, calls, name; then
 // the peak of the bytes held in Kokkos allocations (all memory spaces) and the
-// largest allocations live at that peak, by label.
+// largest allocations live at that peak, by label; and the bytes live when
+// the last integration kernel ran (the run's last step: what it holds
+// between rebuilds, without their transient buffers or a restart's first list
+// if a regular rebuild came after it).
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
@@ -34,9 +37,10 @@ struct SpaceHandle {
 };
 std::unordered_map<const void*, std::pair<std::string, uint64_t>> live;
 std::map<std::string, uint64_t> live_by_label, at_peak;
-uint64_t live_bytes = 0, peak_bytes = 0;
+uint64_t live_bytes = 0, peak_bytes = 0, live_in_last_step = 0;
 
 void begin(const char* name, uint64_t* id) {
+  if (std::string(name).rfind("tumbler::integrate", 0) == 0) live_in_last_step = live_bytes;
   *id = next_id++;
   running[*id] = {name, Clock::now()};
 }
@@ -66,6 +70,7 @@ void kokkosp_finalize_library() {
   std::fprintf(stderr, "kokkos allocations: peak %.0f bytes; largest at the peak:\n", double(peak_bytes));
   for (std::size_t k = 0; k < big.size() && k < 12; ++k)
     std::fprintf(stderr, "  %14.0f bytes  %s\n", double(big[k].first), big[k].second.c_str());
+  std::fprintf(stderr, "kokkos allocations: %.0f bytes live in the last step\n", double(live_in_last_step));
 }
 void kokkosp_allocate_data(const SpaceHandle space, const char* label, const void* const ptr, const uint64_t size) {
   const std::string key = std::string(space.name) + " " + label;

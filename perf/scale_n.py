@@ -8,11 +8,13 @@ Each case is a settled periodic bed (a checkpoint or run directory) and a
 number of copies K (1: the bed itself): `tumbler extend BED --copies K` makes
 the bed, which is then continued for about --budget / N steps (at least 20)
 on 1 thread, on 2 threads and on 2 MPI ranks of 1 thread (no output on the
-way; the rate is the step loop's). Memory, from a 1-thread run of 10 steps
-with perf/kernel_timer.cpp loaded: the peak resident set (GNU time) and the
-peak of the bytes in Kokkos allocations, each per particle, against the
-estimate `run` prints for a restart (`device memory about ... (X after a restart)`,
-what `check` refuses by).
+way; the rate is the step loop's). Memory, from a 1-thread run of 400 steps
+(long enough for regular rebuilds after the restart's first list) with
+perf/kernel_timer.cpp loaded: the peak resident set (GNU time), the peak of
+the bytes in Kokkos allocations (at the restart) and the bytes live in the
+last step (what a run holds between rebuilds), each per particle, against
+the estimate `run` prints for a restart (`device memory about ... (X after
+a restart)`, what `check` refuses by).
 Writes perf/results/scale_n.{csv,md,png}. The machine must be otherwise idle.
 """
 import argparse
@@ -71,8 +73,8 @@ def main():
                 run([TUMBLER, "extend", bed, "--copies", str(k), "--out", made, "--force"])
             bed = made
         out = os.path.join(a.work, "out")
-        # memory: peak RSS and Kokkos allocations, 10 steps on one thread
-        p = subprocess.run(["/usr/bin/time", "-f", "maxrss_kb=%M"] + continue_cmd(bed, out, 10),
+        # memory: peak RSS and Kokkos allocations, 400 steps on one thread
+        p = subprocess.run(["/usr/bin/time", "-f", "maxrss_kb=%M"] + continue_cmd(bed, out, 400),
                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                            env=env(1, KOKKOS_PROFILE_LIBRARY=TIMER))
         if p.returncode != 0:
@@ -80,12 +82,13 @@ def main():
         n = int(re.search(r"done: \d+ steps of (\d+) particles", p.stdout).group(1))
         rss = 1024 * float(re.search(r"maxrss_kb=(\d+)", p.stdout).group(1))
         kokkos = float(re.search(r"kokkos allocations: peak (\d+) bytes", p.stdout).group(1))
+        steady = float(re.search(r"kokkos allocations: (\d+) bytes live in the last step", p.stdout).group(1))
         # a restart's estimate (these runs restart from the extended beds)
         est = re.search(r"device memory about [0-9.]+ \w+ \(([0-9.]+) (\w+) after a restart\)", p.stdout)
         estimate = float(est.group(1)) * UNITS[est.group(2)] if est else float("nan")
         steps = max(20, int(a.budget / n))
         row = dict(particles=n, steps=steps, rss_per_particle=rss / n, kokkos_per_particle=kokkos / n,
-                   estimate_per_particle=estimate / n)
+                   steady_per_particle=steady / n, estimate_per_particle=estimate / n)
         for label, cmd, e in (("1 thread", continue_cmd(bed, out, steps), env(1)),
                               ("2 threads", continue_cmd(bed, out, steps), env(2)),
                               ("2 ranks", MPI + ["-np", "2"] + continue_cmd(bed, out, steps), env(1))):
@@ -104,14 +107,17 @@ def main():
              f"Machine: {machine()}. Command: `perf/scale_n.py " + " ".join(sys.argv[1:]) + "`. "
              "Beds made with `tumbler extend`; particle-steps/s of the step loop; cost per particle-step "
              f"relative to the {ref['particles']}-particle bed in brackets (goal: within 1.5x up to 1e6). Memory per "
-             "particle: peak resident set of a 1-thread run, peak of the Kokkos allocations, and the estimate "
-             "`check` uses (goal: at most 1 KB).", "",
-             "| particles | steps | " + " | ".join(configs) + " | RSS B/particle | Kokkos B/particle | estimate B/particle |",
-             "|---|---|" + "---|" * (len(configs) + 3)]
+             "particle: peak resident set of a 1-thread run, peak of the Kokkos allocations (at the restart, "
+             "whose first list reaches twice the skin), the Kokkos allocations live in the run's last step "
+             "(between rebuilds), and the estimate `check` uses (goal: at most 1 KB).", "",
+             "| particles | steps | " + " | ".join(configs) +
+             " | RSS B/particle | Kokkos peak B/particle | Kokkos in a step B/particle | estimate B/particle |",
+             "|---|---|" + "---|" * (len(configs) + 4)]
     for r in rows:
         cells = [f"{r[c]:.3g} ({ref[c] / r[c]:.2f})" for c in configs]
         lines.append(f"| {r['particles']} | {r['steps']} | " + " | ".join(cells) +
-                     f" | {r['rss_per_particle']:.0f} | {r['kokkos_per_particle']:.0f} | {r['estimate_per_particle']:.0f} |")
+                     f" | {r['rss_per_particle']:.0f} | {r['kokkos_per_particle']:.0f} | {r['steady_per_particle']:.0f}"
+                     f" | {r['estimate_per_particle']:.0f} |")
     open(os.path.join(res, "scale_n.md"), "w").write("\n".join(lines) + "\n")
     print("\n".join(lines))
     fig, ax = plt.subplots(1, 2, figsize=(10, 4))
@@ -122,8 +128,8 @@ def main():
     ax[0].set_xlabel("particles")
     ax[0].set_ylabel("particle-steps/s")
     ax[0].legend()
-    for key, label in (("rss_per_particle", "peak RSS"), ("kokkos_per_particle", "Kokkos allocations"),
-                       ("estimate_per_particle", "check's estimate")):
+    for key, label in (("rss_per_particle", "peak RSS"), ("kokkos_per_particle", "Kokkos peak (restart)"),
+                       ("steady_per_particle", "Kokkos, in a step"), ("estimate_per_particle", "check's estimate")):
         ax[1].plot(ns, [r[key] for r in rows], "o-", label=label)
     ax[1].axhline(1000, color="k", ls=":", lw=1, label="1 KB goal")
     ax[1].set_xscale("log")

@@ -32,17 +32,22 @@ TEMPLATE_LIST_TEST_CASE("contact history survives a forced rebuild and a reorder
   CHECK(pa.w == pb.w);
 }
 
+// ("both" computes the two copies from the two sides; "once" keeps one per
+// pair and hands it out for both rows.)
 TEMPLATE_LIST_TEST_CASE("both copies of a pair's history agree", "[pipeline][history]", EnabledBackends) {
-  const Scene s = walled_bed();
-  Simulation<double, TestType> sim(s, insert_particles(s));
-  sim.run_steps(4000);
-  const auto h = histories(sim.snapshot());
-  int touching = 0;
-  for (const auto& [pair, s_ab] : h) {
-    const auto other = h.find({pair.second, pair.first});
-    REQUIRE(other != h.end());
-    CHECK(other->second == s_ab);
-    ++touching;
+  for (const PairEvaluation how : {PairEvaluation::both, PairEvaluation::once}) {
+    Scene s = walled_bed();
+    s.pair_evaluation = how;
+    Simulation<double, TestType> sim(s, insert_particles(s));
+    sim.run_steps(4000);
+    const auto h = histories(sim.snapshot());
+    int touching = 0;
+    for (const auto& [pair, s_ab] : h) {
+      const auto other = h.find({pair.second, pair.first});
+      REQUIRE(other != h.end());
+      CHECK(other->second == s_ab);
+      ++touching;
+    }
+    CHECK(touching > 50);
   }
-  CHECK(touching > 50);
 }
