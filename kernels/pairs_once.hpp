@@ -169,9 +169,7 @@ class PairsOnce {
         });
   }
 
-  // The pairs' current histories by gid, each row's slots in order: a
-  // canonical pair's from its packed pair (the row's own for its upper slots,
-  // the partner's for an owned lower one), a lower ghost's from GhostPairs.
+  // The pairs' current histories by gid, each row's slots in order (OnceSlotWalk).
   PairHistories<Real, Space> histories(const Space& space, const Particles<Real, Space>& p,
                                        const NeighborList<Real, Space>& list) const {
     if (list.n_rows == 0 || list.n_rows != p.n_local || pairs_.hist.extent(0) == 0) return {};
@@ -221,7 +219,6 @@ class PairsOnce {
           if (i < n_rows) sum += lower_ghosts(i);
         },
         n_ghost_pairs);
-    pairs_.n_pairs = n_pairs;
     const int n_lower = list.n_slots - n_pairs;
     const bool tangential = carry.enabled;
     const auto alloc = [](const char* label) { return Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string(label)); };
@@ -233,8 +230,8 @@ class PairsOnce {
       if (tangential) pairs_.hist = Kokkos::View<Real* [3], Mem>(alloc("tumbler::neighbor::canonical::hist"), cap);
       pairs_.target = Kokkos::View<int*, Mem>(alloc("tumbler::neighbor::canonical::target"), cap);
       pairs_.touched = Kokkos::View<int*, Mem>(alloc("tumbler::neighbor::canonical::touched"), cap);
-      pairs_.n_pairs = n_pairs;
     }
+    pairs_.n_pairs = n_pairs;
     if (int(ghosts_.slot.extent(0)) < n_ghost_pairs) {
       const int cap = n_ghost_pairs + n_ghost_pairs / 4 + 16;
       ghosts_.slot = Kokkos::View<int*, Mem>(alloc("tumbler::neighbor::ghost_pairs::slot"), cap);
