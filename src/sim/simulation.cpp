@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <utility>
 #include <sstream>
 
 namespace tumbler {
@@ -67,12 +68,12 @@ template <class Real, class ExecSpace>
 Simulation<Real, ExecSpace>::Simulation(const Scene& scene, const StateSnapshot& s, const Slabs& slabs)
     : scene_(scene), slabs_(slabs),
       pairs_(make_pair_strategy<Real, Space>(evaluates_pairs_once<Space>(scene.pair_evaluation))) {
-  load_snapshot(slabs_.distributed() ? select_slab(slabs_, s) : s);
-  rebuild(RebuildOptions::after_restart(scene_.skin));
+  PairHistories<Real, Space> saved = load_snapshot(slabs_.distributed() ? select_slab(slabs_, s) : s);
+  rebuild(RebuildOptions::after_restart(scene_.skin), std::move(saved));
 }
 
 template <class Real, class ExecSpace>
-void Simulation<Real, ExecSpace>::load_snapshot(const StateSnapshot& s) {
+PairHistories<Real, typename Simulation<Real, ExecSpace>::Space> Simulation<Real, ExecSpace>::load_snapshot(const StateSnapshot& s) {
   upload(s.particles);
   const int n = p_.n_local;
   to_device3(p_.f, s.f, n);
@@ -101,7 +102,7 @@ void Simulation<Real, ExecSpace>::load_snapshot(const StateSnapshot& s) {
   for (std::size_t k = 0; k < s.list_gid.size(); ++k) hg(k) = s.list_gid[k];
   Kokkos::deep_copy(saved.nbr_gid, hg);
   if (!s.list_gid.empty()) to_device3(saved.hist, s.list_hist, s.list_gid.size());
-  restored_ = saved;
+  return saved;
 }
 
 template <class Real, class ExecSpace>
@@ -130,15 +131,13 @@ void Simulation<Real, ExecSpace>::upload(const HostParticles& hp) {
 }
 
 template <class Real, class ExecSpace>
-void Simulation<Real, ExecSpace>::rebuild(const RebuildOptions& how) {
+void Simulation<Real, ExecSpace>::rebuild(const RebuildOptions& how, PairHistories<Real, Space> histories) {
   const Real build_skin = Real(how.skin);
   const Space space;
   const Real length = Real(scene_.length);
   const Real range = Real(scene_.interaction_range(double(build_skin)));
   const bool migrating = how.wrap && slabs_.distributed();
   // the pair histories by gid, before rows move (a restart's first build: the checkpoint's)
-  PairHistories<Real, Space> histories = restored_;
-  restored_ = PairHistories<Real, Space>();
   if (scene_.tangential && histories.n_rows == 0) histories = pair_histories();
   timed("rebuild::wrap_reorder", [&] {
     if (how.wrap && scene_.periodic) wrap_axial(space, length, p_);
@@ -348,12 +347,8 @@ StateSnapshot Simulation<Real, ExecSpace>::snapshot() const {
   s.x_build = to_host3(p_.x_build, n);
   s.hist_cyl = to_host3(p_.hist_cyl, n);
   if (!scene_.periodic) { s.hist_end_lo = to_host3(p_.hist_end_lo, n); s.hist_end_hi = to_host3(p_.hist_end_hi, n); }
-  if (list_.offsets.extent(0) == 0 || list_.n_rows != n) {  // no list yet (first build)
-    s.list_offsets.assign(std::size_t(n) + 1, 0);
-    return s;
-  }
   const PairHistories<Real, Space> h = pair_histories();
-  if (!scene_.tangential || h.n_rows == 0) {
+  if (!scene_.tangential || h.n_rows == 0) {  // none, or no list yet
     s.list_offsets.assign(std::size_t(n) + 1, 0);
     return s;
   }

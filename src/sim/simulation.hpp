@@ -114,9 +114,11 @@ class Simulation {
 
  private:
   void upload(const HostParticles& hp);
-  void load_snapshot(const StateSnapshot& s);  // state + contact history as the "old" list
+  PairHistories<Real, Space> load_snapshot(const StateSnapshot& s);  // the state; returns its pair histories
   bool needs_rebalance() const;                 // collective
-  void rebuild(const RebuildOptions& how);
+  // `histories`: a checkpoint's pair histories for a restart's first build
+  // (none: the strategy's current ones are carried)
+  void rebuild(const RebuildOptions& how, PairHistories<Real, Space> histories = {});
   // the parts of a step (run_steps)
   // [the previous step's second half kick +] first half kick + drift; true
   // when a particle has moved more than skin/2 since the last build (all ranks)
@@ -136,7 +138,6 @@ class Simulation {
   long n_migrated_ = 0;
   Bins<Space> bins_, order_bins_;
   NeighborList<Real, Space> list_;
-  PairHistories<Real, Space> restored_;  // a checkpoint's pair histories, until the first build carries them
   PairStrategy<Real, Space> pairs_;  // owns what its way of evaluating the pairs needs
   Kokkos::View<int*, typename Space::memory_space> old_row_;
   long step_ = 0;
