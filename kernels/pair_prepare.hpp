@@ -22,6 +22,20 @@ KOKKOS_INLINE_FUNCTION Real pair_kn(const ContactTable<Real>& table, const Parti
   return hooke_kn(table.pair[p.species(a)][p.species(b)], r_eff, pair_mass(p.mass(a), p.mass(b)));
 }
 
+// Where gid sits among the neighbors nbr[lo, end) (sorted by gid), -1 if absent.
+template <class Space, class Real, class Nbr>
+KOKKOS_INLINE_FUNCTION int find_by_gid(const Particles<Real, Space>& p, const Nbr& nbr, int lo, int end, GlobalId gid) {
+  int hi = end - 1;
+  while (lo <= hi) {
+    const int mid = (lo + hi) / 2;
+    const GlobalId g = p.gid(nbr(mid));
+    if (g < gid) lo = mid + 1;
+    else if (g > gid) hi = mid - 1;
+    else return mid;
+  }
+  return -1;
+}
+
 template <bool Once, class Space, class Real>
 void prepare_rows(const Space& space, const Particles<Real, Space>& p, const NeighborList<Real, Space>& list,
                   Kokkos::View<int*, typename Space::memory_space> mirror,
@@ -40,17 +54,7 @@ void prepare_rows(const Space& space, const Particles<Real, Space>& p, const Nei
         int n_lower_ghosts = 0;
         for (int k = offsets(i); k < offsets(i + 1); ++k) {
           const int j = nbr(k);
-          int m = -1;
-          if (j < n_local) {  // binary search for gid i in j's gid-sorted row
-            int lo = offsets(j), hi = offsets(j + 1) - 1;
-            while (lo <= hi) {
-              const int mid = (lo + hi) / 2;
-              const GlobalId g = p.gid(nbr(mid));
-              if (g < gi) lo = mid + 1;
-              else if (g > gi) hi = mid - 1;
-              else { m = mid; break; }
-            }
-          }
+          const int m = j < n_local ? find_by_gid(p, nbr, offsets(j), offsets(j + 1), gi) : -1;
           mirror(k) = m;
           if (k < first_higher && m < 0) ++n_lower_ghosts;
         }

@@ -49,23 +49,24 @@ struct GhostPairs {
 // Row i's histories, slot by slot (collect_histories' walk; at namespace
 // scope: CUDA allows no private type in a device lambda's captures): a
 // canonical pair's from its packed pair (the row's own for its upper slots,
-// the partner's for an owned lower one), a lower ghost's from GhostPairs.
+// the partner's for an owned lower one, found by gid in the partner's
+// gid-sorted packed row), a lower ghost's from GhostPairs.
 template <class Real, class Space>
 struct OnceSlotWalk {
   NeighborList<Real, Space> list;
   Particles<Real, Space> p;
-  Kokkos::View<int*, typename Space::memory_space> mirror;
   CanonicalPairs<Real, Space> pairs;
   GhostPairs<Real, Space> ghosts;
   template <class Emit>
   KOKKOS_INLINE_FUNCTION void operator()(int i, const Emit& emit) const {
     int g = ghosts.offsets(i);
     const int lower_end = list.split(i);
+    const GlobalId gi = p.gid(i);
     for (int k = list.offsets(i); k < list.offsets(i + 1); ++k) {
-      const int j = list.nbr(k), m = mirror(k);
+      const int j = list.nbr(k);
       int h = -1;
       if (k >= lower_end) h = pairs.offsets(i) + (k - lower_end);
-      else if (m >= 0) h = pairs.offsets(j) + (m - list.split(j));
+      else if (j < p.n_local) h = find_by_gid(p, pairs.nbr, pairs.offsets(j), pairs.offsets(j + 1), gi);
       if (h >= 0) emit(p.gid(j), pairs.hist(h, 0), pairs.hist(h, 1), pairs.hist(h, 2));
       else { emit(p.gid(j), ghosts.hist(g, 0), ghosts.hist(g, 1), ghosts.hist(g, 2)); ++g; }
     }
@@ -79,25 +80,21 @@ class PairsOnce {
   static constexpr const char* name = "once";
 
   // After every new list (see pair_prepare.hpp): mirrors, then the packing,
-  // with the histories carried from the old list's.
+  // with the histories carried from the old list's. The mirrors and the
+  // counts of lower ghosts serve only the packing, so they live only here.
   void prepare(const Space& space, const ContactTable<Real>& table, const Particles<Real, Space>& p,
                const NeighborList<Real, Space>& list, const HistoryCarry<Real, Space>& carry) {
-    if (mirror_.extent(0) != list.nbr.extent(0)) {  // the list's capacity
-      mirror_ = Kokkos::View<int*, Mem>();  // freed first: never two copies
-      mirror_ = Kokkos::View<int*, Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::mirror"),
-                                        list.nbr.extent(0));
-    }
-    if (int(row_out_.extent(0)) < list.n_rows) {
+    const auto alloc = [](const char* label) { return Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string(label)); };
+    if (pairs_.offsets.extent(0) < list.offsets.extent(0)) {
       const auto rows = list.offsets.extent(0);
-      const auto alloc = [](const char* label) { return Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string(label)); };
-      row_out_ = Kokkos::View<Real* [6], Mem>(alloc("tumbler::neighbor::row_out"), rows);
-      lower_ghosts_ = Kokkos::View<int*, Mem>(alloc("tumbler::neighbor::lower_ghosts"), rows);
       pairs_.offsets = Kokkos::View<int*, Mem>(alloc("tumbler::neighbor::canonical::offsets"), rows);
       pairs_.split = pairs_.offsets;
       ghosts_.offsets = Kokkos::View<int*, Mem>(alloc("tumbler::neighbor::ghost_pairs::offsets"), rows);
     }
-    prepare_rows<true>(space, p, list, mirror_, lower_ghosts_);
-    pack(space, table, p, list, carry);
+    const Kokkos::View<int*, Mem> mirror(alloc("tumbler::neighbor::mirror"), list.n_slots);
+    const Kokkos::View<int*, Mem> lower_ghosts(alloc("tumbler::neighbor::lower_ghosts"), list.n_rows);
+    prepare_rows<true>(space, p, list, mirror, lower_ghosts);
+    pack(space, table, p, list, mirror, lower_ghosts, carry);
   }
 
   // f, t (pairs, walls, gravity) of every owned particle; W: lanes per batch.
@@ -107,7 +104,6 @@ class PairsOnce {
     constexpr int R = rows_per_chunk<W>();
     const int n = p.n_local;
     const auto out = pair_out_;
-    const auto upper_sum = row_out_;
     const CanonicalPairs<Real, Space> pairs = pairs_;
     const GhostPairs<Real, Space> ghosts = ghosts_;
     Kokkos::parallel_for(
@@ -150,9 +146,9 @@ class PairsOnce {
                 out(m, 0) = -o.f_i.x; out(m, 1) = -o.f_i.y; out(m, 2) = -o.f_i.z;
                 out(m, 3) = o.t_partner.x; out(m, 4) = o.t_partner.y; out(m, 5) = o.t_partner.z;
               },
-              [&](int r) {
-                upper_sum(r, 0) = upper.f.x; upper_sum(r, 1) = upper.f.y; upper_sum(r, 2) = upper.f.z;
-                upper_sum(r, 3) = upper.t.x; upper_sum(r, 4) = upper.t.y; upper_sum(r, 5) = upper.t.z;
+              [&](int r) {  // f and t hold the row's upper sum until the second kernel
+                store3(p.f, r, upper.f);
+                store3(p.t, r, upper.t);
                 upper = RowSum<Real>();
               });
         });
@@ -163,8 +159,7 @@ class PairsOnce {
           const int packed = pairs.offsets(i);  // lower slot k sits at k - packed
           for (int k = list.offsets(i) - packed, end = list.split(i) - packed; k < end; ++k)  // zeros where apart
             lower.add({out(k, 0), out(k, 1), out(k, 2)}, {out(k, 3), out(k, 4), out(k, 5)});
-          lower.add({upper_sum(i, 0), upper_sum(i, 1), upper_sum(i, 2)},
-                    {upper_sum(i, 3), upper_sum(i, 4), upper_sum(i, 5)});
+          lower.add(load3(p.f, i), load3(p.t, i));  // the upper sum
           finish_particle<Model>(prm, p, i, lower.f, lower.t);
         });
   }
@@ -173,36 +168,38 @@ class PairsOnce {
   PairHistories<Real, Space> histories(const Space& space, const Particles<Real, Space>& p,
                                        const NeighborList<Real, Space>& list) const {
     if (list.n_rows == 0 || list.n_rows != p.n_local || pairs_.hist.extent(0) == 0) return {};
-    return collect_histories<Real>(space, list.n_rows, OnceSlotWalk<Real, Space>{list, p, mirror_, pairs_, ghosts_});
+    return collect_histories<Real>(space, list.n_rows, OnceSlotWalk<Real, Space>{list, p, pairs_, ghosts_});
   }
 
-  // Device bytes per slot of the list (of the capacity): its mirror, and
-  // for half the slots a packed pair, for the other half a partner's share.
-  // (The lower-gid ghost pairs, a few per cent of the slots, are left out.)
+  // Device bytes per slot of the list (of the capacity): its mirror (at a
+  // rebuild), and for half the slots a packed pair, for the other half a
+  // partner's share. (The lower-gid ghost pairs, a few per cent of the
+  // slots, are left out.)
   static std::size_t bytes_per_slot(bool tangential) {
     using C = CanonicalPairs<Real, Space>;
     const std::size_t pair = entry_bytes<decltype(C::nbr)>() + entry_bytes<decltype(C::kn)>() +
                              (tangential ? entry_bytes<decltype(C::hist)>() : 0) + entry_bytes<decltype(C::target)>() +
                              entry_bytes<decltype(C::touched)>();
-    return entry_bytes<decltype(mirror_)>() + (pair + entry_bytes<decltype(pair_out_)>()) / 2;
+    return sizeof(int) + (pair + entry_bytes<decltype(pair_out_)>()) / 2;  // sizeof(int): the mirror
   }
-  static std::size_t bytes_per_row() {
-    return entry_bytes<decltype(row_out_)>() + entry_bytes<decltype(lower_ghosts_)>() +
-           entry_bytes<decltype(CanonicalPairs<Real, Space>::offsets)>() + entry_bytes<decltype(GhostPairs<Real, Space>::offsets)>();
+  static std::size_t bytes_per_row() {  // the offsets, and the count of lower ghosts (at a rebuild)
+    return entry_bytes<decltype(CanonicalPairs<Real, Space>::offsets)>() +
+           entry_bytes<decltype(GhostPairs<Real, Space>::offsets)>() + sizeof(int);
   }
 
   // The canonical pairs packed row by row, with kn, the histories carried
   // from the old list's and, for owned partners, where in the packed lower
   // slots (pair_out) the partner's share goes; the lower-gid ghost pairs
-  // likewise. Needs split and mirror. (Public: CUDA allows no device lambda
-  // in a private member function.)
+  // likewise. Needs split, mirror and the counts of lower ghosts
+  // (prepare_rows). (Public: CUDA allows no device lambda in a private
+  // member function.)
   void pack(const Space& space, const ContactTable<Real>& table, const Particles<Real, Space>& p,
-            const NeighborList<Real, Space>& list, const HistoryCarry<Real, Space>& carry) {
+            const NeighborList<Real, Space>& list, Kokkos::View<const int*, Mem> mirror,
+            Kokkos::View<const int*, Mem> lower_ghosts, const HistoryCarry<Real, Space>& carry) {
     const auto offsets = list.offsets;
     const auto split = list.split;
     const auto c_offsets = pairs_.offsets;
     const auto g_offsets = ghosts_.offsets;
-    const auto lower_ghosts = lower_ghosts_;
     const int n_rows = list.n_rows;
     int n_pairs = 0, n_ghost_pairs = 0;
     Kokkos::parallel_scan(
@@ -245,7 +242,6 @@ class PairsOnce {
     const NeighborList<Real, Space> full = list;
     const CanonicalPairs<Real, Space> packed = pairs_;
     const GhostPairs<Real, Space> ghosts = ghosts_;
-    const auto mirror = mirror_;
     Kokkos::parallel_for(
         "tumbler::forces::pack_canonical", Kokkos::RangePolicy<Space>(space, 0, n_rows), KOKKOS_LAMBDA(int i) {
           const int lower_end = full.split(i), row_end = full.offsets(i + 1);
@@ -284,13 +280,10 @@ class PairsOnce {
   }
 
  private:
-  Kokkos::View<int*, Mem> mirror_;        // per slot: the reverse pair's slot in the neighbor's row, -1 for ghosts
-  Kokkos::View<int*, Mem> lower_ghosts_;  // per row: how many of its lower-gid neighbors are ghosts
   CanonicalPairs<Real, Space> pairs_;     // the pairs each row evaluates, packed
   GhostPairs<Real, Space> ghosts_;        // and its lower-gid ghost pairs
   Kokkos::View<Real* [6], Mem> pair_out_; // per lower slot, packed (slot k of row i at k - pairs_.offsets(i)):
                                           // force and torque on the row's particle
-  Kokkos::View<Real* [6], Mem> row_out_;  // per row: the same summed over the neighbors with higher gids
 };
 
 }  // namespace tumbler

@@ -11,7 +11,7 @@
 // largest allocations live at that peak, by label; and the bytes live when
 // the last integration kernel ran (the run's last step: what it holds
 // between rebuilds, without their transient buffers or a restart's first list
-// if a regular rebuild came after it).
+// if a regular rebuild came after it), with the largest of them by label.
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
@@ -36,11 +36,14 @@ struct SpaceHandle {
   char name[64];
 };
 std::unordered_map<const void*, std::pair<std::string, uint64_t>> live;
-std::map<std::string, uint64_t> live_by_label, at_peak;
+std::map<std::string, uint64_t> live_by_label, at_peak, in_last_step;
 uint64_t live_bytes = 0, peak_bytes = 0, live_in_last_step = 0;
 
 void begin(const char* name, uint64_t* id) {
-  if (std::string(name).rfind("tumbler::integrate", 0) == 0) live_in_last_step = live_bytes;
+  if (std::string(name).rfind("tumbler::integrate", 0) == 0) {
+    live_in_last_step = live_bytes;
+    in_last_step = live_by_label;
+  }
   *id = next_id++;
   running[*id] = {name, Clock::now()};
 }
@@ -64,13 +67,17 @@ void kokkosp_finalize_library() {
   std::fprintf(stderr, "kernel times (s, fenced), %.3f s in all:\n", all);
   for (const auto& [s, name] : rows)
     if (s > 0.002 * all) std::fprintf(stderr, "  %9.4f  %5.1f %%  %8ld calls  %s\n", s, 100 * s / all, totals[name].calls, name.c_str());
-  std::vector<std::pair<uint64_t, std::string>> big;
-  for (const auto& [label, bytes] : at_peak) big.push_back({bytes, label});
-  std::sort(big.rbegin(), big.rend());
+  const auto largest = [](const std::map<std::string, uint64_t>& by_label) {
+    std::vector<std::pair<uint64_t, std::string>> big;
+    for (const auto& [label, bytes] : by_label) big.push_back({bytes, label});
+    std::sort(big.rbegin(), big.rend());
+    for (std::size_t k = 0; k < big.size() && k < 12; ++k)
+      std::fprintf(stderr, "  %14.0f bytes  %s\n", double(big[k].first), big[k].second.c_str());
+  };
   std::fprintf(stderr, "kokkos allocations: peak %.0f bytes; largest at the peak:\n", double(peak_bytes));
-  for (std::size_t k = 0; k < big.size() && k < 12; ++k)
-    std::fprintf(stderr, "  %14.0f bytes  %s\n", double(big[k].first), big[k].second.c_str());
-  std::fprintf(stderr, "kokkos allocations: %.0f bytes live in the last step\n", double(live_in_last_step));
+  largest(at_peak);
+  std::fprintf(stderr, "kokkos allocations: %.0f bytes live in the last step; largest then:\n", double(live_in_last_step));
+  largest(in_last_step);
 }
 void kokkosp_allocate_data(const SpaceHandle space, const char* label, const void* const ptr, const uint64_t size) {
   const std::string key = std::string(space.name) + " " + label;

@@ -9,7 +9,9 @@ MPIRUN=${MPIRUN:-mpirun --oversubscribe $([ "$(id -u)" = 0 ] && echo --allow-run
 mpi=($MPIRUN -np 2)
 "${mpi[@]}" "$TUMBLER" run "$SCENE" --set time.duration=10 --out m > m.log 2>&1 &
 pid=$!
-for _ in $(seq 300); do grep -q "^t = " m.log 2>/dev/null && break; sleep 0.1; done
+# (up to 2 min for the ranks to start: a loaded machine starts them slowly)
+for _ in $(seq 1200); do grep -q "^t = " m.log 2>/dev/null && break; sleep 0.1; done
+grep -q "^t = " m.log || fail "the 2-rank run did not start in 2 min: $(tail -5 m.log)"
 sleep 1
 kill -USR1 $pid
 rc=0; wait $pid || rc=$?
@@ -33,7 +35,7 @@ for k in 1 2 3; do
     "${mpi[@]}" "$TUMBLER" run --restart t > "t$k.log" 2>&1 &
   fi
   pid=$!
-  for _ in $(seq 300); do ls t/checkpoint-*.h5 > /dev/null 2>&1 && break; sleep 0.1; done
+  for _ in $(seq 1200); do ls t/checkpoint-*.h5 > /dev/null 2>&1 && break; sleep 0.1; done
   sleep "0.$(( RANDOM % 9 + 1 ))"
   kill -TERM $pid 2>/dev/null || true
   wait $pid 2>/dev/null || true
