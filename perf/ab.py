@@ -2,8 +2,11 @@
 """A/B of tumbler variants on one settled bed, runs alternating (A B A B ...)
 so that the machine's slow and fast periods hit every variant alike.
 
-    perf/ab.py [--scene inputs/bench_20k.toml] [--steps 1000] [--rounds 5]
+    perf/ab.py [--scene inputs/bench_20k.toml | --bed DIR] [--steps 1000] [--rounds 5]
                VARIANT VARIANT ...
+
+(--bed: a settled bed of one's own, e.g. one made by `tumbler extend`,
+instead of the scene settled for --settle s.)
 
 A variant is NAME=[BINARY][:KEY=VALUE,KEY=VALUE...], e.g.
     once=:neighbor.evaluate_pairs=once  both=:neighbor.evaluate_pairs=both
@@ -35,12 +38,16 @@ def main():
     ap.add_argument("--steps", type=int, default=1000)
     ap.add_argument("--rounds", type=int, default=5)
     ap.add_argument("--settle", type=float, default=0.25)
+    ap.add_argument("--bed", help="run from this checkpoint or run directory instead of settling --scene")
     ap.add_argument("--work", default=os.path.join(ROOT, "runs", "perf"))
     ap.add_argument("--stage", help="also report this fenced stage's seconds (runs with --profile)")
     a = ap.parse_args()
     set_up(peers=False)
     env = OMP_ENV
-    name, settled = settled_bed_for(a.scene, a.work, a.settle, tag="ab")
+    if a.bed:
+        name, settled = os.path.basename(os.path.normpath(a.bed)), a.bed
+    else:
+        name, settled = settled_bed_for(a.scene, a.work, a.settle, tag="ab")
     variants = [parse(v) for v in a.variants]
     rates = {v[0]: [] for v in variants}
     stage = {v[0]: [] for v in variants}
@@ -54,7 +61,8 @@ def main():
             print(f"[ab] {vname}: {r['rate']:.4g} particle-steps/s"
                   + (f", {a.stage} {stage[vname][-1]:.4g} s" if a.stage else ""), flush=True)
     base = variants[0][0]
-    print(f"\n{machine()}; {name}, {a.steps} steps from a bed settled {a.settle} s, {a.rounds} alternating rounds")
+    origin = f"the bed {a.bed}" if a.bed else f"a bed settled {a.settle} s"
+    print(f"\n{machine()}; {name}, {a.steps} steps from {origin}, {a.rounds} alternating rounds")
     for vname, _, _ in variants:
         best, mean = max(rates[vname]), statistics.mean(rates[vname])
         print(f"{vname:>12}: best {best:.4g}, mean {mean:.4g} particle-steps/s"

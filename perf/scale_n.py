@@ -6,9 +6,14 @@
 
 Each case is a settled periodic bed (a checkpoint or run directory) and a
 number of copies K (1: the bed itself): `tumbler extend BED --copies K` makes
-the bed, which is then continued for about --budget / N steps (at least 20)
-on 1 thread, on 2 threads and on 2 MPI ranks of 1 thread (no output on the
-way; the rate is the step loop's). Memory, from a 1-thread run of 400 steps
+the bed, on which the cost of a step is measured on 1 thread, on 2 threads
+and on 2 MPI ranks of 1 thread (no output on the way), as a long run pays
+it: the step loop's time for --warmup + S steps less its time for --warmup
+steps, S about --budget / N (at least 200). The difference leaves out the
+restart's first list, built at twice the skin and kept until the first
+regular rebuild (the beds of inputs/bench_20k.toml rebuild about every 160
+steps; a run of a million particles for 60 steps would spend them all on
+it), and counts the regular rebuilds at their own rate. Memory, from a 1-thread run of 400 steps
 (long enough for regular rebuilds after the restart's first list) with
 perf/kernel_timer.cpp loaded: the peak resident set (GNU time), the peak of
 the bytes in Kokkos allocations (at the restart) and the bytes live in the
@@ -50,15 +55,25 @@ def env(threads, **extra):
     return e
 
 
-def rate_of(text):
-    m = re.search(r"stepping: [0-9.]+ s, ([0-9.e+]+) particle-steps/s", text)
-    return float(m.group(1))
+def stepping_of(text):
+    """The step loop's seconds and the run's neighbor rebuilds so far."""
+    seconds = float(re.search(r"stepping: ([0-9.]+) s, [0-9.e+]+ particle-steps/s", text).group(1))
+    rebuilds = int(re.search(r"\((\d+) neighbor rebuilds\)", text).group(1))
+    return seconds, rebuilds
+
+
+def marginal_rate(cmd_of, warmup, steps, n, e):
+    """Particle-steps/s of `steps` steps after `warmup` ones, and the rebuilds among them."""
+    t0, r0 = stepping_of(run(cmd_of(warmup), e))
+    t1, r1 = stepping_of(run(cmd_of(warmup + steps), e))
+    return n * steps / (t1 - t0), r1 - r0
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--case", action="append", required=True, help="BED:K")
-    ap.add_argument("--budget", type=float, default=6e7, help="particle-steps per timed run")
+    ap.add_argument("--budget", type=float, default=6e7, help="particle-steps timed per configuration")
+    ap.add_argument("--warmup", type=int, default=200, help="steps left out at the start of each timed run")
     ap.add_argument("--work", default=os.path.join(tempfile.gettempdir(), "tumbler-scale-n"))
     a = ap.parse_args()
     os.makedirs(a.work, exist_ok=True)
@@ -86,13 +101,13 @@ def main():
         # a restart's estimate (these runs restart from the extended beds)
         est = re.search(r"device memory about [0-9.]+ \w+ \(([0-9.]+) (\w+) after a restart\)", p.stdout)
         estimate = float(est.group(1)) * UNITS[est.group(2)] if est else float("nan")
-        steps = max(20, int(a.budget / n))
+        steps = max(200, int(a.budget / n))
         row = dict(particles=n, steps=steps, rss_per_particle=rss / n, kokkos_per_particle=kokkos / n,
                    steady_per_particle=steady / n, estimate_per_particle=estimate / n)
-        for label, cmd, e in (("1 thread", continue_cmd(bed, out, steps), env(1)),
-                              ("2 threads", continue_cmd(bed, out, steps), env(2)),
-                              ("2 ranks", MPI + ["-np", "2"] + continue_cmd(bed, out, steps), env(1))):
-            row[label] = rate_of(run(cmd, e))
+        for label, prefix, e in (("1 thread", [], env(1)), ("2 threads", [], env(2)),
+                                 ("2 ranks", MPI + ["-np", "2"], env(1))):
+            row[label], row["rebuilds"] = marginal_rate(lambda s: prefix + continue_cmd(bed, out, s),
+                                                        a.warmup, steps, n, e)
         rows.append(row)
         print(f"[scale_n] {row}", flush=True)
     rows.sort(key=lambda r: r["particles"])
@@ -105,17 +120,19 @@ def main():
     ref = min(rows, key=lambda r: abs(r["particles"] - 1e4) if r["particles"] >= 1e4 else 1e99)
     lines = ["# Cost and memory against N", "",
              f"Machine: {machine()}. Command: `perf/scale_n.py " + " ".join(sys.argv[1:]) + "`. "
-             "Beds made with `tumbler extend`; particle-steps/s of the step loop; cost per particle-step "
+             "Beds made with `tumbler extend`; particle-steps/s of the step loop over `steps` steps after "
+             f"the first {a.warmup} (the difference of two runs: the restart's first list left out; `rebuilds`: "
+             "the regular neighbor rebuilds among those steps, 2-rank run); cost per particle-step "
              f"relative to the {ref['particles']}-particle bed in brackets (goal: within 1.5x up to 1e6). Memory per "
              "particle: peak resident set of a 1-thread run, peak of the Kokkos allocations (at the restart, "
              "whose first list reaches twice the skin), the Kokkos allocations live in the run's last step "
              "(between rebuilds), and the estimate `check` uses (goal: at most 1 KB).", "",
-             "| particles | steps | " + " | ".join(configs) +
+             "| particles | steps | rebuilds | " + " | ".join(configs) +
              " | RSS B/particle | Kokkos peak B/particle | Kokkos in a step B/particle | estimate B/particle |",
-             "|---|---|" + "---|" * (len(configs) + 4)]
+             "|---|---|---|" + "---|" * (len(configs) + 4)]
     for r in rows:
         cells = [f"{r[c]:.3g} ({ref[c] / r[c]:.2f})" for c in configs]
-        lines.append(f"| {r['particles']} | {r['steps']} | " + " | ".join(cells) +
+        lines.append(f"| {r['particles']} | {r['steps']} | {r['rebuilds']} | " + " | ".join(cells) +
                      f" | {r['rss_per_particle']:.0f} | {r['kokkos_per_particle']:.0f} | {r['steady_per_particle']:.0f}"
                      f" | {r['estimate_per_particle']:.0f} |")
     open(os.path.join(res, "scale_n.md"), "w").write("\n".join(lines) + "\n")
