@@ -9,9 +9,10 @@ MPIRUN=${MPIRUN:-mpirun --oversubscribe $([ "$(id -u)" = 0 ] && echo --allow-run
 mpi=($MPIRUN -np 2)
 "${mpi[@]}" "$TUMBLER" run "$SCENE" --set time.duration=10 --out m > m.log 2>&1 &
 pid=$!
-# (up to 2 min for the ranks to start: a loaded machine starts them slowly)
-for _ in $(seq 1200); do grep -q "^t = " m.log 2>/dev/null && break; sleep 0.1; done
-grep -q "^t = " m.log || fail "the 2-rank run did not start in 2 min: $(tail -5 m.log)"
+# (up to 2 min for the ranks to start: a loaded machine starts them slowly;
+# mpirun gives the ranks a terminal, so progress lines begin with a carriage return)
+for _ in $(seq 1200); do grep -aq "t = [0-9]" m.log 2>/dev/null && break; sleep 0.1; done
+grep -aq "t = [0-9]" m.log || fail "the 2-rank run did not start in 2 min: $(tail -5 m.log)"
 sleep 1
 kill -USR1 $pid
 rc=0; wait $pid || rc=$?
