@@ -6,6 +6,8 @@
 // The list holds only who neighbors whom; what a pair carries (stiffness,
 // tangential history) belongs to the pair strategy that evaluates it.
 #pragma once
+#include <string>
+
 #include "bin.hpp"
 #include "math.hpp"
 
@@ -115,6 +117,13 @@ inline int capacity_for(int need) { return need + need / 4 + 64; }
 inline bool should_resize(std::size_t extent, int need) {
   return extent < std::size_t(need) || double(extent) > 1.25 * double(capacity_for(need));
 }
+// `view` made n entries long, uninitialized (its contents are rewritten);
+// the old buffer is released first, so one that grows never exists twice.
+template <class View>
+void reallocate(View& view, const std::string& label, std::size_t n) {
+  view = View();
+  view = View(Kokkos::view_alloc(Kokkos::WithoutInitializing, label), n);
+}
 
 // Where a build looks: particles binned on `grid`, pairs within `skin` of
 // touching, positions taken modulo the period `length` (periodic images are
@@ -134,10 +143,8 @@ void build_neighbor_list(const Space& space, const NeighborSearch<Real, Space>& 
   const CellGrid<Real> grid = search.grid;
   const Bins<Space> bins = search.bins;
   const Real length = search.length, skin = search.skin;
-  using Mem = typename Space::memory_space;
   const int n = p.n_local;
-  if (int(out.offsets.extent(0)) < n + 1)
-    out.offsets = Kokkos::View<int*, Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::offsets"), n + n / 4 + 16);
+  if (int(out.offsets.extent(0)) < n + 1) reallocate(out.offsets, "tumbler::neighbor::offsets", n + n / 4 + 16);
   auto offsets = out.offsets;
   Real r_max = 0;
   Kokkos::parallel_reduce(
@@ -157,14 +164,8 @@ void build_neighbor_list(const Space& space, const NeighborSearch<Real, Space>& 
         if (final) offsets(i) = acc;
       },
       total);
-  if (should_resize(out.nbr.extent(0), total)) {
-    const int cap = capacity_for(total);
-    out.nbr = Kokkos::View<int*, Mem>();  // freed first: a list that grows never holds two copies
-    out.nbr = Kokkos::View<int*, Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::nbr"), cap);
-  }
-  if (out.split.extent(0) < out.offsets.extent(0))
-    out.split = Kokkos::View<int*, Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::neighbor::split"),
-                                        out.offsets.extent(0));
+  if (should_resize(out.nbr.extent(0), total)) reallocate(out.nbr, "tumbler::neighbor::nbr", capacity_for(total));
+  if (out.split.extent(0) < out.offsets.extent(0)) reallocate(out.split, "tumbler::neighbor::split", out.offsets.extent(0));
   out.n_rows = n;
   out.n_slots = total;
   auto nbr = out.nbr;

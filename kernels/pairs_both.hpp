@@ -46,16 +46,13 @@ class PairsBoth {
   void prepare(const Space& space, const ContactTable<Real>& table, const Particles<Real, Space>& p,
                const NeighborList<Real, Space>& list, const HistoryCarry<Real, Space>& carry) {
     const std::size_t cap = list.nbr.extent(0);
-    const auto alloc = [](const char* label) { return Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string(label)); };
     if (touched_.extent(0) != cap) {  // the list's capacity
-      touched_ = Kokkos::View<int*, Mem>();  // freed first: never two copies
+      hist_ = Kokkos::View<Real* [3], Mem>();  // all freed before any is allocated
       kn_ = Kokkos::View<Real*, Mem>();
-      hist_ = Kokkos::View<Real* [3], Mem>();
-      touched_ = Kokkos::View<int*, Mem>(alloc("tumbler::neighbor::touched"), cap);
-      kn_ = Kokkos::View<Real*, Mem>(alloc("tumbler::neighbor::kn"), cap);
+      reallocate(touched_, "tumbler::neighbor::touched", cap);
+      reallocate(kn_, "tumbler::neighbor::kn", cap);
     }
-    if (carry.enabled && hist_.extent(0) < touched_.extent(0))
-      hist_ = Kokkos::View<Real* [3], Mem>(alloc("tumbler::neighbor::hist"), touched_.extent(0));
+    if (carry.enabled && hist_.extent(0) < touched_.extent(0)) reallocate(hist_, "tumbler::neighbor::hist", cap);
     prepare_rows<false>(space, p, list, Kokkos::View<int*, Mem>(), Kokkos::View<int*, Mem>());
     const BothRows<Real, Space> rows{list.offsets, list.split, list.nbr, kn_, hist_, touched_};
     const bool tangential = carry.enabled;

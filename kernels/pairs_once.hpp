@@ -84,15 +84,15 @@ class PairsOnce {
   // counts of lower ghosts serve only the packing, so they live only here.
   void prepare(const Space& space, const ContactTable<Real>& table, const Particles<Real, Space>& p,
                const NeighborList<Real, Space>& list, const HistoryCarry<Real, Space>& carry) {
-    const auto alloc = [](const char* label) { return Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string(label)); };
     if (pairs_.offsets.extent(0) < list.offsets.extent(0)) {
-      const auto rows = list.offsets.extent(0);
-      pairs_.offsets = Kokkos::View<int*, Mem>(alloc("tumbler::neighbor::canonical::offsets"), rows);
+      pairs_.split = {};
+      reallocate(pairs_.offsets, "tumbler::neighbor::canonical::offsets", list.offsets.extent(0));
       pairs_.split = pairs_.offsets;
-      ghosts_.offsets = Kokkos::View<int*, Mem>(alloc("tumbler::neighbor::ghost_pairs::offsets"), rows);
+      reallocate(ghosts_.offsets, "tumbler::neighbor::ghost_pairs::offsets", list.offsets.extent(0));
     }
-    const Kokkos::View<int*, Mem> mirror(alloc("tumbler::neighbor::mirror"), list.n_slots);
-    const Kokkos::View<int*, Mem> lower_ghosts(alloc("tumbler::neighbor::lower_ghosts"), list.n_rows);
+    Kokkos::View<int*, Mem> mirror, lower_ghosts;
+    reallocate(mirror, "tumbler::neighbor::mirror", list.n_slots);
+    reallocate(lower_ghosts, "tumbler::neighbor::lower_ghosts", list.n_rows);
     prepare_rows<true>(space, p, list, mirror, lower_ghosts);
     pack(space, table, p, list, mirror, lower_ghosts, carry);
   }
@@ -218,27 +218,24 @@ class PairsOnce {
         n_ghost_pairs);
     const int n_lower = list.n_slots - n_pairs;
     const bool tangential = carry.enabled;
-    const auto alloc = [](const char* label) { return Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string(label)); };
     if (should_resize(pairs_.nbr.extent(0), n_pairs) || (tangential && pairs_.hist.extent(0) < pairs_.nbr.extent(0))) {
       const int cap = capacity_for(n_pairs);
-      pairs_ = CanonicalPairs<Real, Space>{pairs_.offsets, pairs_.split, {}, {}, {}, {}, {}, 0};  // freed first
-      pairs_.nbr = Kokkos::View<int*, Mem>(alloc("tumbler::neighbor::canonical::nbr"), cap);
-      pairs_.kn = Kokkos::View<Real*, Mem>(alloc("tumbler::neighbor::canonical::kn"), cap);
-      if (tangential) pairs_.hist = Kokkos::View<Real* [3], Mem>(alloc("tumbler::neighbor::canonical::hist"), cap);
-      pairs_.target = Kokkos::View<int*, Mem>(alloc("tumbler::neighbor::canonical::target"), cap);
-      pairs_.touched = Kokkos::View<int*, Mem>(alloc("tumbler::neighbor::canonical::touched"), cap);
+      pairs_ = CanonicalPairs<Real, Space>{pairs_.offsets, pairs_.split, {}, {}, {}, {}, {}, 0};  // all freed first
+      reallocate(pairs_.nbr, "tumbler::neighbor::canonical::nbr", cap);
+      reallocate(pairs_.kn, "tumbler::neighbor::canonical::kn", cap);
+      if (tangential) reallocate(pairs_.hist, "tumbler::neighbor::canonical::hist", cap);
+      reallocate(pairs_.target, "tumbler::neighbor::canonical::target", cap);
+      reallocate(pairs_.touched, "tumbler::neighbor::canonical::touched", cap);
     }
     pairs_.n_pairs = n_pairs;
-    if (int(ghosts_.slot.extent(0)) < n_ghost_pairs) {
-      const int cap = n_ghost_pairs + n_ghost_pairs / 4 + 16;
-      ghosts_.slot = Kokkos::View<int*, Mem>(alloc("tumbler::neighbor::ghost_pairs::slot"), cap);
-      ghosts_.kn = Kokkos::View<Real*, Mem>(alloc("tumbler::neighbor::ghost_pairs::kn"), cap);
-      if (tangential) ghosts_.hist = Kokkos::View<Real* [3], Mem>(alloc("tumbler::neighbor::ghost_pairs::hist"), cap);
+    if (should_resize(ghosts_.slot.extent(0), n_ghost_pairs) || (tangential && ghosts_.hist.extent(0) < ghosts_.slot.extent(0))) {
+      const int cap = capacity_for(n_ghost_pairs);
+      ghosts_ = GhostPairs<Real, Space>{ghosts_.offsets, {}, {}, {}};  // all freed first
+      reallocate(ghosts_.slot, "tumbler::neighbor::ghost_pairs::slot", cap);
+      reallocate(ghosts_.kn, "tumbler::neighbor::ghost_pairs::kn", cap);
+      if (tangential) reallocate(ghosts_.hist, "tumbler::neighbor::ghost_pairs::hist", cap);
     }
-    if (should_resize(pair_out_.extent(0), n_lower)) {
-      pair_out_ = Kokkos::View<Real* [6], Mem>();
-      pair_out_ = Kokkos::View<Real* [6], Mem>(alloc("tumbler::neighbor::pair_out"), capacity_for(n_lower));
-    }
+    if (should_resize(pair_out_.extent(0), n_lower)) reallocate(pair_out_, "tumbler::neighbor::pair_out", capacity_for(n_lower));
     const NeighborList<Real, Space> full = list;
     const CanonicalPairs<Real, Space> packed = pairs_;
     const GhostPairs<Real, Space> ghosts = ghosts_;
