@@ -15,6 +15,11 @@
 #include "pair_prepare.hpp"
 #include "pair_stream.hpp"
 
+#include <unistd.h>
+
+#include <fstream>
+#include <string>
+
 namespace tumbler {
 
 // The canonical pairs of a list (each row's neighbors with higher gids, in
@@ -73,6 +78,48 @@ struct OnceSlotWalk {
   }
 };
 
+// The last-level cache one host core sees (bytes): the largest level in
+// sysfs (per group of cores that share it; sysconf may report a whole
+// socket's), else sysconf's, else 32 MiB. Pair data of a step larger than it
+// come from memory.
+inline std::size_t host_last_level_cache() {
+  std::size_t best = 0;
+  int best_level = 0;
+  for (int index = 0; index < 8; ++index) {
+    const std::string dir = "/sys/devices/system/cpu/cpu0/cache/index" + std::to_string(index) + "/";
+    std::ifstream level_file(dir + "level"), size_file(dir + "size");
+    int level = 0;
+    std::size_t kib = 0;
+    std::string unit;
+    if (!(level_file >> level) || !(size_file >> kib >> unit) || unit != "K") continue;
+    if (level > best_level) { best_level = level; best = kib << 10; }
+  }
+  if (best > 0) return best;
+  for (const int name : {_SC_LEVEL3_CACHE_SIZE, _SC_LEVEL2_CACHE_SIZE}) {
+    const long bytes = sysconf(name);
+    if (bytes > 0) return std::size_t(bytes);
+  }
+  return std::size_t(32) << 20;
+}
+
+// Asks for the cache lines of row q's partners' shares (its packed lower
+// slots, pair_out), which the rows before it write scattered over the next
+// rows: fetched ahead of the writes, they no longer stall the pair kernel
+// once the step's data have left the cache. Host only (a CPU's prefetch).
+template <class Out, class Offsets, class Split, class Packed>
+KOKKOS_INLINE_FUNCTION void prefetch_shares(const Out& out, const Offsets& offsets, const Split& split,
+                                            const Packed& packed, int q) {
+#if !defined(__CUDA_ARCH__) && !defined(__HIP_DEVICE_COMPILE__)
+  if constexpr (std::is_same_v<typename Out::array_layout, Kokkos::LayoutRight>) {  // a row's shares, one run
+    const char* lo = reinterpret_cast<const char*>(out.data() + out.extent(1) * (offsets(q) - packed(q)));
+    const char* hi = reinterpret_cast<const char*>(out.data() + out.extent(1) * (split(q) - packed(q)));
+    for (const char* c = lo; c < hi; c += 64) __builtin_prefetch(c, 1);
+  }
+#else
+  (void)out; (void)offsets; (void)split; (void)packed; (void)q;
+#endif
+}
+
 template <class Real, class Space>
 class PairsOnce {
  public:
@@ -104,6 +151,7 @@ class PairsOnce {
     constexpr int R = rows_per_chunk<W>();
     const int n = p.n_local;
     const auto out = pair_out_;
+    const int ahead = shares_ahead_;
     const CanonicalPairs<Real, Space> pairs = pairs_;
     const GhostPairs<Real, Space> ghosts = ghosts_;
     Kokkos::parallel_for(
@@ -147,6 +195,7 @@ class PairsOnce {
                 out(m, 3) = o.t_partner.x; out(m, 4) = o.t_partner.y; out(m, 5) = o.t_partner.z;
               },
               [&](int r) {  // f and t hold the row's upper sum until the second kernel
+                if (ahead > 0 && r + ahead < n) prefetch_shares(out, list.offsets, list.split, pairs.offsets, r + ahead);
                 store3(p.f, r, upper.f);
                 store3(p.t, r, upper.t);
                 upper = RowSum<Real>();
@@ -176,11 +225,13 @@ class PairsOnce {
   // partner's share. (The lower-gid ghost pairs, a few per cent of the
   // slots, are left out.)
   static std::size_t bytes_per_slot(bool tangential) {
+    return sizeof(int) + (bytes_per_pair(tangential) + entry_bytes<decltype(pair_out_)>()) / 2;  // sizeof(int): the mirror
+  }
+  static std::size_t bytes_per_pair(bool tangential) {  // a packed canonical pair
     using C = CanonicalPairs<Real, Space>;
-    const std::size_t pair = entry_bytes<decltype(C::nbr)>() + entry_bytes<decltype(C::kn)>() +
-                             (tangential ? entry_bytes<decltype(C::hist)>() : 0) + entry_bytes<decltype(C::target)>() +
-                             entry_bytes<decltype(C::touched)>();
-    return sizeof(int) + (pair + entry_bytes<decltype(pair_out_)>()) / 2;  // sizeof(int): the mirror
+    return entry_bytes<decltype(C::nbr)>() + entry_bytes<decltype(C::kn)>() +
+           (tangential ? entry_bytes<decltype(C::hist)>() : 0) + entry_bytes<decltype(C::target)>() +
+           entry_bytes<decltype(C::touched)>();
   }
   static std::size_t bytes_per_row() {  // the offsets, and the count of lower ghosts (at a rebuild)
     return entry_bytes<decltype(CanonicalPairs<Real, Space>::offsets)>() +
@@ -236,6 +287,15 @@ class PairsOnce {
       if (tangential) reallocate(ghosts_.hist, "tumbler::neighbor::ghost_pairs::hist", cap);
     }
     if (should_resize(pair_out_.extent(0), n_lower)) reallocate(pair_out_, "tumbler::neighbor::pair_out", capacity_for(n_lower));
+    // Prefetch the shares rows ahead only where the step's pair data exceed
+    // the host's last-level cache: 1.08x faster on a settled bed of 1e6
+    // particles, 0.9x at 2e4, whose data stay in the cache (docs/performance.md,
+    // "Prefetching the partners' shares"). 256 rows ahead: 65 KB of shares.
+    const std::size_t pair_bytes = std::size_t(n_lower) * entry_bytes<decltype(pair_out_)>() +
+                                   std::size_t(n_pairs) * bytes_per_pair(tangential);
+    static const std::size_t cache = host_last_level_cache();
+    shares_ahead_ = Kokkos::SpaceAccessibility<Kokkos::HostSpace, Mem>::accessible && pair_bytes > cache
+                        ? 256 : 0;
     const NeighborList<Real, Space> full = list;
     const CanonicalPairs<Real, Space> packed = pairs_;
     const GhostPairs<Real, Space> ghosts = ghosts_;
@@ -281,6 +341,7 @@ class PairsOnce {
   GhostPairs<Real, Space> ghosts_;        // and its lower-gid ghost pairs
   Kokkos::View<Real* [6], Mem> pair_out_; // per lower slot, packed (slot k of row i at k - pairs_.offsets(i)):
                                           // force and torque on the row's particle
+  int shares_ahead_ = 0;                  // rows ahead whose shares the pair kernel prefetches (0: none)
 };
 
 }  // namespace tumbler

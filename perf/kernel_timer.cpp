@@ -6,7 +6,9 @@
 //   KOKKOS_PROFILE_LIBRARY=build/libtumbler_kernel_timer.so build/tumbler run ...
 //
 // (Kokkos 4 also reads KOKKOS_TOOLS_LIBS.) At exit it prints, to stderr, one
-// line per kernel above 0.2 % of the total: seconds, share, calls, name; then
+// line per kernel above 0.2 % of the total: seconds, share, calls, the
+// fastest call (robust to a noisy machine's slow periods, so A/B comparisons
+// of a kernel can use it), name; then
 // the peak of the bytes held in Kokkos allocations (all memory spaces) and the
 // largest allocations live at that peak, by label; and the bytes live when
 // the last integration kernel ran (the run's last step: what it holds
@@ -24,7 +26,7 @@
 namespace {
 using Clock = std::chrono::steady_clock;
 struct Total {
-  double seconds = 0;
+  double seconds = 0, fastest = 1e300;
   long calls = 0;
 };
 std::map<std::string, Total> totals;
@@ -51,7 +53,9 @@ void end(uint64_t id) {
   const auto it = running.find(id);
   if (it == running.end()) return;
   Total& t = totals[it->second.first];
-  t.seconds += std::chrono::duration<double>(Clock::now() - it->second.second).count();
+  const double s = std::chrono::duration<double>(Clock::now() - it->second.second).count();
+  t.seconds += s;
+  t.fastest = std::min(t.fastest, s);
   ++t.calls;
   running.erase(it);
 }
@@ -64,9 +68,11 @@ void kokkosp_finalize_library() {
   double all = 0;
   for (const auto& [name, t] : totals) { rows.push_back({t.seconds, name}); all += t.seconds; }
   std::sort(rows.rbegin(), rows.rend());
-  std::fprintf(stderr, "kernel times (s, fenced), %.3f s in all:\n", all);
+  std::fprintf(stderr, "kernel times (s, fenced), %.3f s in all (fastest call in ms):\n", all);
   for (const auto& [s, name] : rows)
-    if (s > 0.002 * all) std::fprintf(stderr, "  %9.4f  %5.1f %%  %8ld calls  %s\n", s, 100 * s / all, totals[name].calls, name.c_str());
+    if (s > 0.002 * all)
+      std::fprintf(stderr, "  %9.4f  %5.1f %%  %8ld calls  %10.4f  %s\n", s, 100 * s / all, totals[name].calls,
+                   1e3 * totals[name].fastest, name.c_str());
   const auto largest = [](const std::map<std::string, uint64_t>& by_label) {
     std::vector<std::pair<uint64_t, std::string>> big;
     for (const auto& [label, bytes] : by_label) big.push_back({bytes, label});

@@ -10,6 +10,6 @@ grep -q "^kernel times (s, fenced)" timed.log || fail "no kernel table: $(tail -
 # (a step's kernels; the unfused second half kick runs only at the end of each
 # stretch of steps run_steps is given)
 for k in tumbler::forces::pairs tumbler::forces::sum tumbler::integrate::both_halves; do
-  grep -Eq " calls  $k\$" timed.log || fail "kernel $k missing from the table: $(grep -A30 '^kernel times' timed.log)"
+  grep -Eq " calls +[0-9.]+  $k\$" timed.log || fail "kernel $k missing from the table: $(grep -A30 '^kernel times' timed.log)"
 done
 same_final_state plain timed
