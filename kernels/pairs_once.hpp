@@ -13,12 +13,8 @@
 #pragma once
 #include "body_forces.hpp"
 #include "pair_prepare.hpp"
+#include "host_cache.hpp"
 #include "pair_stream.hpp"
-
-#include <unistd.h>
-
-#include <fstream>
-#include <string>
 
 namespace tumbler {
 
@@ -77,30 +73,6 @@ struct OnceSlotWalk {
     }
   }
 };
-
-// The last-level cache one host core sees (bytes): the largest level in
-// sysfs (per group of cores that share it; sysconf may report a whole
-// socket's), else sysconf's, else 32 MiB. Pair data of a step larger than it
-// come from memory.
-inline std::size_t host_last_level_cache() {
-  std::size_t best = 0;
-  int best_level = 0;
-  for (int index = 0; index < 8; ++index) {
-    const std::string dir = "/sys/devices/system/cpu/cpu0/cache/index" + std::to_string(index) + "/";
-    std::ifstream level_file(dir + "level"), size_file(dir + "size");
-    int level = 0;
-    std::size_t kib = 0;
-    std::string unit;
-    if (!(level_file >> level) || !(size_file >> kib >> unit) || unit != "K") continue;
-    if (level > best_level) { best_level = level; best = kib << 10; }
-  }
-  if (best > 0) return best;
-  for (const int name : {_SC_LEVEL3_CACHE_SIZE, _SC_LEVEL2_CACHE_SIZE}) {
-    const long bytes = sysconf(name);
-    if (bytes > 0) return std::size_t(bytes);
-  }
-  return std::size_t(32) << 20;
-}
 
 // Asks for the cache lines of row q's partners' shares (its packed lower
 // slots, pair_out), which the rows before it write scattered over the next
@@ -290,12 +262,12 @@ class PairsOnce {
     // Prefetch the shares rows ahead only where the step's pair data exceed
     // the host's last-level cache: the pair kernel 1.12x faster on a settled bed of 1e6
     // particles, 0.9x at 2e4, whose data stay in the cache (docs/performance.md,
-    // "Prefetching the partners' shares"). 256 rows ahead: 65 KB of shares.
+    // "Prefetching the partners' shares").
     const std::size_t pair_bytes = std::size_t(n_lower) * entry_bytes<decltype(pair_out_)>() +
                                    std::size_t(n_pairs) * bytes_per_pair(tangential);
     static const std::size_t cache = host_last_level_cache();
     shares_ahead_ = Kokkos::SpaceAccessibility<Kokkos::HostSpace, Mem>::accessible && pair_bytes > cache
-                        ? 256 : 0;
+                        ? shares_prefetch_rows : 0;
     const NeighborList<Real, Space> full = list;
     const CanonicalPairs<Real, Space> packed = pairs_;
     const GhostPairs<Real, Space> ghosts = ghosts_;
@@ -341,6 +313,7 @@ class PairsOnce {
   GhostPairs<Real, Space> ghosts_;        // and its lower-gid ghost pairs
   Kokkos::View<Real* [6], Mem> pair_out_; // per lower slot, packed (slot k of row i at k - pairs_.offsets(i)):
                                           // force and torque on the row's particle
+  static constexpr int shares_prefetch_rows = 256;  // 256, 2048 and 8192 measured alike; 256 rows: 65 KB
   int shares_ahead_ = 0;                  // rows ahead whose shares the pair kernel prefetches (0: none)
 };
 
