@@ -1,9 +1,13 @@
-// The LIGGGHTS 3.8 `hooke` normal model with `tangential history`, as pure
-// device functions (docs/model.md section 2, contact law; LIGGGHTS
-// normal_model_hooke.h, tangential_model_history.h). Inputs per contact:
-// effective radius and mass, overlap, normal, relative velocity, contact
-// arms, spins; the history vector s is updated in place. Returns the force
-// on "i" (n points from j to i) and the two torques. SI units throughout.
+// Contact laws as types (docs/model.md section 2, contact law). A normal
+// model gives each contact its stiffness and damping (HookeNormal: LIGGGHTS
+// 3.8 `hooke`, kn fixed per pair; HertzNormal: `hertz`, kn and kt growing
+// with sqrt(delta)); the tangential sub-model (`tangential history`) turns
+// them into the tangential force and the new history. contact_force is the
+// one function from a contact's kinematics and history to force, torques
+// and new history; kernels take the normal model as a template parameter
+// (ContactModel, force_params.hpp), so each scene runs only its own law.
+// Inputs per contact: effective radius and mass, overlap, normal, relative
+// velocity, contact arms, spins. SI units throughout.
 #pragma once
 #include "math.hpp"
 
@@ -20,6 +24,10 @@ struct ContactCoeffs {
   Real mu = 0;             // Coulomb friction coefficient
   Real kt_over_kn = 1;     // 1 (LIGGGHTS default) or 2/7
   Real gammat_over_gamman = 1;
+  // Hertz (LIGGGHTS normal_model_hertz.h)
+  Real g_eff = 0;          // G* (Pa)
+  Real hertz_damp = 0;     // -2 sqrt(5/6) beta, beta = ln e / sqrt(ln^2 e + pi^2): gamma_n = hertz_damp sqrt(Sn m*)
+  Real hertz_damp_t = 0;   // the same for gamma_t, or 0 without tangential damping
 };
 
 // Contact constants for every species pair and species-wall pair, passed to
@@ -74,10 +82,6 @@ struct LawCoeffs {
   Real kn;
   Real gamma_n;
 };
-template <class Real>
-KOKKOS_INLINE_FUNCTION LawCoeffs<Real> law_coeffs(const ContactCoeffs<Real>& c, Real kn, Real gamma_n) {
-  return {c.mu, c.kt_over_kn, c.gammat_over_gamman, kn, gamma_n};
-}
 
 // Where and how two bodies meet: overlap delta > 0, unit normal n from j to
 // i, dv = v_i - v_j at the centres, contact arms c_i, c_j (R - delta/2; 0
@@ -92,46 +96,118 @@ struct ContactKinematics {
   Vec3<Real> w_j;
 };
 
-// One contact over one step dt. s: tangential history (elastic
-// displacement) before the step; the result carries it after. Real may be a
-// simd type, so the law is branch-free.
-template <class Real, bool HasTangential>
-KOKKOS_FORCEINLINE_FUNCTION ContactResult<Real> hooke_history_k(const LawCoeffs<Real>& k,
-                                                                const ContactKinematics<Real>& q, Real dt,
-                                                                Vec3<Real> s) {
-  const Vec3<Real>& n = q.n;
-  const Vec3<Real>& dv = q.dv;
-  const Real kn = k.kn, gamma_n = k.gamma_n, delta = q.delta;
-  const Real v_n = dot(dv, n);
-  const Real f_n = kn * delta - gamma_n * v_n;  // may turn slightly attractive
-  ContactResult<Real> r;
-  r.force_i = f_n * n;
-  r.torque_i = {0, 0, 0};
-  r.torque_j = {0, 0, 0};
-  if constexpr (HasTangential) {
-    const Vec3<Real> v_t = dv - v_n * n - cross(q.c_i * q.w_i + q.c_j * q.w_j, n);
-    const Real kt = k.kt_over_kn * kn;
-    const Real gamma_t = k.gammat_over_gamman * gamma_n;
+// What a normal model gives one contact now: its stiffnesses and dampers.
+template <class Real>
+struct Stiffness {
+  Real kn, kt, gamma_n, gamma_t;
+};
+
+// LIGGGHTS `hooke`: kn = 16/15 sqrt(R*) Y* (15 m* V^2 / (16 sqrt(R*) Y*))^(1/5)
+// depends on the pair only, so its per-pair constant (kept per pair of a
+// list, per particle for walls) is kn itself; kt = kt_over_kn kn,
+// gamma_n = sqrt(4 m* kn / (1 + (pi / ln e)^2)), gamma_t = gamma_n (or 0).
+struct HookeNormal {
+  static constexpr const char* name = "hooke";
+  template <class Real>
+  KOKKOS_INLINE_FUNCTION static Real pair_constant(const ContactCoeffs<Real>& c, Real r_eff, Real m_eff) {
+    return hooke_kn(c, r_eff, m_eff);
+  }
+  template <class Real, class Coeffs>
+  KOKKOS_FORCEINLINE_FUNCTION static Stiffness<Real> stiffness(const Coeffs& c, Real kn, Real m_eff, Real /*delta*/) {
+    const Real gamma_n = hooke_gamma_n(c.damp_factor, m_eff, kn);
+    return {kn, c.kt_over_kn * kn, gamma_n, c.gammat_over_gamman * gamma_n};
+  }
+};
+
+// LIGGGHTS `hertz`: with sqrt(R* delta), Sn = 2 Y* sqrt(R* delta),
+// St = 8 G* sqrt(R* delta): kn = 4/3 Y* sqrt(R* delta), kt = St,
+// gamma_n = -2 sqrt(5/6) beta sqrt(Sn m*), gamma_t likewise with St. Its
+// per-pair constant is R* (R_i against a wall).
+struct HertzNormal {
+  static constexpr const char* name = "hertz";
+  template <class Real>
+  KOKKOS_INLINE_FUNCTION static Real pair_constant(const ContactCoeffs<Real>&, Real r_eff, Real) {
+    return r_eff;
+  }
+  template <class Real, class Coeffs>
+  KOKKOS_FORCEINLINE_FUNCTION static Stiffness<Real> stiffness(const Coeffs& c, Real r_eff, Real m_eff, Real delta) {
+    const Real root = tsqrt(r_eff * delta);
+    const Real sn = Real(2) * c.y_eff * root, st = Real(8) * c.g_eff * root;
+    return {Real(4) / Real(3) * c.y_eff * root, st, c.hertz_damp * tsqrt(sn * m_eff), c.hertz_damp_t * tsqrt(st * m_eff)};
+  }
+};
+
+template <class Real>
+struct TangentialResult {
+  Vec3<Real> force;    // on i
+  Vec3<Real> history;  // after the step
+};
+
+// LIGGGHTS `tangential history`: the elastic displacement s grows by
+// v_t dt and is projected onto the tangent plane (not rescaled); the force
+// -kt s - gamma_t v_t while kt |s| <= mu |F_n|; on slip, -kt s capped at
+// mu |F_n| with no damping, and s follows the cap (s = -F_t / kt). Both
+// branches are computed and one selected, so the pair kernels vectorize
+// across lanes (host) without changing a bit.
+struct TangentialHistory {
+  template <class Real>
+  KOKKOS_FORCEINLINE_FUNCTION static TangentialResult<Real> force(const Stiffness<Real>& k, Real mu, Real f_n,
+                                                                  const ContactKinematics<Real>& q, Real v_n, Real dt,
+                                                                  Vec3<Real> s) {
+    const Vec3<Real>& n = q.n;
+    const Vec3<Real> v_t = q.dv - v_n * n - cross(q.c_i * q.w_i + q.c_j * q.w_j, n);
+    const Real kt = k.kt, gamma_t = k.gamma_t;
     s = s + dt * v_t;
     s = s - dot(s, n) * n;  // project onto the tangent plane, no rescaling
-    const Real ft_max = k.mu * tfabs(f_n);
+    const Real ft_max = mu * tfabs(f_n);
     const Real s_sq = dot(s, s);
-    // slip: capped at mu |F_n|, no damping, and the history follows the cap
-    // (s = -f_t / kt). Both branches are computed and one is selected, so the
-    // pair kernels vectorize across lanes (host) without changing a bit.
     const auto slip = kt * kt * s_sq > ft_max * ft_max;  // a bool, or a mask over lanes
     const Real ratio = ft_max / (kt * tsqrt(s_sq));  // inf/NaN when s = 0: then not selected
     const Vec3<Real> f_slip = (-ratio * kt) * s, s_slip = ratio * s;
     const Vec3<Real> f_stick = (-kt) * s - gamma_t * v_t;
-    const Vec3<Real> f_t = select(slip, f_slip, f_stick);
-    s = select(slip, s_slip, s);
-    r.force_i = r.force_i + f_t;
-    const Vec3<Real> nxft = cross(n, f_t);
+    return {select(slip, f_slip, f_stick), select(slip, s_slip, s)};
+  }
+};
+
+// One contact over one step dt under normal model Normal: F_n = kn delta -
+// gamma_n v_n along n (may turn slightly attractive as the bodies part, as
+// in LIGGGHTS), then the tangential sub-model. s: the tangential history
+// before the step; the result carries it after. Real may be a simd type,
+// so the law is branch-free. pair_const: Normal's per-pair constant.
+template <bool HasTangential, class Real>
+KOKKOS_FORCEINLINE_FUNCTION ContactResult<Real> contact_force(const Stiffness<Real>& k, Real mu,
+                                                              const ContactKinematics<Real>& q, Real dt, Vec3<Real> s) {
+  const Real v_n = dot(q.dv, q.n);
+  const Real f_n = k.kn * q.delta - k.gamma_n * v_n;
+  ContactResult<Real> r;
+  r.force_i = f_n * q.n;
+  r.torque_i = {0, 0, 0};
+  r.torque_j = {0, 0, 0};
+  if constexpr (HasTangential) {
+    const TangentialResult<Real> t = TangentialHistory::force(k, mu, f_n, q, v_n, dt, s);
+    s = t.history;
+    r.force_i = r.force_i + t.force;
+    const Vec3<Real> nxft = cross(q.n, t.force);
     r.torque_i = (-q.c_i) * nxft;
     r.torque_j = (-q.c_j) * nxft;
   }
   r.history = s;
   return r;
+}
+template <class Normal, bool HasTangential, class Real, class Coeffs>
+KOKKOS_FORCEINLINE_FUNCTION ContactResult<Real> contact_force(const Coeffs& c, Real pair_const, Real m_eff,
+                                                              const ContactKinematics<Real>& q, Real dt, Vec3<Real> s) {
+  return contact_force<HasTangential>(Normal::template stiffness<Real>(c, pair_const, m_eff, q.delta), Real(c.mu), q,
+                                      dt, s);
+}
+
+// The Hooke law from its coefficients for one contact (LawCoeffs).
+template <class Real, bool HasTangential>
+KOKKOS_FORCEINLINE_FUNCTION ContactResult<Real> hooke_history_k(const LawCoeffs<Real>& k,
+                                                                const ContactKinematics<Real>& q, Real dt,
+                                                                Vec3<Real> s) {
+  const Stiffness<Real> st{k.kn, k.kt_over_kn * k.kn, k.gamma_n, k.gammat_over_gamman * k.gamma_n};
+  return contact_force<HasTangential>(st, k.mu, q, dt, s);
 }
 
 }  // namespace tumbler

@@ -7,9 +7,11 @@
 
 namespace tumbler {
 
-// What a scene switches on; each combination is its own kernel.
-template <bool Tangential, bool EndWalls>
+// What a scene switches on; each combination is its own kernel. Normal: the
+// normal model (HookeNormal, HertzNormal: contact_law.hpp).
+template <bool Tangential, bool EndWalls, class Normal = HookeNormal>
 struct ContactModel {
+  using normal = Normal;
   static constexpr bool has_tangential = Tangential;
   static constexpr bool has_end_walls = EndWalls;
 };

@@ -32,12 +32,13 @@ const char* pair_strategy_name(const PairStrategy<Real, Space>& s) {
 }
 
 // After every new list: what the strategy keeps per pair, with the
-// tangential histories carried from the old list's.
-template <class Real, class Space>
+// tangential histories carried from the old list's. Normal: the normal
+// model, which gives the pair constants.
+template <class Normal = HookeNormal, class Real, class Space>
 void prepare_pairs(const Space& space, const ContactTable<Real>& table, const Particles<Real, Space>& p,
                    const NeighborList<Real, Space>& list, const HistoryCarry<Real, Space>& carry,
                    PairStrategy<Real, Space>& s) {
-  std::visit([&](auto& x) { x.prepare(space, table, p, list, carry); }, s);
+  std::visit([&](auto& x) { x.template prepare<Normal>(space, table, p, list, carry); }, s);
 }
 
 template <class Model, class Space, class Real>

@@ -38,6 +38,8 @@ struct Lanes {
   using value = Real;
   KOKKOS_FORCEINLINE_FUNCTION static value load(const Real* a) { return a[0]; }
   KOKKOS_FORCEINLINE_FUNCTION static void store(value v, Real* a) { a[0] = v; }
+  template <class Get>
+  KOKKOS_FORCEINLINE_FUNCTION static value gather(const Get& get) { return get(0); }
 };
 #ifdef TUMBLER_HOST_SIMD
 template <class Real, int W>
@@ -46,6 +48,8 @@ struct Lanes<Real, W, true> {
   static_assert(int(value::size()) == W, "lanes_of() and the simd width disagree");
   static value load(const Real* a) { return value(a, std::experimental::element_aligned); }
   static void store(const value& v, Real* a) { v.copy_to(a, std::experimental::element_aligned); }
+  template <class Get>
+  static value gather(const Get& get) { return value([&](auto l) { return get(int(l)); }); }
 };
 #endif
 
@@ -75,10 +79,11 @@ template <class Real, int W>
 struct PairBatch {
   // inputs
   Real dx[W], dy[W], dz[W];      // x_a - x_b (periodic image applied)
-  Real ra[W], rb[W], ma[W], mb[W], kn[W];
+  Real ra[W], rb[W], ma[W], mb[W];
+  Real pair_const[W];            // the normal model's per-pair constant (Hooke: kn, Hertz: R*)
   Real dv[3][W], wa[3][W], wb[3][W];  // v_a - v_b, spins
   Real s_old[3][W];              // tangential history before the step
-  Real damp[W], mu[W], kt_over_kn[W], gt_over_gn[W];
+  int sa[W], sb[W];              // species (read only where the table is not uniform)
   bool i_is_a[W];                // the row's particle is "a"
   // outcomes
   Real fa[3][W], ta[3][W], tb[3][W];  // force on a (-fa on b), torques on a and b
@@ -94,7 +99,7 @@ KOKKOS_FORCEINLINE_FUNCTION void load_pair(const ForceParams<Real>& prm, const P
   b.dx[l] = g.dx; b.dy[l] = g.dy; b.dz[l] = g.dz;
   b.ra[l] = g.ra; b.rb[l] = g.rb;
   b.ma[l] = p.mass(a); b.mb[l] = p.mass(c);
-  b.kn[l] = list.kn(k);
+  b.pair_const[l] = list.pair_const(k);
   for (int d = 0; d < 3; ++d) {
     b.dv[d][l] = p.v(a, d) - p.v(c, d);
     b.wa[d][l] = p.w(a, d);
@@ -102,9 +107,8 @@ KOKKOS_FORCEINLINE_FUNCTION void load_pair(const ForceParams<Real>& prm, const P
     b.s_old[d][l] = Model::has_tangential ? list.hist(k, d) : Real(0);
   }
   if (!prm.table.uniform_pairs) {  // else contact_lanes takes pair[0][0] for every lane
-    const ContactCoeffs<Real>& cc = prm.table.pair[p.species(a)][p.species(c)];
-    b.damp[l] = cc.damp_factor; b.mu[l] = cc.mu;
-    b.kt_over_kn[l] = cc.kt_over_kn; b.gt_over_gn[l] = cc.gammat_over_gamman;
+    b.sa[l] = p.species(a);
+    b.sb[l] = p.species(c);
   }
   b.i_is_a[l] = i_is_a;
 }
@@ -117,8 +121,34 @@ KOKKOS_FORCEINLINE_FUNCTION void drop_history(const List& list, int k) {
     for (int d = 0; d < 3; ++d) list.hist(k, d) = 0;
 }
 
-// The contact law on all lanes at once (docs/model.md section 2, contact law,
-// through hooke_history_k, branch-free), for pairs that touch.
+// The law's coefficients on all lanes: pair[0][0] broadcast where every
+// pair has the same (uniform_pairs), else each lane's species pair.
+template <class Real, int W>
+KOKKOS_FORCEINLINE_FUNCTION ContactCoeffs<typename Lanes<Real, W>::value> lane_coeffs(const PairBatch<Real, W>& b,
+                                                                                      const ContactTable<Real>& table) {
+  using L = Lanes<Real, W>;
+  using V = typename L::value;
+  const bool uniform = table.uniform_pairs;
+  const auto pick = [&](Real ContactCoeffs<Real>::*field) -> V {
+    if (uniform) return V(table.pair[0][0].*field);
+    return L::gather([&](int l) { return table.pair[b.sa[l]][b.sb[l]].*field; });
+  };
+  using C = ContactCoeffs<Real>;
+  ContactCoeffs<V> c;
+  c.y_eff = pick(&C::y_eff);
+  c.v_char_sq = pick(&C::v_char_sq);
+  c.damp_factor = pick(&C::damp_factor);
+  c.mu = pick(&C::mu);
+  c.kt_over_kn = pick(&C::kt_over_kn);
+  c.gammat_over_gamman = pick(&C::gammat_over_gamman);
+  c.g_eff = pick(&C::g_eff);
+  c.hertz_damp = pick(&C::hertz_damp);
+  c.hertz_damp_t = pick(&C::hertz_damp_t);
+  return c;
+}
+
+// The contact law (Model::normal, contact_force) on all lanes at once,
+// branch-free, for pairs that touch.
 template <class Model, class Real, int W>
 KOKKOS_FORCEINLINE_FUNCTION void contact_lanes(PairBatch<Real, W>& b, const ForceParams<Real>& prm) {
   using L = Lanes<Real, W>;
@@ -133,16 +163,11 @@ KOKKOS_FORCEINLINE_FUNCTION void contact_lanes(PairBatch<Real, W>& b, const Forc
   const V delta = sum_r - dist;
   const V inv_dist = V(Real(1)) / dist;
   const Vec3<V> n{dx * inv_dist, dy * inv_dist, dz * inv_dist};
-  const V kn = L::load(b.kn);
-  const ContactCoeffs<Real>& one = prm.table.pair[0][0];
-  const bool uniform = prm.table.uniform_pairs;
-  const V mu = uniform ? V(one.mu) : L::load(b.mu), kt_over_kn = uniform ? V(one.kt_over_kn) : L::load(b.kt_over_kn);
-  const V gt_over_gn = uniform ? V(one.gammat_over_gamman) : L::load(b.gt_over_gn);
-  const V damp = uniform ? V(one.damp_factor) : L::load(b.damp);
-  const LawCoeffs<V> law{mu, kt_over_kn, gt_over_gn, kn, hooke_gamma_n(damp, pair_mass(L::load(b.ma), L::load(b.mb)), kn)};
   const ContactKinematics<V> meet{delta, n, load3(b.dv), ra - V(Real(0.5)) * delta, load3(b.wa),
                                   rb - V(Real(0.5)) * delta, load3(b.wb)};
-  const ContactResult<V> res = hooke_history_k<V, Model::has_tangential>(law, meet, V(prm.dt), load3(b.s_old));
+  const ContactResult<V> res = contact_force<typename Model::normal, Model::has_tangential>(
+      lane_coeffs(b, prm.table), L::load(b.pair_const), pair_mass(L::load(b.ma), L::load(b.mb)), meet, V(prm.dt),
+      load3(b.s_old));
   store3(res.force_i, b.fa);
   store3(res.torque_i, b.ta);
   store3(res.torque_j, b.tb);

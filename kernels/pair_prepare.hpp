@@ -1,10 +1,11 @@
 // What every new neighbor list gets before its first force evaluation, for
 // either pair strategy: per row the split between neighbors with lower and
 // higher gids (the row is sorted by gid), which tells the force kernels
-// which side is canonical without reading the gids, and, per pair, kn
-// (pair_kn: it depends only on the two radii and masses, so one pow() per
-// pair per build instead of per contact per step; same formula, same pair
-// orientation as the forces). "once" (Once = true) also finds, per owned
+// which side is canonical without reading the gids, and, per pair, the
+// normal model's pair constant (pair_constant: Hooke's kn depends only on
+// the two radii and masses, so one pow() per pair per build instead of per
+// contact per step; Hertz keeps R*; same formula, same pair orientation as
+// the forces). "once" (Once = true) also finds, per owned
 // neighbor, the slot of the reverse pair in its row (mirror, -1 for a
 // ghost) and counts each row's lower-gid ghosts.
 #pragma once
@@ -14,12 +15,13 @@
 
 namespace tumbler {
 
-// kn of the pair (a, b), a the lower gid.
-template <class Space, class Real>
-KOKKOS_INLINE_FUNCTION Real pair_kn(const ContactTable<Real>& table, const Particles<Real, Space>& p, int a, int b) {
+// Normal's constant of the pair (a, b), a the lower gid.
+template <class Normal, class Space, class Real>
+KOKKOS_INLINE_FUNCTION Real pair_constant(const ContactTable<Real>& table, const Particles<Real, Space>& p, int a,
+                                          int b) {
   const Real ra = p.radius(a), rb = p.radius(b);
   const Real r_eff = ra * rb / (ra + rb);
-  return hooke_kn(table.pair[p.species(a)][p.species(b)], r_eff, pair_mass(p.mass(a), p.mass(b)));
+  return Normal::pair_constant(table.pair[p.species(a)][p.species(b)], r_eff, pair_mass(p.mass(a), p.mass(b)));
 }
 
 // Where gid sits among the neighbors nbr[lo, end) (sorted by gid), -1 if absent.

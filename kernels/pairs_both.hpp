@@ -1,6 +1,7 @@
 // Pair strategy "both": every pair in each row is evaluated from the row's
 // side (each owned pair twice, once from each side), in one kernel. Suits
-// GPUs. It owns what a pair carries, one entry per slot of the list: kn,
+// GPUs. It owns what a pair carries, one entry per slot of the list: the
+// normal model's pair constant,
 // the tangential history (both copies of an owned pair stay bitwise equal,
 // since both sides compute it in canonical orientation) and a touched flag.
 #pragma once
@@ -11,13 +12,13 @@
 namespace tumbler {
 
 // A list's rows as "both" streams them: the list's views and the strategy's
-// per-slot kn, histories and touched flags (1: the pair touched at the last
+// per-slot pair constants, histories and touched flags (1: the pair touched at the last
 // evaluation, or the list is new).
 template <class Real, class Space>
 struct BothRows {
   using Mem = typename Space::memory_space;
   Kokkos::View<int*, Mem> offsets, split, nbr;
-  Kokkos::View<Real*, Mem> kn;
+  Kokkos::View<Real*, Mem> pair_const;
   Kokkos::View<Real* [3], Mem> hist;
   Kokkos::View<int*, Mem> touched;
 };
@@ -41,27 +42,28 @@ class PairsBoth {
   using Mem = typename Space::memory_space;
   static constexpr const char* name = "both";
 
-  // After every new list (see pair_prepare.hpp): split, kn, touched flags,
+  // After every new list (see pair_prepare.hpp): split, pair constants, touched flags,
   // and the histories carried from the old list's.
+  template <class Normal>
   void prepare(const Space& space, const ContactTable<Real>& table, const Particles<Real, Space>& p,
                const NeighborList<Real, Space>& list, const HistoryCarry<Real, Space>& carry) {
     const std::size_t cap = list.nbr.extent(0);
     if (touched_.extent(0) != cap) {  // the list's capacity
       hist_ = Kokkos::View<Real* [3], Mem>();  // all freed before any is allocated
-      kn_ = Kokkos::View<Real*, Mem>();
+      pair_const_ = Kokkos::View<Real*, Mem>();
       reallocate(touched_, "tumbler::neighbor::touched", cap);
-      reallocate(kn_, "tumbler::neighbor::kn", cap);
+      reallocate(pair_const_, "tumbler::neighbor::pair_const", cap);
     }
     if (carry.enabled && hist_.extent(0) < touched_.extent(0)) reallocate(hist_, "tumbler::neighbor::hist", cap);
     prepare_rows<false>(space, p, list, Kokkos::View<int*, Mem>(), Kokkos::View<int*, Mem>());
-    const BothRows<Real, Space> rows{list.offsets, list.split, list.nbr, kn_, hist_, touched_};
+    const BothRows<Real, Space> rows{list.offsets, list.split, list.nbr, pair_const_, hist_, touched_};
     const bool tangential = carry.enabled;
     Kokkos::parallel_for(
         "tumbler::forces::prepare_both", Kokkos::RangePolicy<Space>(space, 0, list.n_rows), KOKKOS_LAMBDA(int i) {
           for (int k = rows.offsets(i); k < rows.offsets(i + 1); ++k) {
             const int j = rows.nbr(k);
             const bool i_is_a = k >= rows.split(i);
-            rows.kn(k) = pair_kn(table, p, i_is_a ? i : j, i_is_a ? j : i);
+            rows.pair_const(k) = pair_constant<Normal>(table, p, i_is_a ? i : j, i_is_a ? j : i);
             rows.touched(k) = 1;  // a new list: what a pair left behind is cleared at its first apart step
           }
           if (!tangential) return;
@@ -79,7 +81,7 @@ class PairsBoth {
                const NeighborList<Real, Space>& list) const {
     constexpr int R = rows_per_chunk<W>();
     const int n = p.n_local;
-    const BothRows<Real, Space> rows{list.offsets, list.split, list.nbr, kn_, hist_, touched_};
+    const BothRows<Real, Space> rows{list.offsets, list.split, list.nbr, pair_const_, hist_, touched_};
     Kokkos::parallel_for(
         "tumbler::forces", Kokkos::RangePolicy<Space>(space, 0, (n + R - 1) / R), KOKKOS_LAMBDA(int chunk) {
           const int first = chunk * R, last = first + R < n ? first + R : n;
@@ -111,12 +113,12 @@ class PairsBoth {
 
   // Device bytes per slot of the list (of the capacity).
   static std::size_t bytes_per_slot(bool tangential) {
-    return entry_bytes<decltype(touched_)>() + entry_bytes<decltype(kn_)>() + (tangential ? entry_bytes<decltype(hist_)>() : 0);
+    return entry_bytes<decltype(touched_)>() + entry_bytes<decltype(pair_const_)>() + (tangential ? entry_bytes<decltype(hist_)>() : 0);
   }
 
  private:
   // per slot, the list's capacity long
-  Kokkos::View<Real*, Mem> kn_;
+  Kokkos::View<Real*, Mem> pair_const_;
   Kokkos::View<Real* [3], Mem> hist_;
   Kokkos::View<int*, Mem> touched_;
 };

@@ -7,8 +7,8 @@
 // lower part go to the row's own slot. A second kernel sums the lower part of
 // each row from its slots and adds the upper part: bitwise the same forces as
 // "both" with half the contact evaluations, and only half of each row
-// streamed per step. Suits CPUs. It owns what a pair carries (kn, the
-// tangential history), once per pair: in its packed canonical pairs, and
+// streamed per step. Suits CPUs. It owns what a pair carries (the normal
+// model's pair constant, the tangential history), once per pair: in its packed canonical pairs, and
 // for the lower-gid ghosts in a small packed list of their own.
 #pragma once
 #include "body_forces.hpp"
@@ -20,7 +20,7 @@ namespace tumbler {
 
 // The canonical pairs of a list (each row's neighbors with higher gids, in
 // row order), packed so that evaluating every pair once streams only them:
-// the neighbor, kn, the pair's current history and where the partner's share
+// the neighbor, its pair constant, the pair's current history and where the partner's share
 // goes. Its rows' slots are all "upper", so split aliases offsets.
 template <class Real, class Space>
 struct CanonicalPairs {
@@ -28,7 +28,7 @@ struct CanonicalPairs {
   Kokkos::View<int*, Mem> offsets;    // n_rows + 1
   Kokkos::View<int*, Mem> split;      // = offsets
   Kokkos::View<int*, Mem> nbr;        // entry index of the neighbor
-  Kokkos::View<Real*, Mem> kn;        // normal stiffness of the pair
+  Kokkos::View<Real*, Mem> pair_const; // the normal model's constant of the pair (Hooke: kn, Hertz: R*)
   Kokkos::View<Real* [3], Mem> hist;  // tangential history (current while stepping)
   Kokkos::View<int*, Mem> target;     // index in pair_out of the partner's share, -1 for a ghost
   Kokkos::View<int*, Mem> touched;    // the pair touched at the last evaluation, or the packing is new (1)
@@ -37,13 +37,13 @@ struct CanonicalPairs {
 
 // The pairs of each row with a lower-gid ghost (few: at the periodic seam or
 // a slab face), which the row evaluates itself with the ghost as "a": the
-// list slot, kn and the history of each, packed row by row.
+// list slot, pair constant and the history of each, packed row by row.
 template <class Real, class Space>
 struct GhostPairs {
   using Mem = typename Space::memory_space;
   Kokkos::View<int*, Mem> offsets;    // n_rows + 1
   Kokkos::View<int*, Mem> slot;       // the pair's slot in the list
-  Kokkos::View<Real*, Mem> kn;
+  Kokkos::View<Real*, Mem> pair_const;
   Kokkos::View<Real* [3], Mem> hist;
 };
 
@@ -101,6 +101,7 @@ class PairsOnce {
   // After every new list (see pair_prepare.hpp): mirrors, then the packing,
   // with the histories carried from the old list's. The mirrors and the
   // counts of lower ghosts serve only the packing, so they live only here.
+  template <class Normal>
   void prepare(const Space& space, const ContactTable<Real>& table, const Particles<Real, Space>& p,
                const NeighborList<Real, Space>& list, const HistoryCarry<Real, Space>& carry) {
     if (pairs_.offsets.extent(0) < list.offsets.extent(0)) {
@@ -113,7 +114,7 @@ class PairsOnce {
     reallocate(mirror, "tumbler::neighbor::mirror", list.n_slots);
     reallocate(lower_ghosts, "tumbler::neighbor::lower_ghosts", list.n_rows);
     prepare_rows<true>(space, p, list, mirror, lower_ghosts);
-    pack(space, table, p, list, mirror, lower_ghosts, carry);
+    pack<Normal>(space, table, p, list, mirror, lower_ghosts, carry);
   }
 
   // f, t (pairs, walls, gravity) of every owned particle; W: lanes per batch.
@@ -201,7 +202,7 @@ class PairsOnce {
   }
   static std::size_t bytes_per_pair(bool tangential) {  // a packed canonical pair
     using C = CanonicalPairs<Real, Space>;
-    return entry_bytes<decltype(C::nbr)>() + entry_bytes<decltype(C::kn)>() +
+    return entry_bytes<decltype(C::nbr)>() + entry_bytes<decltype(C::pair_const)>() +
            (tangential ? entry_bytes<decltype(C::hist)>() : 0) + entry_bytes<decltype(C::target)>() +
            entry_bytes<decltype(C::touched)>();
   }
@@ -210,12 +211,13 @@ class PairsOnce {
            entry_bytes<decltype(GhostPairs<Real, Space>::offsets)>() + sizeof(int);
   }
 
-  // The canonical pairs packed row by row, with kn, the histories carried
+  // The canonical pairs packed row by row, with their pair constants, the histories carried
   // from the old list's and, for owned partners, where in the packed lower
   // slots (pair_out) the partner's share goes; the lower-gid ghost pairs
   // likewise. Needs split, mirror and the counts of lower ghosts
   // (prepare_rows). (Public: CUDA allows no device lambda in a private
   // member function.)
+  template <class Normal>
   void pack(const Space& space, const ContactTable<Real>& table, const Particles<Real, Space>& p,
             const NeighborList<Real, Space>& list, Kokkos::View<const int*, Mem> mirror,
             Kokkos::View<const int*, Mem> lower_ghosts, const HistoryCarry<Real, Space>& carry) {
@@ -245,7 +247,7 @@ class PairsOnce {
       const int cap = capacity_for(n_pairs);
       pairs_ = CanonicalPairs<Real, Space>{pairs_.offsets, pairs_.split, {}, {}, {}, {}, {}, 0};  // all freed first
       reallocate(pairs_.nbr, "tumbler::neighbor::canonical::nbr", cap);
-      reallocate(pairs_.kn, "tumbler::neighbor::canonical::kn", cap);
+      reallocate(pairs_.pair_const, "tumbler::neighbor::canonical::pair_const", cap);
       if (tangential) reallocate(pairs_.hist, "tumbler::neighbor::canonical::hist", cap);
       reallocate(pairs_.target, "tumbler::neighbor::canonical::target", cap);
       reallocate(pairs_.touched, "tumbler::neighbor::canonical::touched", cap);
@@ -255,7 +257,7 @@ class PairsOnce {
       const int cap = capacity_for(n_ghost_pairs);
       ghosts_ = GhostPairs<Real, Space>{ghosts_.offsets, {}, {}, {}};  // all freed first
       reallocate(ghosts_.slot, "tumbler::neighbor::ghost_pairs::slot", cap);
-      reallocate(ghosts_.kn, "tumbler::neighbor::ghost_pairs::kn", cap);
+      reallocate(ghosts_.pair_const, "tumbler::neighbor::ghost_pairs::pair_const", cap);
       if (tangential) reallocate(ghosts_.hist, "tumbler::neighbor::ghost_pairs::hist", cap);
     }
     if (should_resize(pair_out_.extent(0), n_lower)) reallocate(pair_out_, "tumbler::neighbor::pair_out", capacity_for(n_lower));
@@ -280,12 +282,12 @@ class PairsOnce {
             if (k >= lower_end) {
               const int h = packed.offsets(i) + (k - lower_end);
               packed.nbr(h) = j;
-              packed.kn(h) = pair_kn(table, p, i, j);
+              packed.pair_const(h) = pair_constant<Normal>(table, p, i, j);
               packed.target(h) = m >= 0 ? m - packed.offsets(j) : -1;  // j's lower slot m, packed
               packed.touched(h) = 1;  // new layout: the partner's slot holds nothing yet
             } else if (m < 0) {  // a lower-gid ghost: this row evaluates it, the ghost as "a"
               ghosts.slot(g) = k;
-              ghosts.kn(g) = pair_kn(table, p, j, i);
+              ghosts.pair_const(g) = pair_constant<Normal>(table, p, j, i);
               ++g;
             }
           }

@@ -41,7 +41,7 @@ struct Particles {
   View<Real* [3]> hist_end_lo, hist_end_hi;  // against the end plates (allocated only if used)
   View<Real*> wall_torque_x;     // axial torque the particle exerts on the cylinder
   View<Real*> overlap_ratio;     // largest wall overlap / radius this step (pairs: measure_state)
-  View<Real*> wall_kn;           // stiffness against a wall (set_wall_stiffness, at every rebuild)
+  View<Real*> wall_const;        // the normal model's constant against a wall (set_wall_stiffness, at every rebuild)
 
   int n_local = 0;
   int n_ghost = 0;
@@ -60,7 +60,7 @@ struct Particles {
     visit(hist_cyl, "tumbler::hist_cyl");
     if (end_walls) { visit(hist_end_lo, "tumbler::hist_end_lo"); visit(hist_end_hi, "tumbler::hist_end_hi"); }
     visit(wall_torque_x, "tumbler::wall_torque_x"); visit(overlap_ratio, "tumbler::overlap_ratio");
-    visit(wall_kn, "tumbler::wall_kn");
+    visit(wall_const, "tumbler::wall_const");
   }
 
   // Grow (never shrink) to hold n entries, keeping the contents.

@@ -1,13 +1,14 @@
 // Particle-wall contacts: the inner surface of a cylinder of radius R about
 // the x axis, rotating at omega (wall velocity omega x p at the contact point
 // p on the wall surface), and optional static flat end plates at x = 0 and
-// x = L. Same hooke + history law as pairs with R* = R_i, m* = m_i and the
-// wall's side of the contact arm zero (docs/model.md section 3, walls, ends
-// and rotation). Each returns
-// the force and torque on the particle and updates its wall history. kn is
-// the particle's wall stiffness, hooke_kn(c, R_i, m_i): it depends only on
-// the particle, so it is kept per particle (Particles::wall_kn, from
-// set_wall_stiffness below) instead of a pow() per contact per step.
+// x = L. The same law as pairs (Normal: the normal model) with R* = R_i,
+// m* = m_i and the wall's side of the contact arm zero (docs/model.md
+// section 3, walls, ends and rotation). Each returns the force and torque
+// on the particle and updates its wall history. wall_const is the normal
+// model's constant of the particle against a wall (Hooke: its kn,
+// hooke_kn(c, R_i, m_i); Hertz: R_i): it depends only on the particle, so it
+// is kept per particle (Particles::wall_const, from set_wall_stiffness
+// below) instead of a pow() per contact per step.
 #pragma once
 #include "contact_law.hpp"
 #include "particles.hpp"
@@ -23,8 +24,8 @@ struct WallContact {
   bool touching = false;
 };
 
-template <class Real, bool HasTangential>
-KOKKOS_FORCEINLINE_FUNCTION WallContact<Real> cylinder_contact(const ContactCoeffs<Real>& c, Real kn, Real cyl_radius,
+template <class Real, bool HasTangential, class Normal = HookeNormal>
+KOKKOS_FORCEINLINE_FUNCTION WallContact<Real> cylinder_contact(const ContactCoeffs<Real>& c, Real wall_const, Real cyl_radius,
                                                           Real omega, Real dt, Vec3<Real> x, Vec3<Real> v,
                                                           Vec3<Real> w, Real r, Real m, Vec3<Real>& s) {
   WallContact<Real> out;
@@ -40,9 +41,8 @@ KOKKOS_FORCEINLINE_FUNCTION WallContact<Real> cylinder_contact(const ContactCoef
   const Vec3<Real> p{x.x, cyl_radius * e_r.y, cyl_radius * e_r.z};  // contact point on the wall
   const Vec3<Real> v_wall{0, -omega * p.z, omega * p.y};      // (omega, 0, 0) x p
   const Real arm = r - Real(0.5) * delta;
-  const ContactResult<Real> res = hooke_history_k<Real, HasTangential>(
-      law_coeffs(c, kn, hooke_gamma_n(c, m, kn)),
-      ContactKinematics<Real>{delta, n, v - v_wall, arm, w, Real(0), Vec3<Real>{0, 0, 0}}, dt, s);
+  const ContactResult<Real> res = contact_force<Normal, HasTangential>(
+      c, wall_const, m, ContactKinematics<Real>{delta, n, v - v_wall, arm, w, Real(0), Vec3<Real>{0, 0, 0}}, dt, s);
   s = res.history;
   out.force = res.force_i;
   out.torque = res.torque_i;
@@ -55,8 +55,8 @@ KOKKOS_FORCEINLINE_FUNCTION WallContact<Real> cylinder_contact(const ContactCoef
 
 // Flat static plate with unit normal `n` (pointing into the tumbler) at
 // distance `gap` from the particle centre.
-template <class Real, bool HasTangential>
-KOKKOS_INLINE_FUNCTION WallContact<Real> plate_contact(const ContactCoeffs<Real>& c, Real kn, Vec3<Real> n, Real gap,
+template <class Real, bool HasTangential, class Normal = HookeNormal>
+KOKKOS_INLINE_FUNCTION WallContact<Real> plate_contact(const ContactCoeffs<Real>& c, Real wall_const, Vec3<Real> n, Real gap,
                                                        Real dt, Vec3<Real> v, Vec3<Real> w, Real r, Real m,
                                                        Vec3<Real>& s) {
   WallContact<Real> out;
@@ -66,9 +66,8 @@ KOKKOS_INLINE_FUNCTION WallContact<Real> plate_contact(const ContactCoeffs<Real>
     return out;
   }
   const Real arm = r - Real(0.5) * delta;
-  const ContactResult<Real> res = hooke_history_k<Real, HasTangential>(
-      law_coeffs(c, kn, hooke_gamma_n(c, m, kn)), ContactKinematics<Real>{delta, n, v, arm, w, Real(0), Vec3<Real>{0, 0, 0}},
-      dt, s);
+  const ContactResult<Real> res = contact_force<Normal, HasTangential>(
+      c, wall_const, m, ContactKinematics<Real>{delta, n, v, arm, w, Real(0), Vec3<Real>{0, 0, 0}}, dt, s);
   s = res.history;
   out.force = res.force_i;
   out.torque = res.torque_i;
@@ -77,14 +76,14 @@ KOKKOS_INLINE_FUNCTION WallContact<Real> plate_contact(const ContactCoeffs<Real>
   return out;
 }
 
-// Every owned particle's wall stiffness (see above), from its species,
+// Every owned particle's wall constant (see above), from its species,
 // radius and mass; set at each neighbor rebuild, after the particles are
 // reordered or have migrated.
-template <class Space, class Real>
+template <class Normal = HookeNormal, class Space, class Real>
 void set_wall_stiffness(const Space& space, const ContactTable<Real>& table, const Particles<Real, Space>& p) {
   Kokkos::parallel_for(
       "tumbler::walls::stiffness", Kokkos::RangePolicy<Space>(space, 0, p.n_local), KOKKOS_LAMBDA(int i) {
-        p.wall_kn(i) = hooke_kn(table.wall[p.species(i)], p.radius(i), p.mass(i));
+        p.wall_const(i) = Normal::pair_constant(table.wall[p.species(i)], p.radius(i), p.mass(i));
       });
 }
 

@@ -86,6 +86,7 @@ def load_scene(path, species_order="sorted"):
         "wall_restitution": float(mat.get("wall_restitution", mat["restitution"])),
         "wall_friction": float(mat.get("wall_friction", mat["friction"])),
         "char_vel": float(mat.get("characteristic_velocity", 1.0)),
+        "law": mat.get("law", "hooke"),
         "tangential": mat.get("tangential", "history"),
         "kt_ratio": float(mat.get("kt_ratio", 1.0)),
         "tangential_damping": mat.get("tangential_damping", None),
@@ -163,7 +164,9 @@ def contact_model(sc, none_model="off"):
     whitelisted model. Both ran equally fast in the 3000-particle test bed.
     """
     tang = sc["tangential"]
-    words = ["model", "hooke"]
+    if sc["law"] not in ("hooke", "hertz"):
+        raise SceneError(f"material.law = {sc['law']!r}: expected 'hooke' or 'hertz'")
+    words = ["model", sc["law"]]
     zero_friction = False
     if tang == "history":
         words += ["tangential", "history"]
@@ -177,7 +180,7 @@ def contact_model(sc, none_model="off"):
     else:
         raise SceneError(f"material.tangential = {tang!r}: expected 'history' or 'none'")
     keywords = []
-    if tang != "none":
+    if tang != "none" and sc["law"] == "hooke":
         kr = sc["kt_ratio"]
         if abs(kr - 1.0) < 1e-9:
             pass                             # LIGGGHTS default: kt = kn
@@ -187,6 +190,7 @@ def contact_model(sc, none_model="off"):
             raise SceneError(
                 f"material.kt_ratio = {kr}: LIGGGHTS 3.8 hooke only offers kt = kn "
                 f"(kt_ratio = 1) or kt = 2/7 kn (ktToKnUser on)")
+    if tang != "none":
         td = sc["tangential_damping"]
         if td is not None and not td:
             keywords += ["tangential_damping", "off"]

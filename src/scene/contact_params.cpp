@@ -1,6 +1,7 @@
-// Derived constants: Y*, damping factor, kn at the characteristic velocity,
-// contact times and the explicit-scheme stability bound (docs/model.md
-// sections 2, contact law, and 4, integrator and time step).
+// Derived constants: Y*, G*, damping factors, kn at the characteristic
+// velocity, contact times, the Rayleigh time (Hertz) and the explicit-scheme
+// stability bound (docs/model.md sections 2, contact law, and 4, integrator
+// and time step).
 #include "contact_params.hpp"
 
 #include <cmath>
@@ -19,6 +20,17 @@ double damp_factor(double e) {
   const double q = M_PI / std::log(e);
   return 4.0 / (1.0 + q * q);
 }
+// G* = 1 / (2 (2 - nu1)(1 + nu1) / E1 + 2 (2 - nu2)(1 + nu2) / E2)
+double g_eff(double e1, double nu1, double e2, double nu2) {
+  return 1.0 / (2 * (2 - nu1) * (1 + nu1) / e1 + 2 * (2 - nu2) * (1 + nu2) / e2);
+}
+// Hertz: -2 sqrt(5/6) beta, beta = ln e / sqrt(ln^2 e + pi^2) (LIGGGHTS);
+// e = 1 gives no damping.
+double hertz_damp(double e) {
+  if (e >= 1.0) return 0.0;
+  const double l = std::log(e);
+  return -2 * std::sqrt(5.0 / 6.0) * l / std::sqrt(l * l + M_PI * M_PI);
+}
 double sphere_mass(double radius, double density) { return density * 4.0 / 3.0 * M_PI * radius * radius * radius; }
 
 ContactCoeffs<double> pair_coeffs(const Scene& s) {
@@ -29,6 +41,9 @@ ContactCoeffs<double> pair_coeffs(const Scene& s) {
   c.mu = s.friction;
   c.kt_over_kn = s.kt_ratio;
   c.gammat_over_gamman = s.tangential_damping ? 1.0 : 0.0;
+  c.g_eff = g_eff(s.youngs_modulus, s.poisson_ratio, s.youngs_modulus, s.poisson_ratio);
+  c.hertz_damp = hertz_damp(s.restitution);
+  c.hertz_damp_t = s.tangential_damping ? c.hertz_damp : 0.0;
   return c;
 }
 ContactCoeffs<double> wall_coeffs(const Scene& s) {
@@ -36,6 +51,9 @@ ContactCoeffs<double> wall_coeffs(const Scene& s) {
   c.y_eff = y_eff(s.youngs_modulus, s.poisson_ratio, s.wall_youngs_modulus, s.wall_poisson_ratio);
   c.damp_factor = damp_factor(s.wall_restitution);
   c.mu = s.wall_friction;
+  c.g_eff = g_eff(s.youngs_modulus, s.poisson_ratio, s.wall_youngs_modulus, s.wall_poisson_ratio);
+  c.hertz_damp = hertz_damp(s.wall_restitution);
+  c.hertz_damp_t = s.tangential_damping ? c.hertz_damp : 0.0;
   return c;
 }
 
@@ -57,6 +75,41 @@ ContactTiming timing(const std::string& label, const ContactCoeffs<double>& c, d
   return t;
 }
 
+// Hertz at impact speed V: the largest overlap of an elastic impact,
+// delta_max = (15 m* V^2 / (16 Y* sqrt(R*)))^(2/5); kn, kt (LIGGGHTS' secant
+// values) and gamma_n there; the elastic contact time
+// 2.87 (m*^2 / (R* Y*^2 V))^(1/5); the stability bound from the tangent
+// stiffness 2 Y* sqrt(R* delta_max) = 3/2 kn, whose damping ratio is
+// sqrt(5/6) |beta| at any overlap.
+ContactTiming hertz_timing(const std::string& label, const ContactCoeffs<double>& c, double v, double r_eff,
+                           double m_eff, double r_eff_min, double m_eff_min) {
+  const auto delta_max = [&](double r, double m) {
+    return std::pow(15 * m * v * v / (16 * c.y_eff * std::sqrt(r)), 0.4);
+  };
+  ContactTiming t;
+  t.label = label;
+  t.r_eff = r_eff;
+  t.m_eff = m_eff;
+  const double d = delta_max(r_eff, m_eff);
+  t.delta_max = d;
+  const Stiffness<double> k = HertzNormal::stiffness(c, r_eff, m_eff, d);
+  t.kn = k.kn;
+  t.kt = k.kt;
+  t.gamma_n = k.gamma_n;
+  t.zeta = c.hertz_damp / 2;  // sqrt(5/6) |beta|
+  t.t_contact = 2.868 * std::pow(m_eff * m_eff / (r_eff * c.y_eff * c.y_eff * v), 0.2);
+  const double d_min = delta_max(r_eff_min, m_eff_min);
+  const double omega0_min = std::sqrt(2 * c.y_eff * std::sqrt(r_eff_min * d_min) / m_eff_min);
+  t.dt_bound = 2 * (std::sqrt(1 + t.zeta * t.zeta) - t.zeta) / omega0_min;
+  return t;
+}
+
+// Rayleigh time pi R sqrt(rho / G) / (0.1631 nu + 0.8766), G = E / (2 (1 + nu)).
+double rayleigh_time(double radius, double density, double e, double nu) {
+  const double g = e / (2 * (1 + nu));
+  return M_PI * radius * std::sqrt(density / g) / (0.1631 * nu + 0.8766);
+}
+
 }  // namespace
 
 template <class Real>
@@ -65,6 +118,7 @@ ContactTable<Real> make_contact_table(const Scene& s) {
     ContactCoeffs<Real> r;
     r.y_eff = Real(c.y_eff); r.v_char_sq = Real(c.v_char_sq); r.damp_factor = Real(c.damp_factor);
     r.mu = Real(c.mu); r.kt_over_kn = Real(c.kt_over_kn); r.gammat_over_gamman = Real(c.gammat_over_gamman);
+    r.g_eff = Real(c.g_eff); r.hertz_damp = Real(c.hertz_damp); r.hertz_damp_t = Real(c.hertz_damp_t);
     return r;
   };
   ContactTable<Real> t;
@@ -74,7 +128,8 @@ ContactTable<Real> make_contact_table(const Scene& s) {
   }
   const auto same = [](const ContactCoeffs<Real>& x, const ContactCoeffs<Real>& y) {
     return x.y_eff == y.y_eff && x.v_char_sq == y.v_char_sq && x.damp_factor == y.damp_factor && x.mu == y.mu &&
-           x.kt_over_kn == y.kt_over_kn && x.gammat_over_gamman == y.gammat_over_gamman;
+           x.kt_over_kn == y.kt_over_kn && x.gammat_over_gamman == y.gammat_over_gamman && x.g_eff == y.g_eff &&
+           x.hertz_damp == y.hertz_damp && x.hertz_damp_t == y.hertz_damp_t;
   };
   t.uniform_pairs = true;
   for (int a = 0; a < kMaxSpecies; ++a)
@@ -86,6 +141,9 @@ template ContactTable<float> make_contact_table<float>(const Scene&);
 
 DerivedConstants derive_constants(const Scene& s) {
   DerivedConstants d;
+  const bool hertz = s.law == ContactLaw::hertz;
+  d.hertz = hertz;
+  d.t_rayleigh_min = 1e300;
   const auto pc = pair_coeffs(s), wc = wall_coeffs(s);
   const std::size_t n = s.species.size();
   for (std::size_t a = 0; a < n; ++a) {
@@ -96,10 +154,15 @@ DerivedConstants derive_constants(const Scene& s) {
       const auto& B = s.species[b];
       const double rb = 0.5 * B.diameter, rb_min = rb * (1 - B.spread);
       const double mb = sphere_mass(rb, B.density), mb_min = sphere_mass(rb_min, B.density);
-      d.timings.push_back(timing(A.name + "-" + B.name, pc, ra * rb / (ra + rb), ma * mb / (ma + mb),
-                                 ra_min * rb_min / (ra_min + rb_min), ma_min * mb_min / (ma_min + mb_min)));
+      const std::string label = A.name + "-" + B.name;
+      const double r_eff = ra * rb / (ra + rb), m_eff = ma * mb / (ma + mb);
+      const double r_eff_min = ra_min * rb_min / (ra_min + rb_min), m_eff_min = ma_min * mb_min / (ma_min + mb_min);
+      d.timings.push_back(hertz ? hertz_timing(label, pc, s.characteristic_velocity, r_eff, m_eff, r_eff_min, m_eff_min)
+                                : timing(label, pc, r_eff, m_eff, r_eff_min, m_eff_min));
     }
-    d.timings.push_back(timing(A.name + "-wall", wc, ra, ma, ra_min, ma_min));
+    d.timings.push_back(hertz ? hertz_timing(A.name + "-wall", wc, s.characteristic_velocity, ra, ma, ra_min, ma_min)
+                              : timing(A.name + "-wall", wc, ra, ma, ra_min, ma_min));
+    d.t_rayleigh_min = std::min(d.t_rayleigh_min, rayleigh_time(ra_min, A.density, s.youngs_modulus, s.poisson_ratio));
   }
   d.dt_stable = 1e300;
   d.t_contact_min = 1e300;
@@ -111,11 +174,19 @@ DerivedConstants derive_constants(const Scene& s) {
 }
 
 void check_time_step(const Scene& s, const DerivedConstants& c) {
-  if (s.dt < c.dt_stable) return;
   std::ostringstream o;
   o.precision(4);
+  if (c.hertz && s.dt > kRayleighFraction * c.t_rayleigh_min) {
+    o << s.source << ": key 'time.dt': " << s.dt << " s is above " << kRayleighFraction
+      << " of the Rayleigh time (T_R = " << c.t_rayleigh_min
+      << " s for the smallest sphere; DEM practice with Hertz keeps dt <= 0.1-0.2 T_R). Use dt <= "
+      << kRayleighFraction * c.t_rayleigh_min << " s.";
+    throw SceneError(o.str());
+  }
+  if (s.dt < c.dt_stable) return;
   o << s.source << ": key 'time.dt': " << s.dt << " s is above the stability bound " << c.dt_stable
-    << " s (2 (sqrt(1 + zeta^2) - zeta) / omega_0 of the stiffest, lightest contact; shortest contact time "
+    << " s (2 (sqrt(1 + zeta^2) - zeta) / omega_0 of the stiffest, lightest contact"
+    << (c.hertz ? ", Hertz at the impact speed material.characteristic_velocity" : "") << "; shortest contact time "
     << c.t_contact_min << " s). Use dt <= " << c.t_contact_min / 20 << " s (t_c / 20) for accuracy.";
   throw SceneError(o.str());
 }
@@ -123,6 +194,14 @@ void check_time_step(const Scene& s, const DerivedConstants& c) {
 std::string describe_constants(const Scene& s, const DerivedConstants& c) {
   std::ostringstream o;
   char line[256];
+  if (c.hertz) {
+    const ContactCoeffs<double> pc = pair_coeffs(s), wc = wall_coeffs(s);
+    std::snprintf(line, sizeof line,
+                  "law hertz: Y* %.4g Pa, G* %.4g Pa (pairs), %.4g Pa, %.4g Pa (walls); -2 sqrt(5/6) beta %.4g; "
+                  "kn, kt, gamma_n at delta_max of a %.4g m/s impact\n",
+                  pc.y_eff, pc.g_eff, wc.y_eff, wc.g_eff, pc.hertz_damp, s.characteristic_velocity);
+    o << line;
+  }
   std::snprintf(line, sizeof line, "%-16s %10s %10s %10s %7s %11s %9s %11s\n", "contact", "kn N/m", "kt N/m",
                 "gamma_n", "zeta", "t_c s", "steps/t_c", "dt_bound s");
   o << line;
@@ -134,6 +213,11 @@ std::string describe_constants(const Scene& s, const DerivedConstants& c) {
   std::snprintf(line, sizeof line, "time step %.4g s = t_c,min / %.1f; stability bound %.4g s (%.1fx margin)\n", s.dt,
                 c.t_contact_min / s.dt, c.dt_stable, c.dt_stable / s.dt);
   o << line;
+  if (c.hertz) {
+    std::snprintf(line, sizeof line, "Rayleigh time %.4g s (smallest sphere): dt = %.3g T_R (at most %.2g)\n",
+                  c.t_rayleigh_min, s.dt / c.t_rayleigh_min, kRayleighFraction);
+    o << line;
+  }
   return o.str();
 }
 

@@ -57,7 +57,9 @@ const std::map<std::string, std::vector<KeySpec>>& schema() {
         {"wall_poisson_ratio", Kind::real, false, -0.99, 0.4999, nullptr, "wall Poisson ratio, default: particles'"},
         {"wall_restitution", Kind::real, false, 1e-6, 1, nullptr, "particle-wall restitution, default: restitution"},
         {"wall_friction", Kind::real, false, 0, 1e3, nullptr, "particle-wall friction, default: friction"},
-        {"characteristic_velocity", Kind::real, true, 1e-6, 1e4, nullptr, "V in kn (m/s)"},
+        {"law", Kind::text, false, 0, 0, "hooke|hertz", "normal contact law (LIGGGHTS model hooke or hertz)"},
+        {"characteristic_velocity", Kind::real, false, 1e-6, 1e4, nullptr,
+         "V in kn (m/s; required by law = \"hooke\"; with \"hertz\", the impact speed of check's contact time)"},
         {"tangential", Kind::text, false, 0, 0, "history|none", "tangential model"},
         {"kt_ratio", Kind::real, false, 1e-3, 10, nullptr, "kt / kn (1 as LIGGGHTS; 2/7 option)"},
         {"tangential_damping", Kind::boolean, false, 0, 0, nullptr, "gamma_t = gamma_n (true) or 0"}}},
@@ -370,7 +372,14 @@ Scene build(toml::table& root, const std::string& file) {
   s.wall_poisson_ratio = r.real("material", "wall_poisson_ratio", s.poisson_ratio);
   s.wall_restitution = r.real("material", "wall_restitution", s.restitution);
   s.wall_friction = r.real("material", "wall_friction", s.friction);
-  s.characteristic_velocity = r.real("material", "characteristic_velocity", 0);
+  s.law = r.text("material", "law", "hooke") == "hertz" ? ContactLaw::hertz : ContactLaw::hooke;
+  if (s.law == ContactLaw::hooke && !r.has("material.characteristic_velocity"))
+    r.fail("material.characteristic_velocity",
+           "missing (required by law = \"hooke\": kn is set by the impact speed V, m/s; or choose law = \"hertz\")");
+  if (s.law == ContactLaw::hertz && r.has("material.kt_ratio"))
+    r.fail("material.kt_ratio", "applies to law = \"hooke\" only: Hertz's kt is 8 G* sqrt(R* delta) from E and nu; "
+                                "remove the key");
+  s.characteristic_velocity = r.real("material", "characteristic_velocity", 1.0);
   s.tangential = r.text("material", "tangential", "history") == "history";
   s.kt_ratio = r.real("material", "kt_ratio", 1.0);
   s.tangential_damping = r.boolean("material", "tangential_damping", true);

@@ -15,6 +15,9 @@ namespace tumbler {
 // simulation runs on (sim/simulation.hpp).
 enum class PairEvaluation { automatic, once, both };
 
+// material.law: the normal contact model (kernels/contact_law.hpp).
+enum class ContactLaw { hooke, hertz };
+
 struct SceneError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
@@ -45,7 +48,8 @@ struct Scene {
   // material (particle-particle and particle-wall)
   double youngs_modulus = 0, poisson_ratio = 0, restitution = 0, friction = 0;
   double wall_youngs_modulus = 0, wall_poisson_ratio = 0, wall_restitution = 0, wall_friction = 0;
-  double characteristic_velocity = 0;
+  ContactLaw law = ContactLaw::hooke;  // law = "hooke" | "hertz"
+  double characteristic_velocity = 0;  // V: Hooke's kn; Hertz: the impact speed of the reported contact time
   bool tangential = true;      // tangential = "history" | "none"
   double kt_ratio = 1.0;       // kt / kn
   bool tangential_damping = true;

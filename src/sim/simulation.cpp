@@ -2,6 +2,7 @@
 #include "simulation.hpp"
 
 #include "../comm/migrate.hpp"
+#include "contact_model.hpp"
 
 #include <Kokkos_Timer.hpp>
 #include <algorithm>
@@ -184,9 +185,12 @@ void Simulation<Real, ExecSpace>::rebuild(const RebuildOptions& how, PairHistori
   timed("rebuild::bin", [&] { bin_particles(space, grid, length, p_, p_.n_total(), bins_); });
   timed("rebuild::neighbor", [&] {
     build_neighbor_list(space, NeighborSearch<Real, Space>{grid, bins_, length, build_skin}, p_, list_);
-    prepare_pairs(space, params_.table, p_, list_, HistoryCarry<Real, Space>{histories, old_row_, scene_.tangential},
-                  pairs_);
-    set_wall_stiffness(space, params_.table, p_);
+    with_normal_model(scene_, [&](auto normal) {
+      using Normal = decltype(normal);
+      prepare_pairs<Normal>(space, params_.table, p_, list_,
+                            HistoryCarry<Real, Space>{histories, old_row_, scene_.tangential}, pairs_);
+      set_wall_stiffness<Normal>(space, params_.table, p_);
+    });
   });
   if (how.reset_build_positions) save_build_positions(space, p_);
   ++n_rebuilds_;
@@ -199,13 +203,7 @@ void Simulation<Real, ExecSpace>::compute_forces_now() {
   params_.gravity = {0, 0, t >= scene_.gravity_start ? Real(-scene_.gravity) : Real(0)};
   const Space space;
   timed("forces", [&] {
-    if (scene_.tangential) {
-      if (scene_.periodic) compute_forces<ContactModel<true, false>>(space, params_, p_, list_, pairs_);
-      else compute_forces<ContactModel<true, true>>(space, params_, p_, list_, pairs_);
-    } else {
-      if (scene_.periodic) compute_forces<ContactModel<false, false>>(space, params_, p_, list_, pairs_);
-      else compute_forces<ContactModel<false, true>>(space, params_, p_, list_, pairs_);
-    }
+    with_contact_model(scene_, [&](auto model) { compute_forces<decltype(model)>(space, params_, p_, list_, pairs_); });
   });
 }
 

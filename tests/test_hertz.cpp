@@ -1,0 +1,303 @@
+// The Hertz law (material.law = "hertz", docs/model.md section 2b): its
+// force against the overlap, head-on impacts (contact time, largest overlap,
+// restitution at several speeds) and the oblique-impact benchmark of Chung &
+// Ooi (Granular Matter 13, 643-656, 2011) in its tests 1-5, each through the
+// whole pipeline on every enabled backend, against the analytic results,
+// written out here independently of the kernels. A sphere meets a plane at
+// the bottom of a wide cylinder (its contact is a plane's, R* = R_i,
+// m* = m_i), moving along the axis, which is straight.
+#include <catch2/catch.hpp>
+
+#include <regex>
+
+#include "helpers.hpp"
+#include "scene/contact_params.hpp"
+
+using namespace tumbler;
+using namespace tumbler::test;
+
+namespace {
+
+// Chung & Ooi, Table 1
+struct Material {
+  const char* name;
+  double E, nu, rho;
+};
+constexpr Material kGlass{"glass", 4.8e10, 0.20, 2800}, kLimestone{"limestone", 2.0e10, 0.25, 2500};
+constexpr Material kAlAlloy{"Al alloy", 7.0e10, 0.33, 2700}, kMgAlloy{"Mg alloy", 4.0e10, 0.35, 1800};
+constexpr Material kAlOxide{"Al oxide", 3.8e11, 0.23, 4000}, kCastIron{"cast iron", 1.0e11, 0.25, 7000};
+constexpr Material kSteel{"steel", 2.08e11, 0.30, 7850}, kPolyethylene{"polyethylene", 1.0e9, 0.40, 1400};
+// a rigid plane: the stiffest wall a scene may name (E / E_wall <= 0.04 here;
+// the references below use the same mixing)
+constexpr double kRigidWallE = 1e13;
+
+double y_star(double e1, double nu1, double e2, double nu2) { return 1 / ((1 - nu1 * nu1) / e1 + (1 - nu2 * nu2) / e2); }
+// elastic Hertz impact at relative speed v: 2.868 (m*^2 / (R* Y*^2 v))^(1/5), the
+// constant 2 x 1.4716 (15/16)^(2/5) from integrating the energy equation
+double hertz_contact_time(double r, double m, double y, double v) {
+  return 2.8683 * std::pow(m * m / (r * y * y * v), 0.2);
+}
+double hertz_max_overlap(double r, double m, double y, double v) {
+  return std::pow(15 * m * v * v / (16 * y * std::sqrt(r)), 0.4);
+}
+
+// A scene of one species ("small") of diameter d and the given material; the
+// wall rigid unless named; a cylinder of diameter big_d; dt.
+Scene hertz_scene(const Material& mat, double d, double big_d, double dt, double e, double mu,
+                  const std::vector<std::string>& more = {}) {
+  std::vector<std::string> o = {"material.law=\"hertz\"",
+                                "species.small.diameter=" + num(d),
+                                "species.large.diameter=" + num(d),
+                                "species.small.density=" + num(mat.rho),
+                                "species.large.density=" + num(mat.rho),
+                                "material.youngs_modulus=" + num(mat.E),
+                                "material.poisson_ratio=" + num(mat.nu),
+                                "material.wall_youngs_modulus=" + num(kRigidWallE),
+                                "material.restitution=" + num(e),
+                                "material.friction=" + num(mu),
+                                "tumbler.diameter=" + num(big_d),
+                                "tumbler.length=" + num(std::max(1e-3, 10 * d)),
+                                "neighbor.skin=" + num(0.25 * d),
+                                "time.dt=" + num(dt),
+                                "time.duration=" + num(1e6 * dt)};
+  for (const auto& m : more) o.push_back(m);
+  return make_scene(o);
+}
+
+struct Impact {
+  HostParticles after;
+  double contact_time = 0;  // time with any overlap
+  double max_overlap = 0;
+};
+
+// Run until the bodies have touched and separated again, measuring the
+// overlap from the positions after every step.
+template <class Space>
+Impact collide(const Scene& s, const HostParticles& hp, long max_steps = 200000) {
+  Simulation<double, Space> sim(s, hp);
+  const double big_r = s.cyl_radius();
+  auto overlap = [&](const HostParticles& p) {
+    double worst = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      worst = std::max(worst, std::hypot(p.x[3 * i + 1], p.x[3 * i + 2]) + p.radius[i] - big_r);
+      for (std::size_t j = i + 1; j < p.size(); ++j) {
+        const double dx = p.x[3 * i] - p.x[3 * j], dy = p.x[3 * i + 1] - p.x[3 * j + 1], dz = p.x[3 * i + 2] - p.x[3 * j + 2];
+        worst = std::max(worst, p.radius[i] + p.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz));
+      }
+    }
+    return worst;
+  };
+  Impact out;
+  bool started = false;
+  long n_touch = 0;
+  for (long k = 0; k < max_steps; ++k) {
+    sim.step();
+    const double d = overlap(sim.particles_by_gid());
+    if (d > 0) { started = true; ++n_touch; out.max_overlap = std::max(out.max_overlap, d); }
+    if (started && d <= 0) break;
+  }
+  REQUIRE(started);
+  out.after = sim.particles_by_gid();
+  out.contact_time = double(n_touch) * s.dt;
+  return out;
+}
+
+// A sphere of radius r at the bottom of the cylinder, gap above the wall,
+// moving at (u along the axis, 0, -v_n) with spin w_y.
+HostParticles on_floor(const Scene& s, double r, double u, double v_n, double gap, double w_y = 0) {
+  return make_particles(s, {{kSmall, {0.5 * s.length, 0, -(s.cyl_radius() - r - gap)}, {u, 0, -v_n}, {0, w_y, 0}}});
+}
+
+}  // namespace
+
+TEST_CASE("Hertz law: F_n = 4/3 Y* sqrt(R*) delta^(3/2), kt = 8 G* sqrt(R* delta), LIGGGHTS damping", "[law][hertz]") {
+  ContactCoeffs<double> c;
+  c.y_eff = 2.5e10;
+  c.g_eff = 1.1e10;
+  c.mu = 0.3;
+  const double r_eff = 0.005, m_eff = 0.006;
+  for (const double delta : {1e-9, 1e-7, 1e-5, 2e-4}) {
+    const Stiffness<double> k = HertzNormal::stiffness(c, r_eff, m_eff, delta);
+    CHECK(k.kn * delta == Approx(4.0 / 3.0 * c.y_eff * std::sqrt(r_eff) * std::pow(delta, 1.5)).epsilon(1e-14));
+    CHECK(k.kt == Approx(8 * c.g_eff * std::sqrt(r_eff * delta)).epsilon(1e-14));
+    CHECK(k.gamma_n == 0.0);  // e = 1
+    const ContactKinematics<double> q{delta, {0, 0, 1}, {0, 0, -1.0}, 0.01, {0, 0, 0}, 0.01, {0, 0, 0}};
+    const auto r = contact_force<HertzNormal, true>(c, r_eff, m_eff, q, 1e-8, Vec3<double>{0, 0, 0});
+    CHECK(r.force_i.z == Approx(4.0 / 3.0 * c.y_eff * std::sqrt(r_eff) * std::pow(delta, 1.5)).epsilon(1e-14));
+  }
+  // damping: e = 0.5 -> beta = ln e / sqrt(ln^2 e + pi^2), gamma = -2 sqrt(5/6) beta sqrt(S m*)
+  const Scene s = make_scene({"material.law=\"hertz\"", "material.restitution=0.5"});
+  const ContactCoeffs<double> t = make_contact_table<double>(s).pair[0][0];
+  const double beta = std::log(0.5) / std::sqrt(std::log(0.5) * std::log(0.5) + M_PI * M_PI);
+  const double delta = 1e-5;
+  const Stiffness<double> k = HertzNormal::stiffness(t, r_eff, m_eff, delta);
+  const double y = y_star(1e7, 0.3, 1e7, 0.3), g = 1 / (4 * (2 - 0.3) * (1 + 0.3) / 1e7);
+  CHECK(t.y_eff == Approx(y).epsilon(1e-14));
+  CHECK(t.g_eff == Approx(g).epsilon(1e-14));
+  CHECK(k.gamma_n == Approx(-2 * std::sqrt(5.0 / 6.0) * beta * std::sqrt(2 * y * std::sqrt(r_eff * delta) * m_eff)).epsilon(1e-13));
+  CHECK(k.gamma_t == Approx(-2 * std::sqrt(5.0 / 6.0) * beta * std::sqrt(8 * g * std::sqrt(r_eff * delta) * m_eff)).epsilon(1e-13));
+  // the Coulomb cap on the elastic part, as for Hooke: s follows the cap
+  const ContactKinematics<double> q{delta, {0, 0, 1}, {1.0, 0, 0}, 0.001, {0, 0, 0}, 0.001, {0, 0, 0}};
+  const auto r = contact_force<HertzNormal, true>(t, r_eff, m_eff, q, 1e-6, Vec3<double>{1e-3, 0, 0});
+  CHECK(std::fabs(r.force_i.x) == Approx(t.mu * std::fabs(r.force_i.z)).epsilon(1e-13));
+  CHECK(r.history.x == Approx(-r.force_i.x / k.kt).epsilon(1e-13));
+}
+
+TEMPLATE_LIST_TEST_CASE("Chung & Ooi test 1: equal spheres head-on, e = 1: contact time and largest overlap",
+                        "[physics][hertz][chung-ooi]", EnabledBackends) {
+  for (const Material& mat : {kGlass, kLimestone}) {
+    const double r = 0.01, m = mat.rho * 4.0 / 3.0 * M_PI * r * r * r;
+    const double y = y_star(mat.E, mat.nu, mat.E, mat.nu), r_eff = r / 2, m_eff = m / 2;
+    for (const double speed : {0.5, 10.0}) {  // each sphere's; relative speed 2 x
+      const double t_c = hertz_contact_time(r_eff, m_eff, y, 2 * speed);
+      const Scene s = hertz_scene(mat, 2 * r, 1.0, t_c / 2000, 1.0, 0.0);
+      const double xc = 0.5 * s.length, gap = 1e-4 * hertz_max_overlap(r_eff, m_eff, y, 2 * speed);
+      const HostParticles hp = make_particles(s, {{kSmall, {xc - r - gap, 0, 0}, {speed, 0, 0}, {0, 0, 0}},
+                                                  {kSmall, {xc + r + gap, 0, 0}, {-speed, 0, 0}, {0, 0, 0}}});
+      const Impact o = collide<TestType>(s, hp);
+      INFO(mat.name << " at +-" << speed << " m/s: t_c " << o.contact_time << " s (Hertz " << t_c << "), delta_max "
+                    << o.max_overlap << " m (Hertz " << hertz_max_overlap(r_eff, m_eff, y, 2 * speed) << ")");
+      // counted in whole steps: within 2 steps of 2000
+      CHECK(o.contact_time == Approx(t_c).epsilon(0.001));
+      // sampled at the steps: the peak is flat (second order), so far below dt's share
+      CHECK(o.max_overlap == Approx(hertz_max_overlap(r_eff, m_eff, y, 2 * speed)).epsilon(1e-4));
+      CHECK(-o.after.v[0] / speed == Approx(1.0).margin(1e-4));  // e = 1: elastic
+      CHECK(o.after.v[3] / speed == Approx(1.0).margin(1e-4));
+    }
+  }
+}
+
+TEMPLATE_LIST_TEST_CASE("Chung & Ooi test 2: sphere on a rigid plane, e = 1: contact time and largest overlap",
+                        "[physics][hertz][chung-ooi]", EnabledBackends) {
+  for (const Material& mat : {kAlAlloy, kMgAlloy}) {
+    const double r = 0.1, m = mat.rho * 4.0 / 3.0 * M_PI * r * r * r, v = 0.2;
+    const double y = y_star(mat.E, mat.nu, kRigidWallE, mat.nu);
+    const double t_c = hertz_contact_time(r, m, y, v);
+    const Scene s = hertz_scene(mat, 2 * r, 4.0, t_c / 2000, 1.0, 0.0, {"material.wall_poisson_ratio=" + num(mat.nu)});
+    const Impact o = collide<TestType>(s, on_floor(s, r, 0, v, 1e-4 * hertz_max_overlap(r, m, y, v)));
+    INFO(mat.name << ": t_c " << o.contact_time << " s (Hertz " << t_c << ")");
+    CHECK(o.contact_time == Approx(t_c).epsilon(0.001));
+    CHECK(o.max_overlap == Approx(hertz_max_overlap(r, m, y, v)).epsilon(1e-4));
+    CHECK(o.after.v[2] / v == Approx(1.0).margin(1e-4));
+  }
+}
+
+// With gamma_n = -2 sqrt(5/6) beta sqrt(Sn m*) (damping proportional to
+// delta^(1/4)) the equation of an impact, in units of the largest elastic
+// overlap and its time, has no speed left in it, so the restitution depends
+// on beta alone; integrating it (RK4, until the overlap is 0 again, as the
+// contact ends in LIGGGHTS and here) gives back the input e to 2e-8 for
+// 0.2 <= e <= 1 (docs/model.md section 2b). A contact ended where F_n first
+// reaches 0 would give 0.325, 0.550, 0.873 for e = 0.2, 0.5, 0.87.
+TEMPLATE_LIST_TEST_CASE("Chung & Ooi test 3: restitution of a sphere on a plane equals the input e at every speed",
+                        "[physics][hertz][chung-ooi][restitution]", EnabledBackends) {
+  for (const Material& mat : {kAlOxide, kCastIron}) {
+    const double r = 0.0025, m = mat.rho * 4.0 / 3.0 * M_PI * r * r * r;
+    const double y = y_star(mat.E, mat.nu, kRigidWallE, mat.nu);
+    for (const double e : {0.2, 0.5, 0.8, 1.0}) {
+      for (const double v : {0.39, 3.9, 39.0}) {
+        if (e != 0.5 && v != 3.9) continue;  // the speed scan at one e keeps the suite short
+        const double t_c = hertz_contact_time(r, m, y, v);
+        const Scene s = hertz_scene(mat, 2 * r, 0.2, t_c / 1000, e, 0.0, {"material.wall_poisson_ratio=" + num(mat.nu)});
+        const Impact o = collide<TestType>(s, on_floor(s, r, 0, v, 1e-4 * hertz_max_overlap(r, m, y, v)));
+        const double e_out = o.after.v[2] / v;
+        INFO(mat.name << ", e " << e << ", " << v << " m/s: e_out " << e_out);
+        // velocity Verlet at t_c / 1000: within 0.1 % (measured 2e-4 at e = 0.2)
+        CHECK(e_out == Approx(e).epsilon(1e-3));
+      }
+    }
+  }
+}
+
+// The friction's arm is R - delta/2 (as in LIGGGHTS), so the angular impulse
+// falls short of mu J_n R by mu J_n <delta>/2, where <delta> = 0.8176
+// delta_max is the overlap averaged over an elastic Hertz impact weighted by
+// F_n (int x^(5/2) / sqrt(1 - x^(5/2)) over int x^(3/2) / sqrt(1 - x^(5/2)),
+// x = delta / delta_max): 1.1 % for the polyethylene sphere of test 5.
+constexpr double kMeanArmOverlap = 0.8176;
+
+// Gross sliding, sphere on a plane (impulse ratio mu, e the normal
+// restitution): tangential restitution e_t = 1 - mu (1 + e) cot(theta), spin
+// omega R = (5/2) mu (1 + e) v cos(theta), contact-point rebound angle
+// tan(psi2) = (tan(theta) - 3.5 mu (1 + e)) / e, all beyond the sliding limit
+// tan(theta) >= 3.5 mu (1 + e) (here 32.5 degrees).
+TEMPLATE_LIST_TEST_CASE("Chung & Ooi test 4: oblique impacts beyond the sliding limit follow Coulomb's impulse",
+                        "[physics][hertz][chung-ooi][friction]", EnabledBackends) {
+  const double mu = 0.092, e = 0.98, v = 3.9, r = 0.0025;
+  for (const Material& mat : {kAlOxide, kAlAlloy}) {
+    const double m = mat.rho * 4.0 / 3.0 * M_PI * r * r * r;
+    const double y = y_star(mat.E, mat.nu, kRigidWallE, mat.nu);
+    for (const double theta_deg : {40.0, 55.0, 70.0, 85.0}) {
+      const double theta = theta_deg * M_PI / 180, v_n = v * std::cos(theta), v_t = v * std::sin(theta);
+      const double t_c = hertz_contact_time(r, m, y, v_n);
+      const Scene s = hertz_scene(mat, 2 * r, 0.2, t_c / 1000, e, mu, {"material.wall_poisson_ratio=" + num(mat.nu)});
+      const Impact o = collide<TestType>(s, on_floor(s, r, v_t, v_n, 1e-4 * hertz_max_overlap(r, m, y, v_n)));
+      const double e_t = o.after.v[0] / v_t, spin = o.after.w[1] * r / v;
+      const double tan_psi2 = (o.after.v[0] - r * o.after.w[1]) / o.after.v[2];  // contact point at -r z
+      INFO(mat.name << " at " << theta_deg << " deg: e_t " << e_t << " (" << 1 - mu * (1 + e) / std::tan(theta)
+                    << "), omega R / v " << spin << " (" << 2.5 * mu * (1 + e) * std::cos(theta) << "), tan psi2 "
+                    << tan_psi2 << " (" << (std::tan(theta) - 3.5 * mu * (1 + e)) / e << ")");
+      CHECK(o.after.v[2] / v_n == Approx(e).epsilon(1e-3));
+      // the tangential impulse is mu times the normal one to 0.2 % (the cap uses
+      // |F_n| through the short attractive tail); the arm R - delta/2 is within 0.1 % of R
+      CHECK(e_t == Approx(1 - mu * (1 + e) / std::tan(theta)).epsilon(0.002));
+      const double arm = 1 - kMeanArmOverlap * hertz_max_overlap(r, m, y, v_n) / (2 * r);
+      CHECK(spin == Approx(2.5 * mu * (1 + e) * std::cos(theta) * arm).epsilon(0.005));
+      CHECK(tan_psi2 == Approx((std::tan(theta) - 3.5 * mu * (1 + e)) / e).epsilon(0.005));
+    }
+  }
+}
+
+
+// e = 1, mu = 0.3, v_n = 5 m/s, R = 10 um; Psi1 = v_t / (mu v_n). Beyond the
+// sliding limit Psi1 >= 7 the contact point leaves at Psi2 = Psi1 - 7 and
+// R omega / (mu v_n) = 5 (here +y for motion along +x), less the arm's
+// shortfall above.
+TEMPLATE_LIST_TEST_CASE("Chung & Ooi test 5: normalised rebound angle and spin beyond the sliding limit",
+                        "[physics][hertz][chung-ooi][friction]", EnabledBackends) {
+  const double mu = 0.3, v_n = 5.0, r = 1e-5;
+  for (const Material& mat : {kSteel, kPolyethylene}) {
+    const double m = mat.rho * 4.0 / 3.0 * M_PI * r * r * r;
+    const double y = y_star(mat.E, mat.nu, kRigidWallE, mat.nu);
+    const double t_c = hertz_contact_time(r, m, y, v_n);
+    for (const double psi1 : {8.0, 10.0, 14.0}) {
+      const Scene s = hertz_scene(mat, 2 * r, 0.002, t_c / 1000, 1.0, mu, {"material.wall_poisson_ratio=" + num(mat.nu)});
+      const Impact o = collide<TestType>(s, on_floor(s, r, psi1 * mu * v_n, v_n, 1e-4 * hertz_max_overlap(r, m, y, v_n)));
+      const double psi2 = (o.after.v[0] - r * o.after.w[1]) / (mu * v_n), spin = r * o.after.w[1] / (mu * v_n);
+      const double arm = 1 - kMeanArmOverlap * hertz_max_overlap(r, m, y, v_n) / (2 * r);
+      INFO(mat.name << ", Psi1 " << psi1 << ": Psi2 " << psi2 << ", R omega / (mu v_n) " << spin << "; arm / R " << arm);
+      CHECK(psi2 == Approx(psi1 - 2 - 5 * arm).margin(0.002));
+      CHECK(spin == Approx(5.0 * arm).epsilon(2e-4));
+    }
+  }
+}
+
+TEST_CASE("Hertz scenes: check's constants, the Rayleigh time bound on dt, and keys Hertz does not take",
+          "[constants][hertz][guards]") {
+  const Scene s = make_scene({"material.law=\"hertz\""});
+  const DerivedConstants c = derive_constants(s);
+  REQUIRE(c.hertz);
+  // Rayleigh time of the 2 mm sphere: pi R sqrt(rho / G) / (0.1631 nu + 0.8766)
+  const double g = 1e7 / (2 * 1.3), t_r = M_PI * 0.001 * std::sqrt(1308 / g) / (0.1631 * 0.3 + 0.8766);
+  CHECK(c.t_rayleigh_min == Approx(t_r).epsilon(1e-12));
+  for (const auto& t : c.timings) {
+    INFO(t.label);
+    const double y = y_star(1e7, 0.3, 1e7, 0.3);
+    CHECK(t.t_contact == Approx(hertz_contact_time(t.r_eff, t.m_eff, y, 1.0)).epsilon(1e-3));
+    CHECK(t.delta_max == Approx(hertz_max_overlap(t.r_eff, t.m_eff, y, 1.0)).epsilon(1e-12));
+  }
+  CHECK_NOTHROW(check_time_step(s, c));
+  const Scene big = make_scene({"material.law=\"hertz\"", "time.dt=" + num(0.25 * t_r)});
+  CHECK_THROWS_WITH(check_time_step(big, derive_constants(big)),
+                    Catch::Contains("time.dt") && Catch::Contains("Rayleigh time"));
+  CHECK_THROWS_WITH(make_scene({"material.law=\"hertz\"", "material.kt_ratio=0.5"}),
+                    Catch::Contains("material.kt_ratio") && Catch::Contains("hooke"));
+  CHECK_THROWS_WITH(make_scene({"material.law=\"herz\""}),
+                    Catch::Contains("material.law") && Catch::Contains("did you mean 'hertz'"));
+  // Hooke needs V; Hertz does not
+  CHECK_NOTHROW(load_scene_from_string(
+      std::regex_replace(base_scene_toml(), std::regex("characteristic_velocity = 1.0"), "law = \"hertz\""), "h.toml"));
+  CHECK_THROWS_WITH(load_scene_from_string(std::regex_replace(base_scene_toml(), std::regex("characteristic_velocity = 1.0\n"), ""),
+                                           "h.toml"),
+                    Catch::Contains("material.characteristic_velocity") && Catch::Contains("hooke"));
+}
