@@ -20,7 +20,7 @@ KOKKOS_FORCEINLINE_FUNCTION void finish_particle(const ForceParams<Real>& prm, c
   const Vec3<Real> xi = load3(p.x, i), vi = load3(p.v, i), wi = load3(p.w, i);
   Vec3<Real> s_cyl{0, 0, 0};
   if constexpr (Model::has_tangential) s_cyl = load3(p.hist_cyl, i);
-  const WallContact<Real> cyl = cylinder_contact<Real, Model::has_tangential, typename Model::normal>(prm.table.wall[si], wall_const, prm.cyl_radius,
+  const WallContact<Real> cyl = cylinder_contact<Real, Model::has_tangential, typename Model::normal, typename Model::rolling>(prm.table.wall[si], wall_const, prm.cyl_radius,
                                                                              prm.omega, prm.dt, xi, vi, wi, ri, mi, s_cyl);
   // write the history only when it changed (touching, or just separated)
   if constexpr (Model::has_tangential)
@@ -33,9 +33,9 @@ KOKKOS_FORCEINLINE_FUNCTION void finish_particle(const ForceParams<Real>& prm, c
   if constexpr (Model::has_end_walls) {
     Vec3<Real> s_lo{0, 0, 0}, s_hi{0, 0, 0};
     if constexpr (Model::has_tangential) { s_lo = load3(p.hist_end_lo, i); s_hi = load3(p.hist_end_hi, i); }
-    const WallContact<Real> lo = plate_contact<Real, Model::has_tangential, typename Model::normal>(prm.table.wall[si], wall_const, Vec3<Real>{1, 0, 0},
+    const WallContact<Real> lo = plate_contact<Real, Model::has_tangential, typename Model::normal, typename Model::rolling>(prm.table.wall[si], wall_const, Vec3<Real>{1, 0, 0},
                                                                            xi.x, prm.dt, vi, wi, ri, mi, s_lo);
-    const WallContact<Real> hi = plate_contact<Real, Model::has_tangential, typename Model::normal>(prm.table.wall[si], wall_const, Vec3<Real>{-1, 0, 0},
+    const WallContact<Real> hi = plate_contact<Real, Model::has_tangential, typename Model::normal, typename Model::rolling>(prm.table.wall[si], wall_const, Vec3<Real>{-1, 0, 0},
                                                                            prm.length - xi.x, prm.dt, vi, wi, ri, mi, s_hi);
     if constexpr (Model::has_tangential) { store3(p.hist_end_lo, i, s_lo); store3(p.hist_end_hi, i, s_hi); }
     f = f + lo.force + hi.force;

@@ -28,6 +28,7 @@ struct ContactCoeffs {
   Real g_eff = 0;          // G* (Pa)
   Real hertz_damp = 0;     // -2 sqrt(5/6) beta, beta = ln e / sqrt(ln^2 e + pi^2): gamma_n = hertz_damp sqrt(Sn m*)
   Real hertz_damp_t = 0;   // the same for gamma_t, or 0 without tangential damping
+  Real mu_roll = 0;        // rolling friction coefficient (rolling resistance models)
 };
 
 // Contact constants for every species pair and species-wall pair, passed to
@@ -169,6 +170,30 @@ struct TangentialHistory {
   }
 };
 
+// Rolling resistance sub-models, for pairs and walls. w_rel: the spin of i
+// less its partner's (the wall's, for a wall). torque() is the torque t of
+// the model: -t acts on i, +t on j (LIGGGHTS' signs).
+struct NoRolling {
+  static constexpr bool active = false;
+  static constexpr const char* name = "none";
+};
+
+// LIGGGHTS `rolling_friction cdt`: a constant directional torque
+// mu_r (kn delta) R* w_rel / |w_rel| from the elastic normal force, its part
+// along n (torsion) removed; none while w_rel = 0.
+struct RollingCdt {
+  static constexpr bool active = true;
+  static constexpr const char* name = "cdt";
+  template <class Real>
+  KOKKOS_FORCEINLINE_FUNCTION static Vec3<Real> torque(Real mu_r, Real f_elastic, Real r_eff, const Vec3<Real>& n,
+                                                       const Vec3<Real>& w_rel) {
+    const Real w_mag = tsqrt(dot(w_rel, w_rel));
+    const Vec3<Real> t = (mu_r * f_elastic * r_eff / w_mag) * w_rel;  // inf/NaN when w_rel = 0: then not selected
+    const Vec3<Real> t_roll = t - dot(t, n) * n;
+    return select(w_mag > Real(0), t_roll, Vec3<Real>{Real(0), Real(0), Real(0)});
+  }
+};
+
 // One contact over one step dt under normal model Normal: F_n = kn delta -
 // gamma_n v_n along n (may turn slightly attractive as the bodies part, as
 // in LIGGGHTS), then the tangential sub-model. s: the tangential history
@@ -194,11 +219,24 @@ KOKKOS_FORCEINLINE_FUNCTION ContactResult<Real> contact_force(const Stiffness<Re
   r.history = s;
   return r;
 }
-template <class Normal, bool HasTangential, class Real, class Coeffs>
+// With rolling resistance (Rolling::active), r_eff = R* and w_rel (see
+// NoRolling) are its inputs.
+template <class Normal, bool HasTangential, class Rolling = NoRolling, class Real, class Coeffs>
 KOKKOS_FORCEINLINE_FUNCTION ContactResult<Real> contact_force(const Coeffs& c, Real pair_const, Real m_eff,
-                                                              const ContactKinematics<Real>& q, Real dt, Vec3<Real> s) {
-  return contact_force<HasTangential>(Normal::template stiffness<Real>(c, pair_const, m_eff, q.delta), Real(c.mu), q,
-                                      dt, s);
+                                                              const ContactKinematics<Real>& q, Real dt, Vec3<Real> s,
+                                                              Real r_eff = Real(0),
+                                                              Vec3<Real> w_rel = Vec3<Real>{Real(0), Real(0), Real(0)}) {
+  const Stiffness<Real> k = Normal::template stiffness<Real>(c, pair_const, m_eff, q.delta);
+  ContactResult<Real> r = contact_force<HasTangential>(k, Real(c.mu), q, dt, s);
+  if constexpr (Rolling::active) {
+    const Vec3<Real> t = Rolling::torque(Real(c.mu_roll), k.kn * q.delta, r_eff, q.n, w_rel);
+    r.torque_i = r.torque_i - t;
+    r.torque_j = r.torque_j + t;
+  } else {
+    (void)r_eff;
+    (void)w_rel;
+  }
+  return r;
 }
 
 // The Hooke law from its coefficients for one contact (LawCoeffs).

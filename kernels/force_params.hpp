@@ -8,10 +8,12 @@
 namespace tumbler {
 
 // What a scene switches on; each combination is its own kernel. Normal: the
-// normal model (HookeNormal, HertzNormal: contact_law.hpp).
-template <bool Tangential, bool EndWalls, class Normal = HookeNormal>
+// normal model (HookeNormal, HertzNormal), Rolling: the rolling resistance
+// (NoRolling, RollingCdt; contact_law.hpp).
+template <bool Tangential, bool EndWalls, class Normal = HookeNormal, class Rolling = NoRolling>
 struct ContactModel {
   using normal = Normal;
+  using rolling = Rolling;
   static constexpr bool has_tangential = Tangential;
   static constexpr bool has_end_walls = EndWalls;
 };

@@ -144,6 +144,7 @@ KOKKOS_FORCEINLINE_FUNCTION ContactCoeffs<typename Lanes<Real, W>::value> lane_c
   c.g_eff = pick(&C::g_eff);
   c.hertz_damp = pick(&C::hertz_damp);
   c.hertz_damp_t = pick(&C::hertz_damp_t);
+  c.mu_roll = pick(&C::mu_roll);
   return c;
 }
 
@@ -165,9 +166,15 @@ KOKKOS_FORCEINLINE_FUNCTION void contact_lanes(PairBatch<Real, W>& b, const Forc
   const Vec3<V> n{dx * inv_dist, dy * inv_dist, dz * inv_dist};
   const ContactKinematics<V> meet{delta, n, load3(b.dv), ra - V(Real(0.5)) * delta, load3(b.wa),
                                   rb - V(Real(0.5)) * delta, load3(b.wb)};
-  const ContactResult<V> res = contact_force<typename Model::normal, Model::has_tangential>(
+  V r_eff(Real(0));
+  Vec3<V> w_rel{V(Real(0)), V(Real(0)), V(Real(0))};
+  if constexpr (Model::rolling::active) {
+    r_eff = ra * rb / sum_r;
+    w_rel = meet.w_i - meet.w_j;
+  }
+  const ContactResult<V> res = contact_force<typename Model::normal, Model::has_tangential, typename Model::rolling>(
       lane_coeffs(b, prm.table), L::load(b.pair_const), pair_mass(L::load(b.ma), L::load(b.mb)), meet, V(prm.dt),
-      load3(b.s_old));
+      load3(b.s_old), r_eff, w_rel);
   store3(res.force_i, b.fa);
   store3(res.torque_i, b.ta);
   store3(res.torque_j, b.tb);

@@ -8,7 +8,8 @@
 // model's constant of the particle against a wall (Hooke: its kn,
 // hooke_kn(c, R_i, m_i); Hertz: R_i): it depends only on the particle, so it
 // is kept per particle (Particles::wall_const, from set_wall_stiffness
-// below) instead of a pow() per contact per step.
+// below) instead of a pow() per contact per step. Rolling: the rolling
+// resistance, with R* = R_i.
 #pragma once
 #include "contact_law.hpp"
 #include "particles.hpp"
@@ -24,7 +25,7 @@ struct WallContact {
   bool touching = false;
 };
 
-template <class Real, bool HasTangential, class Normal = HookeNormal>
+template <class Real, bool HasTangential, class Normal = HookeNormal, class Rolling = NoRolling>
 KOKKOS_FORCEINLINE_FUNCTION WallContact<Real> cylinder_contact(const ContactCoeffs<Real>& c, Real wall_const, Real cyl_radius,
                                                           Real omega, Real dt, Vec3<Real> x, Vec3<Real> v,
                                                           Vec3<Real> w, Real r, Real m, Vec3<Real>& s) {
@@ -41,8 +42,10 @@ KOKKOS_FORCEINLINE_FUNCTION WallContact<Real> cylinder_contact(const ContactCoef
   const Vec3<Real> p{x.x, cyl_radius * e_r.y, cyl_radius * e_r.z};  // contact point on the wall
   const Vec3<Real> v_wall{0, -omega * p.z, omega * p.y};      // (omega, 0, 0) x p
   const Real arm = r - Real(0.5) * delta;
-  const ContactResult<Real> res = contact_force<Normal, HasTangential>(
-      c, wall_const, m, ContactKinematics<Real>{delta, n, v - v_wall, arm, w, Real(0), Vec3<Real>{0, 0, 0}}, dt, s);
+  // rolling resistance against the turning wall: a sphere turning with it feels none
+  const ContactResult<Real> res = contact_force<Normal, HasTangential, Rolling>(
+      c, wall_const, m, ContactKinematics<Real>{delta, n, v - v_wall, arm, w, Real(0), Vec3<Real>{0, 0, 0}}, dt, s, r,
+      Vec3<Real>{w.x - omega, w.y, w.z});
   s = res.history;
   out.force = res.force_i;
   out.torque = res.torque_i;
@@ -55,7 +58,7 @@ KOKKOS_FORCEINLINE_FUNCTION WallContact<Real> cylinder_contact(const ContactCoef
 
 // Flat static plate with unit normal `n` (pointing into the tumbler) at
 // distance `gap` from the particle centre.
-template <class Real, bool HasTangential, class Normal = HookeNormal>
+template <class Real, bool HasTangential, class Normal = HookeNormal, class Rolling = NoRolling>
 KOKKOS_INLINE_FUNCTION WallContact<Real> plate_contact(const ContactCoeffs<Real>& c, Real wall_const, Vec3<Real> n, Real gap,
                                                        Real dt, Vec3<Real> v, Vec3<Real> w, Real r, Real m,
                                                        Vec3<Real>& s) {
@@ -66,8 +69,8 @@ KOKKOS_INLINE_FUNCTION WallContact<Real> plate_contact(const ContactCoeffs<Real>
     return out;
   }
   const Real arm = r - Real(0.5) * delta;
-  const ContactResult<Real> res = contact_force<Normal, HasTangential>(
-      c, wall_const, m, ContactKinematics<Real>{delta, n, v, arm, w, Real(0), Vec3<Real>{0, 0, 0}}, dt, s);
+  const ContactResult<Real> res = contact_force<Normal, HasTangential, Rolling>(
+      c, wall_const, m, ContactKinematics<Real>{delta, n, v, arm, w, Real(0), Vec3<Real>{0, 0, 0}}, dt, s, r, w);
   s = res.history;
   out.force = res.force_i;
   out.torque = res.torque_i;

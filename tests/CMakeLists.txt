@@ -8,6 +8,7 @@ add_executable(tumbler_tests
   test_contact_law.cpp
   test_contact_physics.cpp
   test_hertz.cpp
+  test_rolling.cpp
   test_binning_neighbors.cpp
   test_history.cpp
   test_walls.cpp

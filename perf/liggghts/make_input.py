@@ -87,6 +87,9 @@ def load_scene(path, species_order="sorted"):
         "wall_friction": float(mat.get("wall_friction", mat["friction"])),
         "char_vel": float(mat.get("characteristic_velocity", 1.0)),
         "law": mat.get("law", "hooke"),
+        "rolling": mat.get("rolling", "none"),
+        "rolling_friction": float(mat.get("rolling_friction", 0.0)),
+        "wall_rolling_friction": float(mat.get("wall_rolling_friction", mat.get("rolling_friction", 0.0))),
         "tangential": mat.get("tangential", "history"),
         "kt_ratio": float(mat.get("kt_ratio", 1.0)),
         "tangential_damping": mat.get("tangential_damping", None),
@@ -179,6 +182,10 @@ def contact_model(sc, none_model="off"):
         words += ["tangential", "no_history"]
     else:
         raise SceneError(f"material.tangential = {tang!r}: expected 'history' or 'none'")
+    if sc["rolling"] == "cdt":
+        words += ["rolling_friction", "cdt"]
+    elif sc["rolling"] != "none":
+        raise SceneError(f"material.rolling = {sc['rolling']!r}: expected 'none' or 'cdt'")
     keywords = []
     if tang != "none" and sc["law"] == "hooke":
         kr = sc["kt_ratio"]
@@ -413,6 +420,8 @@ def make(scene_path, h5_path, outdir, steps=2000, facets=None,
         f"fix m4 all property/global coefficientFriction peratomtypepair {wtype} &\n    "
         + matrix(mu, mu_w, nsp),
         f"fix m5 all property/global characteristicVelocity scalar {sc['char_vel']:.10g}",
+    ] + ([f"fix m6 all property/global coefficientRollingFriction peratomtypepair {wtype} &\n    "
+          + matrix(sc["rolling_friction"], sc["wall_rolling_friction"], nsp)] if sc["rolling"] == "cdt" else []) + [
         "",
         f"pair_style      gran {model} {model_kw}".rstrip(),
         "pair_coeff      * *",

@@ -44,6 +44,7 @@ ContactCoeffs<double> pair_coeffs(const Scene& s) {
   c.g_eff = g_eff(s.youngs_modulus, s.poisson_ratio, s.youngs_modulus, s.poisson_ratio);
   c.hertz_damp = hertz_damp(s.restitution);
   c.hertz_damp_t = s.tangential_damping ? c.hertz_damp : 0.0;
+  c.mu_roll = s.rolling_friction;
   return c;
 }
 ContactCoeffs<double> wall_coeffs(const Scene& s) {
@@ -54,6 +55,7 @@ ContactCoeffs<double> wall_coeffs(const Scene& s) {
   c.g_eff = g_eff(s.youngs_modulus, s.poisson_ratio, s.wall_youngs_modulus, s.wall_poisson_ratio);
   c.hertz_damp = hertz_damp(s.wall_restitution);
   c.hertz_damp_t = s.tangential_damping ? c.hertz_damp : 0.0;
+  c.mu_roll = s.wall_rolling_friction;
   return c;
 }
 
@@ -119,6 +121,7 @@ ContactTable<Real> make_contact_table(const Scene& s) {
     r.y_eff = Real(c.y_eff); r.v_char_sq = Real(c.v_char_sq); r.damp_factor = Real(c.damp_factor);
     r.mu = Real(c.mu); r.kt_over_kn = Real(c.kt_over_kn); r.gammat_over_gamman = Real(c.gammat_over_gamman);
     r.g_eff = Real(c.g_eff); r.hertz_damp = Real(c.hertz_damp); r.hertz_damp_t = Real(c.hertz_damp_t);
+    r.mu_roll = Real(c.mu_roll);
     return r;
   };
   ContactTable<Real> t;
@@ -129,7 +132,7 @@ ContactTable<Real> make_contact_table(const Scene& s) {
   const auto same = [](const ContactCoeffs<Real>& x, const ContactCoeffs<Real>& y) {
     return x.y_eff == y.y_eff && x.v_char_sq == y.v_char_sq && x.damp_factor == y.damp_factor && x.mu == y.mu &&
            x.kt_over_kn == y.kt_over_kn && x.gammat_over_gamman == y.gammat_over_gamman && x.g_eff == y.g_eff &&
-           x.hertz_damp == y.hertz_damp && x.hertz_damp_t == y.hertz_damp_t;
+           x.hertz_damp == y.hertz_damp && x.hertz_damp_t == y.hertz_damp_t && x.mu_roll == y.mu_roll;
   };
   t.uniform_pairs = true;
   for (int a = 0; a < kMaxSpecies; ++a)

@@ -62,7 +62,10 @@ const std::map<std::string, std::vector<KeySpec>>& schema() {
          "V in kn (m/s; required by law = \"hooke\"; with \"hertz\", the impact speed of check's contact time)"},
         {"tangential", Kind::text, false, 0, 0, "history|none", "tangential model"},
         {"kt_ratio", Kind::real, false, 1e-3, 10, nullptr, "kt / kn (1 as LIGGGHTS; 2/7 option)"},
-        {"tangential_damping", Kind::boolean, false, 0, 0, nullptr, "gamma_t = gamma_n (true) or 0"}}},
+        {"tangential_damping", Kind::boolean, false, 0, 0, nullptr, "gamma_t = gamma_n (true) or 0"},
+        {"rolling", Kind::text, false, 0, 0, "none|cdt", "rolling resistance model (LIGGGHTS rolling_friction)"},
+        {"rolling_friction", Kind::real, false, 0, 1e3, nullptr, "particle-particle rolling friction mu_r"},
+        {"wall_rolling_friction", Kind::real, false, 0, 1e3, nullptr, "particle-wall mu_r, default: rolling_friction"}}},
       {"gravity",
        {{"g", Kind::real, false, 0, 1e4, nullptr, "gravity along -z (m/s^2)"},
         {"start", Kind::real, false, 0, kInf, nullptr, "time gravity switches on (s)"}}},
@@ -383,6 +386,21 @@ Scene build(toml::table& root, const std::string& file) {
   s.tangential = r.text("material", "tangential", "history") == "history";
   s.kt_ratio = r.real("material", "kt_ratio", 1.0);
   s.tangential_damping = r.boolean("material", "tangential_damping", true);
+  s.rolling = r.text("material", "rolling", "none") == "cdt" ? RollingModel::cdt : RollingModel::none;
+  if (s.rolling == RollingModel::none) {
+    for (const char* key : {"rolling_friction", "wall_rolling_friction"})
+      if (r.has(std::string("material.") + key))
+        r.fail(std::string("material.") + key, "needs a rolling resistance model: add material.rolling = \"cdt\", or "
+                                               "remove the key");
+  } else {
+    if (!r.has("material.rolling_friction"))
+      r.fail("material.rolling_friction", "missing (required by material.rolling: the rolling friction mu_r)");
+    if (!s.tangential)
+      r.fail("material.rolling", "rolling resistance needs tangential = \"history\" (without tangential friction a "
+                                 "sphere does not roll)");
+  }
+  s.rolling_friction = r.real("material", "rolling_friction", 0.0);
+  s.wall_rolling_friction = r.real("material", "wall_rolling_friction", s.rolling_friction);
 
   s.gravity = r.real("gravity", "g", 9.81);
   s.gravity_start = r.real("gravity", "start", 0);

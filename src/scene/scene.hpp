@@ -17,6 +17,8 @@ enum class PairEvaluation { automatic, once, both };
 
 // material.law: the normal contact model (kernels/contact_law.hpp).
 enum class ContactLaw { hooke, hertz };
+// material.rolling: the rolling resistance (kernels/contact_law.hpp).
+enum class RollingModel { none, cdt };
 
 struct SceneError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -53,6 +55,8 @@ struct Scene {
   bool tangential = true;      // tangential = "history" | "none"
   double kt_ratio = 1.0;       // kt / kn
   bool tangential_damping = true;
+  RollingModel rolling = RollingModel::none;   // rolling = "none" | "cdt"
+  double rolling_friction = 0, wall_rolling_friction = 0;  // mu_r
 
   double gravity = 9.81, gravity_start = 0;   // along -z from gravity_start on
 

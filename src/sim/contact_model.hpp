@@ -1,6 +1,7 @@
 // The one place a scene's physics picks its compiled kernels: the normal
-// model (material.law), the tangential model (material.tangential) and the
-// ends (tumbler.ends) become a ContactModel type (kernels/force_params.hpp),
+// model (material.law), the tangential model (material.tangential), the
+// rolling resistance (material.rolling) and the ends (tumbler.ends) become a
+// ContactModel type (kernels/force_params.hpp),
 // chosen once per call and never tested inside a kernel.
 #pragma once
 #include <type_traits>
@@ -19,18 +20,22 @@ void with_normal_model(const Scene& s, F&& f) {
   }
 }
 
-// f(ContactModel<tangential, end walls, normal model>{}) for the scene.
+// f(ContactModel<tangential, end walls, normal model, rolling>{}) for the
+// scene. Rolling resistance comes only with the tangential history (the
+// scene refuses it otherwise), so no kernel is compiled for rolling without it.
 template <class F>
 void with_contact_model(const Scene& s, F&& f) {
   with_normal_model(s, [&](auto normal) {
     using Normal = decltype(normal);
-    const auto ends = [&](auto tangential) {
+    const auto ends = [&](auto tangential, auto rolling) {
       constexpr bool T = decltype(tangential)::value;
-      if (s.periodic) f(ContactModel<T, false, Normal>{});
-      else f(ContactModel<T, true, Normal>{});
+      using Rolling = decltype(rolling);
+      if (s.periodic) f(ContactModel<T, false, Normal, Rolling>{});
+      else f(ContactModel<T, true, Normal, Rolling>{});
     };
-    if (s.tangential) ends(std::true_type{});
-    else ends(std::false_type{});
+    if (!s.tangential) ends(std::false_type{}, NoRolling{});
+    else if (s.rolling == RollingModel::cdt) ends(std::true_type{}, RollingCdt{});
+    else ends(std::true_type{}, NoRolling{});
   });
 }
 
