@@ -27,6 +27,7 @@ constexpr Material kGlass{"glass", 4.8e10, 0.20, 2800}, kLimestone{"limestone", 
 constexpr Material kAlAlloy{"Al alloy", 7.0e10, 0.33, 2700}, kMgAlloy{"Mg alloy", 4.0e10, 0.35, 1800};
 constexpr Material kAlOxide{"Al oxide", 3.8e11, 0.23, 4000}, kCastIron{"cast iron", 1.0e11, 0.25, 7000};
 constexpr Material kSteel{"steel", 2.08e11, 0.30, 7850}, kPolyethylene{"polyethylene", 1.0e9, 0.40, 1400};
+constexpr Material kNylon{"nylon", 2.5e9, 0.40, 1000}, kCopper{"copper", 1.2e11, 0.35, 8900};
 // a rigid plane: the stiffest wall a scene may name (E / E_wall <= 0.04 here;
 // the references below use the same mixing)
 constexpr double kRigidWallE = 1e13;
@@ -268,6 +269,110 @@ TEMPLATE_LIST_TEST_CASE("Chung & Ooi test 5: normalised rebound angle and spin b
       INFO(mat.name << ", Psi1 " << psi1 << ": Psi2 " << psi2 << ", R omega / (mu v_n) " << spin << "; arm / R " << arm);
       CHECK(psi2 == Approx(psi1 - 2 - 5 * arm).margin(0.002));
       CHECK(spin == Approx(5.0 * arm).epsilon(2e-4));
+    }
+  }
+}
+
+// The friction cap is mu |F_n|, and F_n turns attractive near the end of a
+// damped contact, so the tangential impulse of a sliding contact is mu
+// int |F_n| dt, more than mu (1 + e) m v_n. Their ratio depends on e alone
+// (the damped Hertz equation has no speed in it); RK4 on
+// x'' = -(4/3) x^(3/2) - sqrt(2) eta x^(1/4) x', x(0) = 0, x'(0) = 1,
+// eta = -2 sqrt(5/6) beta, until x = 0 again: 1.0670 at e = 0.5.
+double abs_impulse_ratio(double e) {
+  const double l = std::log(e), eta = -2 * std::sqrt(5.0 / 6.0) * l / std::sqrt(l * l + M_PI * M_PI);
+  const auto acc = [&](double x, double v) { x = std::max(x, 0.0); return -4.0 / 3.0 * std::pow(x, 1.5) - std::sqrt(2.0) * eta * std::pow(x, 0.25) * v; };
+  double x = 0, v = 1, t = 0, impulse = 0, abs_impulse = 0;
+  const double h = 1e-5;
+  while (t < 0.1 || x > 0) {
+    const double k1x = v, k1v = acc(x, v);
+    const double k2x = v + 0.5 * h * k1v, k2v = acc(x + 0.5 * h * k1x, v + 0.5 * h * k1v);
+    const double k3x = v + 0.5 * h * k2v, k3v = acc(x + 0.5 * h * k2x, v + 0.5 * h * k2v);
+    const double k4x = v + h * k3v, k4v = acc(x + h * k3x, v + h * k3v);
+    const double dv = h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
+    impulse -= dv;  // the force on the body is its acceleration
+    abs_impulse += std::fabs(dv);
+    x += h / 6 * (k1x + 2 * k2x + 2 * k3x + k4x);
+    v += dv;
+    t += h;
+  }
+  return abs_impulse / impulse;
+}
+
+// A spinning sphere dropped on a plane (v_n = 0.2 m/s, e = 0.5, mu = 0.4,
+// R = 0.1 m): its contact point slides at omega0 R along -x (spin about +y),
+// so beyond the sliding limit omega0 R >= 3.5 mu (1 + e) v_n (4.2 rad/s
+// here) the sphere leaves with v_x = mu (1 + e) v_n and
+// omega R = omega0 R - (5/2) mu (1 + e) v_n, times abs_impulse_ratio(e)
+// without tangential damping. With it (LIGGGHTS' default) the Coulomb test
+// sees only kt s, and at the start of this contact, while kt s is small,
+// -kt s - gamma_t v_t exceeds the cap by far (a slip of 1-2 m/s): the
+// impulse comes out 17 % above Coulomb's.
+TEMPLATE_LIST_TEST_CASE("Chung & Ooi test 6: a spinning sphere on a plane beyond the sliding limit",
+                        "[physics][hertz][chung-ooi][friction]", EnabledBackends) {
+  const double mu = 0.4, e = 0.5, v_n = 0.2, r = 0.1;
+  for (const Material& mat : {kAlAlloy, kNylon}) {
+    const double m = mat.rho * 4.0 / 3.0 * M_PI * r * r * r;
+    const double y = y_star(mat.E, mat.nu, kRigidWallE, mat.nu);
+    const double t_c = hertz_contact_time(r, m, y, v_n);
+    const double arm = 1 - kMeanArmOverlap * hertz_max_overlap(r, m, y, v_n) / (2 * r);
+    const double tail = abs_impulse_ratio(e);
+    for (const double omega0 : {10.0, 21.0}) {
+      for (const bool damping : {false, true}) {
+        const Scene s = hertz_scene(mat, 2 * r, 4.0, t_c / 1000, e, mu,
+                                    {"material.wall_poisson_ratio=" + num(mat.nu),
+                                     std::string("material.tangential_damping=") + (damping ? "true" : "false")});
+        const Impact o = collide<TestType>(s, on_floor(s, r, 0, v_n, 1e-4 * hertz_max_overlap(r, m, y, v_n), omega0));
+        const double j_t = mu * (1 + e) * v_n * tail;  // per unit mass
+        INFO(mat.name << ", omega0 " << omega0 << ", tangential damping " << damping << ": v_x " << o.after.v[0] << " ("
+                      << j_t << "), omega R " << o.after.w[1] * r << " (" << omega0 * r - 2.5 * j_t * arm << ")");
+        CHECK(o.after.v[2] / v_n == Approx(e).epsilon(1e-3));
+        if (!damping) {
+          // where F_n changes sign the cap passes through zero and the spring must
+          // stretch again before it slides: 0.41 % less impulse at omega0 = 10, 0.18 % at 21
+          CHECK(o.after.v[0] == Approx(j_t).epsilon(0.006));
+          CHECK(o.after.w[1] * r == Approx(omega0 * r - 2.5 * j_t * arm).epsilon(0.006));
+        } else {
+          CHECK(o.after.v[0] > 1.05 * j_t);
+          CHECK(o.after.v[0] < 1.25 * j_t);
+        }
+      }
+    }
+  }
+}
+
+// Test 6 between two equal spheres: a (spin omega0 about +z) hits b (at rest)
+// at v_n along +x; a's contact point slides along +y at omega0 R. Normal
+// impulse J_n = (1 + e) m v_n / 2; beyond the sliding limit (the same
+// omega0 R >= 3.5 mu (1 + e) v_n) the tangential one is mu J_n (times
+// abs_impulse_ratio(e); without tangential damping, see test 6): a leaves
+// with v_y = -mu J_n / m, b with +mu J_n / m, and both spins change by
+// -mu J_n R / I = -(5/4) mu (1 + e) v_n / R about z.
+TEMPLATE_LIST_TEST_CASE("Chung & Ooi test 7: two equal spheres, one spinning, beyond the sliding limit",
+                        "[physics][hertz][chung-ooi][friction]", EnabledBackends) {
+  const double mu = 0.4, e = 0.5, v_n = 0.2, r = 0.1;
+  for (const Material& mat : {kAlAlloy, kCopper}) {
+    const double m = mat.rho * 4.0 / 3.0 * M_PI * r * r * r;
+    const double y = y_star(mat.E, mat.nu, mat.E, mat.nu), r_eff = r / 2, m_eff = m / 2;
+    const double t_c = hertz_contact_time(r_eff, m_eff, y, v_n);
+    const double arm = 1 - kMeanArmOverlap * hertz_max_overlap(r_eff, m_eff, y, v_n) / (2 * r);
+    for (const double omega0 : {10.0, 21.0}) {
+      const Scene s = hertz_scene(mat, 2 * r, 4.0, t_c / 1000, e, mu, {"material.tangential_damping=false"});
+      const double xc = 0.5 * s.length, gap = 1e-4 * hertz_max_overlap(r_eff, m_eff, y, v_n);
+      const HostParticles hp = make_particles(s, {{kSmall, {xc - r - gap, 0, 0}, {v_n, 0, 0}, {0, 0, omega0}},
+                                                  {kSmall, {xc + r + gap, 0, 0}, {0, 0, 0}, {0, 0, 0}}});
+      const Impact o = collide<TestType>(s, hp);
+      const double tail = abs_impulse_ratio(e);
+      const double dv_t = mu * (1 + e) * v_n / 2 * tail, dw = 1.25 * mu * (1 + e) * v_n / r * arm * tail;
+      INFO(mat.name << ", omega0 " << omega0 << ": v_y " << o.after.v[1] << ", " << o.after.v[4] << " (-+" << dv_t
+                    << "); omega_z " << o.after.w[2] << ", " << o.after.w[5] << " (" << omega0 - dw << ", " << -dw << ")");
+      CHECK(o.after.v[0] / v_n == Approx((1 - e) / 2).epsilon(2e-3));
+      CHECK(o.after.v[3] / v_n == Approx((1 + e) / 2).epsilon(1e-3));
+      // the re-stretch where F_n changes sign, as in test 6: 0.4 % at omega0 = 10
+      CHECK(o.after.v[1] == Approx(-dv_t).epsilon(0.006));
+      CHECK(o.after.v[4] == Approx(dv_t).epsilon(0.006));
+      CHECK(o.after.w[2] == Approx(omega0 - dw).epsilon(0.002));
+      CHECK(o.after.w[5] == Approx(-dw).epsilon(0.006));
     }
   }
 }
