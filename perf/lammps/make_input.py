@@ -65,6 +65,10 @@ def make(scene_path, h5_path, outdir, steps=2000, snapshot="first"):
     lg.check_species(sc, st)
     if sc["tangential"] != "history":
         raise SceneError(f"material.tangential = {sc['tangential']!r}: this peer set-up covers 'history' only")
+    if sc["law"] != "hooke" or sc["rolling"] != "none":
+        raise SceneError(f"material.law = {sc['law']!r}, rolling = {sc['rolling']!r}: this peer set-up covers "
+                         f"law = 'hooke' without rolling resistance only (LAMMPS' hertz/material and rolling sds "
+                         f"are not mapped yet)")
     os.makedirs(outdir, exist_ok=True)
     R, L = 0.5 * sc["diameter"], sc["length"]
     nsp = len(sc["species_names"])
