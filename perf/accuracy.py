@@ -3,7 +3,7 @@
 
     perf/accuracy.py [--scene inputs/demo.toml] [--dts 2.5e-6 5e-6 1e-5 2e-5 4e-5 8e-5]
                      [--precisions double float] [--duration 1.4] [--window 0.8] [--seeds 2 3]
-                     [--out perf/results]
+                     [--law hooke|hertz] [--out perf/results]
 
 Each (dt, precision) pair runs the scene from insertion to --duration
 seconds; the flowing-state observables are averaged over t >= --window:
@@ -15,7 +15,9 @@ flow is chaotic, so differences below that spread are noise, not error).
 The cost of a run is its wall-clock stepping time per simulated second on
 this machine. A run that goes wrong is stopped by tumbler's guards and shown
 as failed. Output: OUT/accuracy.csv, OUT/accuracy.md and OUT/accuracy.png
-(error against cost, and the largest overlap against dt/t_c).
+(error against cost, and the largest overlap against dt/t_c). --law runs
+every case with that contact law (material.law) and names the outputs
+accuracy-LAW.* (a Hertz scene refuses dt above 0.2 of the Rayleigh time).
 """
 import argparse
 import csv
@@ -33,12 +35,12 @@ OBSERVABLES = [("wall_torque", "drive torque"), ("repose_angle_deg", "repose ang
                ("surface_speed", "surface speed"), ("kinetic_energy", "kinetic energy")]
 
 
-def one_run(scene, dt, precision, seed, duration, window, work):
-    out = os.path.join(work, f"dt{dt:g}-{precision}-seed{seed}")
+def one_run(scene, dt, precision, seed, duration, window, work, law=None):
+    out = os.path.join(work, f"dt{dt:g}-{precision}-seed{seed}" + (f"-{law}" if law else ""))
     cmd = [TUMBLER, "run", scene, "--out", out, "--force", "--set", f"time.dt={dt}", "--set", f"precision={precision}",
            "--set", f"seed={seed}", "--set", f"time.duration={duration}", "--set", "output.series_every=0.01",
            "--set", "output.snapshot_every=0", "--set", "output.checkpoint_every=0",
-           "--set", "output.checkpoint_wall_seconds=0"]
+           "--set", "output.checkpoint_wall_seconds=0"] + (["--set", f"material.law={law}"] if law else [])
     p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=OMP_ENV)
     row = dict(dt=dt, precision=precision, seed=seed, status="ok" if p.returncode == 0 else "failed")
     m = re.search(r"stepping: ([0-9.]+) s", p.stdout)
@@ -124,17 +126,19 @@ def main():
     ap.add_argument("--out", default=os.path.join(ROOT, "perf", "results"))
     ap.add_argument("--work", default=os.path.join(ROOT, "runs", "perf", "accuracy"))
     ap.add_argument("--replot", action="store_true", help="redraw OUT/accuracy.png from OUT/accuracy.csv")
+    ap.add_argument("--law", choices=["hooke", "hertz"], help="contact law of every run (default: the scene's)")
     a = ap.parse_args()
+    base = "accuracy" + (f"-{a.law}" if a.law else "")
     os.makedirs(a.out, exist_ok=True)
     if a.replot:
-        rows = read_csv(os.path.join(a.out, "accuracy.csv"))
+        rows = read_csv(os.path.join(a.out, base + ".csv"))
         dts = sorted({r["dt"] for r in rows})
         ref = next(r for r in rows if r["dt"] == dts[0] and r["precision"] == a.precisions[0] and r["seed"] == 1)
         dt_seed = min(dts, key=lambda d: abs(d - 5e-6))
         same = [r for r in rows if r["dt"] == dt_seed and r["precision"] == a.precisions[0] and r["status"] == "ok"]
         spread_rel = {k: float(np.std([r[k] for r in same], ddof=1)) / (1 if k == "repose_angle_deg" else abs(ref[k]))
                       for k, _ in OBSERVABLES}
-        plot(rows, ref, spread_rel, dts, a.precisions, os.path.join(a.out, "accuracy.png"))
+        plot(rows, ref, spread_rel, dts, a.precisions, os.path.join(a.out, base + ".png"))
         return
     stamp = datetime.datetime.now().strftime("%Y-%m-%d %H:%M")
     dts = sorted(a.dts)
@@ -142,11 +146,11 @@ def main():
     rows = []
     for precision in a.precisions:
         for dt in dts:
-            rows.append(one_run(a.scene, dt, precision, 1, a.duration, a.window, a.work))
+            rows.append(one_run(a.scene, dt, precision, 1, a.duration, a.window, a.work, a.law))
             print(f"[accuracy] dt {dt:g} {precision}: {rows[-1]['status']}, "
                   f"{rows[-1]['wall_per_sim_s']:.3g} s per simulated s", flush=True)
     for seed in a.seeds:
-        rows.append(one_run(a.scene, dt_seed, a.precisions[0], seed, a.duration, a.window, a.work))
+        rows.append(one_run(a.scene, dt_seed, a.precisions[0], seed, a.duration, a.window, a.work, a.law))
         print(f"[accuracy] dt {dt_seed:g} seed {seed}: {rows[-1]['status']}", flush=True)
 
     ref = next(r for r in rows if r["dt"] == dts[0] and r["precision"] == a.precisions[0] and r["seed"] == 1)
@@ -161,7 +165,7 @@ def main():
 
     fields = ["dt", "steps_per_tc", "precision", "seed", "status", "wall_per_sim_s", "max_overlap"] + \
              [k for k, _ in OBSERVABLES] + [k + "_err" for k, _ in OBSERVABLES] + ["reason"]
-    with open(os.path.join(a.out, "accuracy.csv"), "w", newline="") as f:
+    with open(os.path.join(a.out, base + ".csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=fields, extrasaction="ignore")
         w.writeheader()
         w.writerows(rows)
@@ -171,8 +175,9 @@ def main():
 
     spread_rel = {key: rel(key) for key, _ in OBSERVABLES}
 
-    with open(os.path.join(a.out, "accuracy.md"), "w") as f:
-        f.write(f"Measured {stamp} on {machine()}: `{os.path.relpath(a.scene, ROOT)}` from insertion to "
+    with open(os.path.join(a.out, base + ".md"), "w") as f:
+        f.write(f"Measured {stamp} on {machine()}: `{os.path.relpath(a.scene, ROOT)}`"
+                + (f" with material.law = {a.law}" if a.law else "") + " from insertion to "
                 f"{a.duration} s, averages over t >= {a.window} s, reference dt = {dts[0]:g} s ({a.precisions[0]}). "
                 f"Seed-to-seed spread at dt = {dt_seed:g} s ({len(same_dt)} seeds): torque {100 * rel('wall_torque'):.1f} %, "
                 f"angle {rel('repose_angle_deg'):.2f} deg, surface speed {100 * rel('surface_speed'):.1f} %, "
@@ -190,8 +195,8 @@ def main():
                     f"{100 * r['surface_speed_err']:.1f} % | {100 * r['kinetic_energy_err']:.1f} % | "
                     f"{r['max_overlap']:.3g} |\n")
 
-    plot(rows, ref, spread_rel, dts, a.precisions, os.path.join(a.out, "accuracy.png"))
-    print(open(os.path.join(a.out, "accuracy.md")).read())
+    plot(rows, ref, spread_rel, dts, a.precisions, os.path.join(a.out, base + ".png"))
+    print(open(os.path.join(a.out, base + ".md")).read())
 
 
 if __name__ == "__main__":
