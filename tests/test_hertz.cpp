@@ -33,6 +33,8 @@ constexpr Material kNylon{"nylon", 2.5e9, 0.40, 1000}, kCopper{"copper", 1.2e11,
 constexpr double kRigidWallE = 1e13;
 
 double y_star(double e1, double nu1, double e2, double nu2) { return 1 / ((1 - nu1 * nu1) / e1 + (1 - nu2 * nu2) / e2); }
+double mass_of(const Material& mat, double r) { return mat.rho * 4.0 / 3.0 * M_PI * r * r * r; }
+double y_on_rigid(const Material& mat) { return y_star(mat.E, mat.nu, kRigidWallE, mat.nu); }
 // elastic Hertz impact at relative speed v: 2.868 (m*^2 / (R* Y*^2 v))^(1/5), the
 // constant 2 x 1.4716 (15/16)^(2/5) from integrating the energy equation
 double hertz_contact_time(double r, double m, double y, double v) {
@@ -147,7 +149,7 @@ TEST_CASE("Hertz law: F_n = 4/3 Y* sqrt(R*) delta^(3/2), kt = 8 G* sqrt(R* delta
 TEMPLATE_LIST_TEST_CASE("Chung & Ooi test 1: equal spheres head-on, e = 1: contact time and largest overlap",
                         "[physics][hertz][chung-ooi]", EnabledBackends) {
   for (const Material& mat : {kGlass, kLimestone}) {
-    const double r = 0.01, m = mat.rho * 4.0 / 3.0 * M_PI * r * r * r;
+    const double r = 0.01, m = mass_of(mat, r);
     const double y = y_star(mat.E, mat.nu, mat.E, mat.nu), r_eff = r / 2, m_eff = m / 2;
     for (const double speed : {0.5, 10.0}) {  // each sphere's; relative speed 2 x
       const double t_c = hertz_contact_time(r_eff, m_eff, y, 2 * speed);
@@ -171,8 +173,8 @@ TEMPLATE_LIST_TEST_CASE("Chung & Ooi test 1: equal spheres head-on, e = 1: conta
 TEMPLATE_LIST_TEST_CASE("Chung & Ooi test 2: sphere on a rigid plane, e = 1: contact time and largest overlap",
                         "[physics][hertz][chung-ooi]", EnabledBackends) {
   for (const Material& mat : {kAlAlloy, kMgAlloy}) {
-    const double r = 0.1, m = mat.rho * 4.0 / 3.0 * M_PI * r * r * r, v = 0.2;
-    const double y = y_star(mat.E, mat.nu, kRigidWallE, mat.nu);
+    const double r = 0.1, m = mass_of(mat, r), v = 0.2;
+    const double y = y_on_rigid(mat);
     const double t_c = hertz_contact_time(r, m, y, v);
     const Scene s = hertz_scene(mat, 2 * r, 4.0, t_c / 2000, 1.0, 0.0, {"material.wall_poisson_ratio=" + num(mat.nu)});
     const Impact o = collide<TestType>(s, on_floor(s, r, 0, v, 1e-4 * hertz_max_overlap(r, m, y, v)));
@@ -193,8 +195,8 @@ TEMPLATE_LIST_TEST_CASE("Chung & Ooi test 2: sphere on a rigid plane, e = 1: con
 TEMPLATE_LIST_TEST_CASE("Chung & Ooi test 3: restitution of a sphere on a plane equals the input e at every speed",
                         "[physics][hertz][chung-ooi][restitution]", EnabledBackends) {
   for (const Material& mat : {kAlOxide, kCastIron}) {
-    const double r = 0.0025, m = mat.rho * 4.0 / 3.0 * M_PI * r * r * r;
-    const double y = y_star(mat.E, mat.nu, kRigidWallE, mat.nu);
+    const double r = 0.0025, m = mass_of(mat, r);
+    const double y = y_on_rigid(mat);
     for (const double e : {0.2, 0.5, 0.8, 1.0}) {
       for (const double v : {0.39, 3.9, 39.0}) {
         if (e != 0.5 && v != 3.9) continue;  // the speed scan at one e keeps the suite short
@@ -226,8 +228,8 @@ TEMPLATE_LIST_TEST_CASE("Chung & Ooi test 4: oblique impacts beyond the sliding 
                         "[physics][hertz][chung-ooi][friction]", EnabledBackends) {
   const double mu = 0.092, e = 0.98, v = 3.9, r = 0.0025;
   for (const Material& mat : {kAlOxide, kAlAlloy}) {
-    const double m = mat.rho * 4.0 / 3.0 * M_PI * r * r * r;
-    const double y = y_star(mat.E, mat.nu, kRigidWallE, mat.nu);
+    const double m = mass_of(mat, r);
+    const double y = y_on_rigid(mat);
     for (const double theta_deg : {40.0, 55.0, 70.0, 85.0}) {
       const double theta = theta_deg * M_PI / 180, v_n = v * std::cos(theta), v_t = v * std::sin(theta);
       const double t_c = hertz_contact_time(r, m, y, v_n);
@@ -258,8 +260,8 @@ TEMPLATE_LIST_TEST_CASE("Chung & Ooi test 5: normalised rebound angle and spin b
                         "[physics][hertz][chung-ooi][friction]", EnabledBackends) {
   const double mu = 0.3, v_n = 5.0, r = 1e-5;
   for (const Material& mat : {kSteel, kPolyethylene}) {
-    const double m = mat.rho * 4.0 / 3.0 * M_PI * r * r * r;
-    const double y = y_star(mat.E, mat.nu, kRigidWallE, mat.nu);
+    const double m = mass_of(mat, r);
+    const double y = y_on_rigid(mat);
     const double t_c = hertz_contact_time(r, m, y, v_n);
     for (const double psi1 : {8.0, 10.0, 14.0}) {
       const Scene s = hertz_scene(mat, 2 * r, 0.002, t_c / 1000, 1.0, mu, {"material.wall_poisson_ratio=" + num(mat.nu)});
@@ -307,13 +309,13 @@ double abs_impulse_ratio(double e) {
 // without tangential damping. With it (LIGGGHTS' default) the Coulomb test
 // sees only kt s, and at the start of this contact, while kt s is small,
 // -kt s - gamma_t v_t exceeds the cap by far (a slip of 1-2 m/s): the
-// impulse comes out 17 % above Coulomb's.
+// impulse comes out 17 % above mu (1 + e) m v_n, 10 % above mu int |F_n| dt.
 TEMPLATE_LIST_TEST_CASE("Chung & Ooi test 6: a spinning sphere on a plane beyond the sliding limit",
                         "[physics][hertz][chung-ooi][friction]", EnabledBackends) {
   const double mu = 0.4, e = 0.5, v_n = 0.2, r = 0.1;
   for (const Material& mat : {kAlAlloy, kNylon}) {
-    const double m = mat.rho * 4.0 / 3.0 * M_PI * r * r * r;
-    const double y = y_star(mat.E, mat.nu, kRigidWallE, mat.nu);
+    const double m = mass_of(mat, r);
+    const double y = y_on_rigid(mat);
     const double t_c = hertz_contact_time(r, m, y, v_n);
     const double arm = 1 - kMeanArmOverlap * hertz_max_overlap(r, m, y, v_n) / (2 * r);
     const double tail = abs_impulse_ratio(e);
@@ -352,7 +354,7 @@ TEMPLATE_LIST_TEST_CASE("Chung & Ooi test 7: two equal spheres, one spinning, be
                         "[physics][hertz][chung-ooi][friction]", EnabledBackends) {
   const double mu = 0.4, e = 0.5, v_n = 0.2, r = 0.1;
   for (const Material& mat : {kAlAlloy, kCopper}) {
-    const double m = mat.rho * 4.0 / 3.0 * M_PI * r * r * r;
+    const double m = mass_of(mat, r);
     const double y = y_star(mat.E, mat.nu, mat.E, mat.nu), r_eff = r / 2, m_eff = m / 2;
     const double t_c = hertz_contact_time(r_eff, m_eff, y, v_n);
     const double arm = 1 - kMeanArmOverlap * hertz_max_overlap(r_eff, m_eff, y, v_n) / (2 * r);
