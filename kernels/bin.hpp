@@ -35,7 +35,7 @@ struct CellGrid {
 
 // The same cells numbered along a Z-order curve, for the particle order at
 // a rebuild: a particle's neighbors end up closer in memory than with rows of
-// cells (demo 1.05x, bench_20k 1.00x: docs/performance.md). Grids too large
+// cells (demo 1.05x, bench_20k 1.00x: perf/results/changes.md). Grids too large
 // for a 2^26-cell key keep the row order.
 template <class Real>
 CellGrid<Real> z_ordered(const CellGrid<Real>& grid) {

@@ -62,7 +62,7 @@ KOKKOS_FORCEINLINE_FUNCTION PairGeometry<Real> pair_geometry(Real length, const 
 // to infinity outward. The simulation's cells are as large as the largest
 // cutoff, so in a bidisperse bed a small sphere's 27 cells hold about 40
 // times its neighbors, and the ball prunes some of them; finer cells
-// measured slower (docs/performance.md). Any grid works: with rows of cells
+// measured slower (perf/results/changes.md). Any grid works: with rows of cells
 // a column's cells along z are one run of entries, with Z-order cell by cell.
 template <class Real, class Space, class Fn>
 KOKKOS_INLINE_FUNCTION void for_each_candidate(const CellGrid<Real>& g, const Bins<Space>& bins,

@@ -263,7 +263,7 @@ class PairsOnce {
     if (should_resize(pair_out_.extent(0), n_lower)) reallocate(pair_out_, "tumbler::neighbor::pair_out", capacity_for(n_lower));
     // Prefetch the shares rows ahead only where the step's pair data exceed
     // the host's last-level cache: the pair kernel 1.12x faster on a settled bed of 1e6
-    // particles, 0.9x at 2e4, whose data stay in the cache (docs/performance.md,
+    // particles, 0.9x at 2e4, whose data stay in the cache (perf/results/changes.md,
     // "Prefetching the partners' shares").
     const std::size_t pair_bytes = std::size_t(n_lower) * entry_bytes<decltype(pair_out_)>() +
                                    std::size_t(n_pairs) * bytes_per_pair(tangential);

@@ -159,7 +159,7 @@ Checkpoint read_checkpoint(const std::string& path) {
     c.scene_toml = h5::get_attr_string(f, "scene_toml");
     c.scene_source = h5::get_attr_string(f, "scene_source");
     c.rng_seed = std::uint64_t(h5::get_attr_int(f, "rng_seed"));
-    // files written before the scene had a checksum (2026-12-18) are read as they are
+    // files whose scene has no checksum are read as they are
     if (H5Aexists(f, "scene_checksum") > 0 && h5::get_attr_int(f, "scene_checksum") != scene_checksum(c))
       throw CheckpointError(path + ": checksum mismatch in the stored scene (it was edited, or the file is corrupt)");
     const long named = step_of(fs::path(path));

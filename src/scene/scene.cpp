@@ -438,11 +438,11 @@ Scene build(toml::table& root, const std::string& file) {
                       : pairs == "both" ? PairEvaluation::both : PairEvaluation::automatic;
   // Rows get their gid order from the sort fused into the fill kernel only:
   // Kokkos Kernels' CRS sort, the other choice, was slower in 3 of 4
-  // measurements and was removed (docs/performance.md, "Neighbor-list row
+  // measurements and was removed (perf/results/changes.md, "Neighbor-list row
   // sort"). The key stays so that scenes and checkpoints naming it load.
   if (r.text("neighbor", "row_sort", "auto") == "kokkos-kernels")
-    r.fail("neighbor.row_sort", "\"kokkos-kernels\" was removed on 2026-12-19 (faster than the fused sort in "
-                                "one measurement of four); use \"fused\" or leave the key out");
+    r.fail("neighbor.row_sort", "\"kokkos-kernels\" was removed (slower than the fused sort in 3 of "
+                                "4 measurements); use \"fused\" or leave the key out");
 
   s.out_dir = r.text("output", "dir", "");
   s.series_every = r.real("output", "series_every", 0.01);
