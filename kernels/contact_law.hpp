@@ -31,6 +31,23 @@ struct ContactCoeffs {
   Real mu_roll = 0;        // rolling friction coefficient (rolling resistance models)
 };
 
+// The one list of ContactCoeffs' fields, for the code that copies, gathers
+// or compares them all: f(&ContactCoeffs<A>::x, &ContactCoeffs<B>::x) for
+// every field x.
+template <class A, class B, class F>
+KOKKOS_INLINE_FUNCTION void for_each_coeff(F&& f) {
+  f(&ContactCoeffs<A>::y_eff, &ContactCoeffs<B>::y_eff);
+  f(&ContactCoeffs<A>::v_char_sq, &ContactCoeffs<B>::v_char_sq);
+  f(&ContactCoeffs<A>::damp_factor, &ContactCoeffs<B>::damp_factor);
+  f(&ContactCoeffs<A>::mu, &ContactCoeffs<B>::mu);
+  f(&ContactCoeffs<A>::kt_over_kn, &ContactCoeffs<B>::kt_over_kn);
+  f(&ContactCoeffs<A>::gammat_over_gamman, &ContactCoeffs<B>::gammat_over_gamman);
+  f(&ContactCoeffs<A>::g_eff, &ContactCoeffs<B>::g_eff);
+  f(&ContactCoeffs<A>::hertz_damp, &ContactCoeffs<B>::hertz_damp);
+  f(&ContactCoeffs<A>::hertz_damp_t, &ContactCoeffs<B>::hertz_damp_t);
+  f(&ContactCoeffs<A>::mu_roll, &ContactCoeffs<B>::mu_roll);
+}
+
 // Contact constants for every species pair and species-wall pair, passed to
 // kernels by value.
 template <class Real>
@@ -67,10 +84,6 @@ KOKKOS_INLINE_FUNCTION Real pair_mass(Real ma, Real mb) { return ma * mb / (ma +
 template <class Real>
 KOKKOS_INLINE_FUNCTION Real hooke_gamma_n(Real damp_factor, Real m_eff, Real kn) {
   return tsqrt(damp_factor * m_eff * kn);
-}
-template <class Real>
-KOKKOS_INLINE_FUNCTION Real hooke_gamma_n(const ContactCoeffs<Real>& c, Real m_eff, Real kn) {
-  return hooke_gamma_n(c.damp_factor, m_eff, kn);
 }
 
 // The law's coefficients for one contact: its kn and gamma_n, and the
@@ -194,11 +207,11 @@ struct RollingCdt {
   }
 };
 
-// One contact over one step dt under normal model Normal: F_n = kn delta -
-// gamma_n v_n along n (may turn slightly attractive as the bodies part, as
-// in LIGGGHTS), then the tangential sub-model. s: the tangential history
-// before the step; the result carries it after. Real may be a simd type,
-// so the law is branch-free. pair_const: Normal's per-pair constant.
+// One contact over one step dt with the stiffness and damping k: F_n =
+// kn delta - gamma_n v_n along n (may turn slightly attractive as the bodies
+// part, as in LIGGGHTS), then the tangential sub-model. s: the tangential
+// history before the step; the result carries it after. Real may be a simd
+// type, so the law is branch-free.
 template <bool HasTangential, class Real>
 KOKKOS_FORCEINLINE_FUNCTION ContactResult<Real> contact_force(const Stiffness<Real>& k, Real mu,
                                                               const ContactKinematics<Real>& q, Real dt, Vec3<Real> s) {
@@ -219,8 +232,9 @@ KOKKOS_FORCEINLINE_FUNCTION ContactResult<Real> contact_force(const Stiffness<Re
   r.history = s;
   return r;
 }
-// With rolling resistance (Rolling::active), r_eff = R* and w_rel (see
-// NoRolling) are its inputs.
+// The same under normal model Normal, from its per-pair constant
+// pair_const, with rolling resistance Rolling (when active, r_eff = R* and
+// w_rel, see NoRolling, are its inputs).
 template <class Normal, bool HasTangential, class Rolling = NoRolling, class Real, class Coeffs>
 KOKKOS_FORCEINLINE_FUNCTION ContactResult<Real> contact_force(const Coeffs& c, Real pair_const, Real m_eff,
                                                               const ContactKinematics<Real>& q, Real dt, Vec3<Real> s,

@@ -133,18 +133,8 @@ KOKKOS_FORCEINLINE_FUNCTION ContactCoeffs<typename Lanes<Real, W>::value> lane_c
     if (uniform) return V(table.pair[0][0].*field);
     return L::gather([&](int l) { return table.pair[b.sa[l]][b.sb[l]].*field; });
   };
-  using C = ContactCoeffs<Real>;
   ContactCoeffs<V> c;
-  c.y_eff = pick(&C::y_eff);
-  c.v_char_sq = pick(&C::v_char_sq);
-  c.damp_factor = pick(&C::damp_factor);
-  c.mu = pick(&C::mu);
-  c.kt_over_kn = pick(&C::kt_over_kn);
-  c.gammat_over_gamman = pick(&C::gammat_over_gamman);
-  c.g_eff = pick(&C::g_eff);
-  c.hertz_damp = pick(&C::hertz_damp);
-  c.hertz_damp_t = pick(&C::hertz_damp_t);
-  c.mu_roll = pick(&C::mu_roll);
+  for_each_coeff<V, Real>([&](auto lanes, auto one) { c.*lanes = pick(one); });
   return c;
 }
 

@@ -333,7 +333,8 @@ struct Model {
         const double kn = pairs.kn[k];
         const Vec3<double> vi{bed.v[3 * i], bed.v[3 * i + 1], bed.v[3 * i + 2]}, vj{bed.v[3 * j], bed.v[3 * j + 1], bed.v[3 * j + 2]};
         const ContactResult<double> res = hooke_history_k<double, true>(
-            law_coeffs(c, kn, hooke_gamma_n(c.damp_factor, pair_mass(bed.m[i], bed.m[j]), kn)),
+            LawCoeffs<double>{c.mu, c.kt_over_kn, c.gammat_over_gamman, kn,
+                              hooke_gamma_n(c.damp_factor, pair_mass(bed.m[i], bed.m[j]), kn)},
             ContactKinematics<double>{delta, Vec3<double>{dx * inv, dy * inv, dz * inv}, vi - vj, bed.r[i] - 0.5 * delta,
                                       Vec3<double>{bed.w[3 * i], bed.w[3 * i + 1], bed.w[3 * i + 2]},
                                       bed.r[j] - 0.5 * delta,

@@ -118,10 +118,7 @@ template <class Real>
 ContactTable<Real> make_contact_table(const Scene& s) {
   auto cast = [](const ContactCoeffs<double>& c) {
     ContactCoeffs<Real> r;
-    r.y_eff = Real(c.y_eff); r.v_char_sq = Real(c.v_char_sq); r.damp_factor = Real(c.damp_factor);
-    r.mu = Real(c.mu); r.kt_over_kn = Real(c.kt_over_kn); r.gammat_over_gamman = Real(c.gammat_over_gamman);
-    r.g_eff = Real(c.g_eff); r.hertz_damp = Real(c.hertz_damp); r.hertz_damp_t = Real(c.hertz_damp_t);
-    r.mu_roll = Real(c.mu_roll);
+    for_each_coeff<Real, double>([&](auto to, auto from) { r.*to = Real(c.*from); });
     return r;
   };
   ContactTable<Real> t;
@@ -130,9 +127,9 @@ ContactTable<Real> make_contact_table(const Scene& s) {
     t.wall[a] = cast(wall_coeffs(s));
   }
   const auto same = [](const ContactCoeffs<Real>& x, const ContactCoeffs<Real>& y) {
-    return x.y_eff == y.y_eff && x.v_char_sq == y.v_char_sq && x.damp_factor == y.damp_factor && x.mu == y.mu &&
-           x.kt_over_kn == y.kt_over_kn && x.gammat_over_gamman == y.gammat_over_gamman && x.g_eff == y.g_eff &&
-           x.hertz_damp == y.hertz_damp && x.hertz_damp_t == y.hertz_damp_t && x.mu_roll == y.mu_roll;
+    bool equal = true;
+    for_each_coeff<Real, Real>([&](auto field, auto) { equal = equal && x.*field == y.*field; });
+    return equal;
   };
   t.uniform_pairs = true;
   for (int a = 0; a < kMaxSpecies; ++a)
