@@ -74,10 +74,11 @@ KOKKOS_INLINE_FUNCTION int cell_of_entry(const CellGrid<Real>& g, const Particle
   return g.index(g.coord(0, px), g.coord(1, p.x(e, 1)), g.coord(2, p.x(e, 2)));
 }
 
-// Bin entries [0, n).
+// Bin entries [0, n); with only_species >= 0 those of that species only
+// (the others get cell -1 and no place).
 template <class Space, class Real>
 void bin_particles(const Space& space, const CellGrid<Real>& grid, Real length,
-                   const Particles<Real, Space>& p, int n, Bins<Space>& bins) {
+                   const Particles<Real, Space>& p, int n, Bins<Space>& bins, int only_species = -1) {
   using Mem = typename Space::memory_space;
   const int n_cells = grid.n_cells();
   if (int(bins.offsets.extent(0)) != n_cells + 1)
@@ -92,6 +93,10 @@ void bin_particles(const Space& space, const CellGrid<Real>& grid, Real length,
   Kokkos::deep_copy(space, offsets, 0);
   Kokkos::parallel_for(
       "tumbler::bin::count", Kokkos::RangePolicy<Space>(space, 0, n), KOKKOS_LAMBDA(int e) {
+        if (only_species >= 0 && p.species(e) != only_species) {
+          cell_of(e) = -1;
+          return;
+        }
         const int c = cell_of_entry(grid, p, length, e);
         cell_of(e) = c;
         Kokkos::atomic_add(&offsets(c + 1), 1);  // (atomic_increment is deprecated in Kokkos 4)
@@ -108,6 +113,7 @@ void bin_particles(const Space& space, const CellGrid<Real>& grid, Real length,
       KOKKOS_LAMBDA(int c) { cursor(c) = offsets(c); });
   Kokkos::parallel_for(
       "tumbler::bin::fill", Kokkos::RangePolicy<Space>(space, 0, n), KOKKOS_LAMBDA(int e) {
+        if (cell_of(e) < 0) return;
         const int slot = Kokkos::atomic_fetch_add(&cursor(cell_of(e)), 1);
         entries(slot) = e;
       });

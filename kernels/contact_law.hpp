@@ -10,10 +10,9 @@
 // velocity, contact arms, spins. SI units throughout.
 #pragma once
 #include "math.hpp"
+#include "particles.hpp"
 
 namespace tumbler {
-
-constexpr int kMaxSpecies = 4;
 
 // Material constants of one contact type, computed once on the host.
 template <class Real>
@@ -74,6 +73,7 @@ struct ContactResult {
   Vec3<Real> torque_i;   // -c_i (n x F_t)
   Vec3<Real> torque_j;   // -c_j (n x F_t)
   Vec3<Real> history;    // tangential history after the step
+  Vec3<Real> roll_history;  // rolling history after the step (a rolling model with one)
 };
 
 // m* = m_a m_b / (m_a + m_b) (commutative: the same bits in either order)
@@ -185,9 +185,12 @@ struct TangentialHistory {
 
 // Rolling resistance sub-models, for pairs and walls. w_rel: the spin of i
 // less its partner's (the wall's, for a wall). torque() is the torque t of
-// the model: -t acts on i, +t on j (LIGGGHTS' signs).
+// the model: -t acts on i, +t on j (LIGGGHTS' signs); k, delta and f_n (the
+// whole normal force) are the contact's now, h its rolling history
+// (history_width components, carried like the tangential one).
 struct NoRolling {
   static constexpr bool active = false;
+  static constexpr int history_width = 0;
   static constexpr const char* name = "none";
 };
 
@@ -196,14 +199,42 @@ struct NoRolling {
 // along n (torsion) removed; none while w_rel = 0.
 struct RollingCdt {
   static constexpr bool active = true;
+  static constexpr int history_width = 0;
   static constexpr const char* name = "cdt";
   template <class Real>
-  KOKKOS_FORCEINLINE_FUNCTION static Vec3<Real> torque(Real mu_r, Real f_elastic, Real r_eff, const Vec3<Real>& n,
-                                                       const Vec3<Real>& w_rel) {
+  KOKKOS_FORCEINLINE_FUNCTION static Vec3<Real> torque(Real mu_r, const Stiffness<Real>& k, Real delta, Real /*f_n*/,
+                                                       Real r_eff, const Vec3<Real>& n, const Vec3<Real>& w_rel,
+                                                       Real /*dt*/, Vec3<Real>& /*h*/) {
     const Real w_mag = tsqrt(dot(w_rel, w_rel));
-    const Vec3<Real> t = (mu_r * f_elastic * r_eff / w_mag) * w_rel;  // inf/NaN when w_rel = 0: then not selected
+    const Vec3<Real> t = (mu_r * (k.kn * delta) * r_eff / w_mag) * w_rel;  // inf/NaN when w_rel = 0: then not selected
     const Vec3<Real> t_roll = t - dot(t, n) * n;
     return select(w_mag > Real(0), t_roll, Vec3<Real>{Real(0), Real(0), Real(0)});
+  }
+};
+
+// LIGGGHTS `rolling_friction epsd2` (rolling_model_epsd2.h; Ai et al.
+// 2011, without the dashpot): an elastic-plastic rolling spring. The
+// torque history grows by kr dt w_t (w_t: w_rel without its part along n),
+// kr = kt R*^2 with the contact's tangential stiffness now, and is capped
+// at mu_r |F_n| R*; torque and history are the capped value. As in
+// LIGGGHTS the history is neither rotated nor projected as the contact
+// turns. Both branches computed, one selected (lanes).
+struct RollingEpsd2 {
+  static constexpr bool active = true;
+  static constexpr int history_width = 3;
+  static constexpr const char* name = "epsd2";
+  template <class Real>
+  KOKKOS_FORCEINLINE_FUNCTION static Vec3<Real> torque(Real mu_r, const Stiffness<Real>& k, Real /*delta*/, Real f_n,
+                                                       Real r_eff, const Vec3<Real>& n, const Vec3<Real>& w_rel,
+                                                       Real dt, Vec3<Real>& h) {
+    const Vec3<Real> w_t = w_rel - dot(w_rel, n) * n;
+    const Real kr = k.kt * r_eff * r_eff;
+    const Vec3<Real> t = h + (dt * kr) * w_t;
+    const Real t_mag = tsqrt(dot(t, t));
+    const Real t_max = tfabs(f_n) * r_eff * mu_r;
+    const Real factor = t_max / t_mag;  // inf/NaN when t = 0: then not selected
+    h = select(t_mag > t_max, factor * t, t);
+    return h;
   }
 };
 
@@ -234,22 +265,26 @@ KOKKOS_FORCEINLINE_FUNCTION ContactResult<Real> contact_force(const Stiffness<Re
 }
 // The same under normal model Normal, from its per-pair constant
 // pair_const, with rolling resistance Rolling (when active, r_eff = R* and
-// w_rel, see NoRolling, are its inputs).
+// w_rel, see NoRolling, are its inputs, roll its history before the step;
+// the result carries it after).
 template <class Normal, bool HasTangential, class Rolling = NoRolling, class Real, class Coeffs>
 KOKKOS_FORCEINLINE_FUNCTION ContactResult<Real> contact_force(const Coeffs& c, Real pair_const, Real m_eff,
                                                               const ContactKinematics<Real>& q, Real dt, Vec3<Real> s,
                                                               Real r_eff = Real(0),
-                                                              Vec3<Real> w_rel = Vec3<Real>{Real(0), Real(0), Real(0)}) {
+                                                              Vec3<Real> w_rel = Vec3<Real>{Real(0), Real(0), Real(0)},
+                                                              Vec3<Real> roll = Vec3<Real>{Real(0), Real(0), Real(0)}) {
   const Stiffness<Real> k = Normal::template stiffness<Real>(c, pair_const, m_eff, q.delta);
   ContactResult<Real> r = contact_force<HasTangential>(k, Real(c.mu), q, dt, s);
   if constexpr (Rolling::active) {
-    const Vec3<Real> t = Rolling::torque(Real(c.mu_roll), k.kn * q.delta, r_eff, q.n, w_rel);
+    const Real f_n = k.kn * q.delta - k.gamma_n * dot(q.dv, q.n);  // as contact_force computes it
+    const Vec3<Real> t = Rolling::torque(Real(c.mu_roll), k, q.delta, f_n, r_eff, q.n, w_rel, dt, roll);
     r.torque_i = r.torque_i - t;
     r.torque_j = r.torque_j + t;
   } else {
     (void)r_eff;
     (void)w_rel;
   }
+  r.roll_history = roll;
   return r;
 }
 

@@ -9,13 +9,19 @@ namespace tumbler {
 
 // What a scene switches on; each combination is its own kernel. Normal: the
 // normal model (HookeNormal, HertzNormal), Rolling: the rolling resistance
-// (NoRolling, RollingCdt; contact_law.hpp).
+// (NoRolling, RollingCdt, RollingEpsd2; contact_law.hpp). A contact's history
+// (per pair slot, and per particle for each wall) is history_width values:
+// the tangential model's 3, then the rolling model's.
 template <bool Tangential, bool EndWalls, class Normal = HookeNormal, class Rolling = NoRolling>
 struct ContactModel {
   using normal = Normal;
   using rolling = Rolling;
   static constexpr bool has_tangential = Tangential;
   static constexpr bool has_end_walls = EndWalls;
+  static constexpr int tangential_width = Tangential ? 3 : 0;
+  static constexpr int rolling_offset = tangential_width;  // where the rolling history starts
+  static constexpr int history_width = tangential_width + Rolling::history_width;
+  static_assert(Rolling::history_width == 0 || Tangential, "a rolling history needs the tangential history");
 };
 
 template <class Real>

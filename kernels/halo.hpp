@@ -39,18 +39,12 @@ void copy_ghosts(const Space& space, const HaloPlan<Space>& plan, int first, con
       Kokkos::RangePolicy<Space>(space, 0, plan.n), KOKKOS_LAMBDA(int g) {
         const int i = src(g);
         const int e = first + g;
-        for (int d = 0; d < 3; ++d) {
-          p.x(e, d) = p.x(i, d);
-          p.v(e, d) = p.v(i, d);
-          p.w(e, d) = p.w(i, d);
-        }
-        if (with_static) {
-          p.radius(e) = p.radius(i);
-          p.mass(e) = p.mass(i);
-          p.species(e) = p.species(i);
-          p.gid(e) = p.gid(i);
-          p.image(e) = p.image(i) + shift(g);
-        }
+        Particles<Real, Space>::for_each_ghost_field(p, [&](const auto& view, const char*, FieldRole role, int width) {
+          if (role != FieldRole::Motion && !with_static) return;
+          copy_entry(view, i, e, width);
+          if constexpr (std::decay_t<decltype(view)>::rank == 1)
+            if (role == FieldRole::Image) view(e) += shift(g);
+        });
       });
 }
 
@@ -80,40 +74,55 @@ void plan_slab_face(const Space& space, Real edge, Real range, bool lower_face, 
   plan.n = n;
 }
 
-// Ghost record in a message: x, v, w (9 values), then radius, mass,
-// species, gid, image (5 more) when the static part is sent (rebuilds).
-constexpr int kGhostMotion = 9;
-constexpr int kGhostAll = 14;
+// Ghost record in a message: the Motion fields of Particles::for_each_ghost_field
+// (x, v, w: 9 values), then, when the static part is sent (rebuilds), its
+// Static and Image fields (radius, mass, species, gid, image: 5 more), as
+// doubles in that order.
+template <class Real, class Space>
+int ghost_record_width(bool with_static) {
+  int width = 0;
+  Particles<Real, Space> none;
+  Particles<Real, Space>::for_each_ghost_field(none, [&](const auto&, const char*, FieldRole role, int w) {
+    if (role == FieldRole::Motion || with_static) width += w;
+  });
+  return width;
+}
 
 template <class Space, class Real>
 void pack_ghosts(const Space& space, const HaloPlan<Space>& plan, const Particles<Real, Space>& p,
                  Kokkos::View<double*, typename Space::memory_space> buf, bool with_static) {
-  const int w = with_static ? kGhostAll : kGhostMotion;
+  const int w = ghost_record_width<Real, Space>(with_static);
   auto src = plan.src;
   auto shift = plan.shift;
   Kokkos::parallel_for("tumbler::halo::pack", Kokkos::RangePolicy<Space>(space, 0, plan.n), KOKKOS_LAMBDA(int g) {
     const int i = src(g);
     double* out = &buf(std::size_t(g) * w);
-    for (int d = 0; d < 3; ++d) { out[d] = p.x(i, d); out[3 + d] = p.v(i, d); out[6 + d] = p.w(i, d); }
-    if (with_static) {
-      out[9] = p.radius(i); out[10] = p.mass(i); out[11] = p.species(i);
-      out[12] = double(p.gid(i)); out[13] = p.image(i) + shift(g);
-    }
+    int c = 0;
+    Particles<Real, Space>::for_each_ghost_field(p, [&](const auto& view, const char*, FieldRole role, int width) {
+      if (role != FieldRole::Motion && !with_static) return;
+      if constexpr (std::decay_t<decltype(view)>::rank == 1)
+        out[c++] = double(view(i)) + (role == FieldRole::Image ? double(shift(g)) : 0.0);
+      else
+        for (int d = 0; d < width; ++d) out[c++] = double(view(i, d));
+    });
   });
 }
 
 template <class Space, class Real>
 void unpack_ghosts(const Space& space, Kokkos::View<const double*, typename Space::memory_space> buf, int first,
                    int n, const Particles<Real, Space>& p, bool with_static) {
-  const int w = with_static ? kGhostAll : kGhostMotion;
+  const int w = ghost_record_width<Real, Space>(with_static);
   Kokkos::parallel_for("tumbler::halo::unpack", Kokkos::RangePolicy<Space>(space, 0, n), KOKKOS_LAMBDA(int g) {
     const int e = first + g;
     const double* in = &buf(std::size_t(g) * w);
-    for (int d = 0; d < 3; ++d) { p.x(e, d) = Real(in[d]); p.v(e, d) = Real(in[3 + d]); p.w(e, d) = Real(in[6 + d]); }
-    if (with_static) {
-      p.radius(e) = Real(in[9]); p.mass(e) = Real(in[10]); p.species(e) = int(in[11]);
-      p.gid(e) = GlobalId(in[12]); p.image(e) = int(in[13]);
-    }
+    int c = 0;
+    Particles<Real, Space>::for_each_ghost_field(p, [&](const auto& view, const char*, FieldRole role, int width) {
+      if (role != FieldRole::Motion && !with_static) return;
+      using Value = typename std::decay_t<decltype(view)>::non_const_value_type;
+      if constexpr (std::decay_t<decltype(view)>::rank == 1) view(e) = Value(in[c++]);
+      else
+        for (int d = 0; d < width; ++d) view(e, d) = Value(in[c++]);
+    });
   });
 }
 

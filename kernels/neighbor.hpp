@@ -124,36 +124,75 @@ void reallocate(View& view, const std::string& label, std::size_t n) {
   view = View();
   view = View(Kokkos::view_alloc(Kokkos::WithoutInitializing, label), n);
 }
+// The same for a view of n rows of `width` values (a history table).
+template <class View>
+void reallocate(View& view, const std::string& label, std::size_t n, int width) {
+  view = View();
+  view = View(Kokkos::view_alloc(Kokkos::WithoutInitializing, label), n, std::size_t(width));
+}
 
-// Where a build looks: particles binned on `grid`, pairs within `skin` of
-// touching, positions taken modulo the period `length` (periodic images are
-// ghost particles).
+// Where a build looks: the entries binned on one grid (cells as large as
+// the largest cutoff) or, for a wide size range, one grid per species, each
+// with cells as large as that species' own cutoff with itself, as LAMMPS'
+// `neighbor multi` (Shire, Stratford & Hanley, Comp. Part. Mech. 2021): a
+// particle scans each species' grid over its ball r_i + r_max(s) + skin, so a
+// small sphere no longer scans the large spheres' cells for small
+// neighbors. Pairs within `skin` of touching, positions taken modulo the
+// period `length` (periodic images are ghost particles). The list is the
+// same whichever the grids: each row is sorted by gid.
 template <class Real, class Space>
 struct NeighborSearch {
-  CellGrid<Real> grid;
-  Bins<Space> bins;
+  int n_sets = 1;                    // 1: one grid of every entry; else set s holds species s
+  CellGrid<Real> grid[kMaxSpecies];
+  Bins<Space> bins[kMaxSpecies];
   Real length;
   Real skin;
+  Real r_max[kMaxSpecies] = {};      // the largest radius binned in each set (build_neighbor_list finds it)
 };
+
+// fn(j) for every candidate j of row i, set by set (for_each_candidate).
+template <class Real, class Space, class Fn>
+KOKKOS_INLINE_FUNCTION void for_each_candidate(const NeighborSearch<Real, Space>& at, const Particles<Real, Space>& p,
+                                               int i, Fn&& fn) {
+  for (int s = 0; s < at.n_sets; ++s) for_each_candidate(at.grid[s], at.bins[s], p, at.length, at.skin, at.r_max[s], i, fn);
+}
+
+// The search on one grid of every entry.
+template <class Real, class Space>
+NeighborSearch<Real, Space> one_grid_search(const CellGrid<Real>& grid, const Bins<Space>& bins, Real length,
+                                            Real skin) {
+  NeighborSearch<Real, Space> s;
+  s.n_sets = 1;
+  s.grid[0] = grid;
+  s.bins[0] = bins;
+  s.length = length;
+  s.skin = skin;
+  return s;
+}
 
 // Build `out` for owned rows [0, n_local).
 template <class Space, class Real>
 void build_neighbor_list(const Space& space, const NeighborSearch<Real, Space>& search,
                          const Particles<Real, Space>& p, NeighborList<Real, Space>& out) {
-  const CellGrid<Real> grid = search.grid;
-  const Bins<Space> bins = search.bins;
-  const Real length = search.length, skin = search.skin;
-  const int n = p.n_local;
+  NeighborSearch<Real, Space> at = search;
+  const int n = p.n_local, n_sets = search.n_sets;
   if (int(out.offsets.extent(0)) < n + 1) reallocate(out.offsets, "tumbler::neighbor::offsets", n + n / 4 + 16);
   auto offsets = out.offsets;
-  Real r_max = 0;
-  Kokkos::parallel_reduce(
-      "tumbler::neighbor::max_radius", Kokkos::RangePolicy<Space>(space, 0, p.n_total()),
-      KOKKOS_LAMBDA(int e, Real& m) { m = p.radius(e) > m ? p.radius(e) : m; }, Kokkos::Max<Real>(r_max));
+  // the largest radius in each set (every entry's, or its species')
+  for (int s = 0; s < n_sets; ++s) {
+    Real m = 0;
+    Kokkos::parallel_reduce(
+        "tumbler::neighbor::max_radius", Kokkos::RangePolicy<Space>(space, 0, p.n_total()),
+        KOKKOS_LAMBDA(int e, Real& acc) {
+          if ((n_sets == 1 || p.species(e) == s) && p.radius(e) > acc) acc = p.radius(e);
+        },
+        Kokkos::Max<Real>(m));
+    at.r_max[s] = m;
+  }
   Kokkos::parallel_for(
       "tumbler::neighbor::count", Kokkos::RangePolicy<Space>(space, 0, n), KOKKOS_LAMBDA(int i) {
         int c = 0;
-        for_each_candidate(grid, bins, p, length, skin, r_max, i, [&](int) { ++c; });
+        for_each_candidate(at, p, i, [&](int) { ++c; });
         offsets(i + 1) = c;
       });
   int total = 0;
@@ -173,7 +212,7 @@ void build_neighbor_list(const Space& space, const NeighborSearch<Real, Space>& 
       "tumbler::neighbor::fill_sort", Kokkos::RangePolicy<Space>(space, 0, n), KOKKOS_LAMBDA(int i) {
         const int begin = offsets(i);
         int k = begin;
-        for_each_candidate(grid, bins, p, length, skin, r_max, i, [&](int j) { nbr(k++) = j; });
+        for_each_candidate(at, p, i, [&](int j) { nbr(k++) = j; });
         const int end = k;
         // rows are short (about 10 to 60 entries): insertion sort by gid
         for (int a = begin + 1; a < end; ++a) {

@@ -83,11 +83,13 @@ struct PairBatch {
   Real pair_const[W];            // the normal model's per-pair constant (Hooke: kn, Hertz: R*)
   Real dv[3][W], wa[3][W], wb[3][W];  // v_a - v_b, spins
   Real s_old[3][W];              // tangential history before the step
+  Real r_old[3][W];              // rolling history before the step (a rolling model with one)
   int sa[W], sb[W];              // species (read only where the table is not uniform)
   bool i_is_a[W];                // the row's particle is "a"
   // outcomes
   Real fa[3][W], ta[3][W], tb[3][W];  // force on a (-fa on b), torques on a and b
   Real s_new[3][W];              // history after the step
+  Real r_new[3][W];
 };
 
 // Lane l <- the rest of the inputs of the pair at slot k (geometry g).
@@ -105,6 +107,7 @@ KOKKOS_FORCEINLINE_FUNCTION void load_pair(const ForceParams<Real>& prm, const P
     b.wa[d][l] = p.w(a, d);
     b.wb[d][l] = p.w(c, d);
     b.s_old[d][l] = Model::has_tangential ? list.hist(k, d) : Real(0);
+    if constexpr (Model::rolling::history_width > 0) b.r_old[d][l] = list.hist(k, Model::rolling_offset + d);
   }
   if (!prm.table.uniform_pairs) {  // else contact_lanes takes pair[0][0] for every lane
     b.sa[l] = p.species(a);
@@ -117,8 +120,7 @@ KOKKOS_FORCEINLINE_FUNCTION void load_pair(const ForceParams<Real>& prm, const P
 // history.
 template <class Model, class List>
 KOKKOS_FORCEINLINE_FUNCTION void drop_history(const List& list, int k) {
-  if constexpr (Model::has_tangential)
-    for (int d = 0; d < 3; ++d) list.hist(k, d) = 0;
+  for (int d = 0; d < Model::history_width; ++d) list.hist(k, d) = 0;
 }
 
 // The law's coefficients on all lanes: pair[0][0] broadcast where every
@@ -162,13 +164,16 @@ KOKKOS_FORCEINLINE_FUNCTION void contact_lanes(PairBatch<Real, W>& b, const Forc
     r_eff = ra * rb / sum_r;
     w_rel = meet.w_i - meet.w_j;
   }
+  Vec3<V> roll_old{V(Real(0)), V(Real(0)), V(Real(0))};
+  if constexpr (Model::rolling::history_width > 0) roll_old = load3(b.r_old);
   const ContactResult<V> res = contact_force<typename Model::normal, Model::has_tangential, typename Model::rolling>(
       lane_coeffs(b, prm.table), L::load(b.pair_const), pair_mass(L::load(b.ma), L::load(b.mb)), meet, V(prm.dt),
-      load3(b.s_old), r_eff, w_rel);
+      load3(b.s_old), r_eff, w_rel, roll_old);
   store3(res.force_i, b.fa);
   store3(res.torque_i, b.ta);
   store3(res.torque_j, b.tb);
   store3(res.history, b.s_new);
+  if constexpr (Model::rolling::history_width > 0) store3(res.roll_history, b.r_new);
 }
 
 // What lane l's pair does to the row's particle i and to its partner.
@@ -192,6 +197,8 @@ KOKKOS_FORCEINLINE_FUNCTION void store_history(const List& list, const PairBatch
                                                int l, int k) {
   if constexpr (Model::has_tangential)
     for (int d = 0; d < 3; ++d) list.hist(k, d) = b.s_new[d][l];
+  if constexpr (Model::rolling::history_width > 0)
+    for (int d = 0; d < 3; ++d) list.hist(k, Model::rolling_offset + d) = b.r_new[d][l];
 }
 
 }  // namespace tumbler

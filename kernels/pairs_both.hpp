@@ -2,7 +2,7 @@
 // side (each owned pair twice, once from each side), in one kernel. Suits
 // GPUs. It owns what a pair carries, one entry per slot of the list: the
 // normal model's pair constant,
-// the tangential history (both copies of an owned pair stay bitwise equal,
+// the history (both copies of an owned pair stay bitwise equal,
 // since both sides compute it in canonical orientation) and a touched flag.
 #pragma once
 #include "body_forces.hpp"
@@ -19,7 +19,7 @@ struct BothRows {
   using Mem = typename Space::memory_space;
   Kokkos::View<int*, Mem> offsets, split, nbr;
   Kokkos::View<Real*, Mem> pair_const;
-  Kokkos::View<Real* [3], Mem> hist;
+  Kokkos::View<Real**, Mem> hist;
   Kokkos::View<int*, Mem> touched;
 };
 
@@ -29,10 +29,10 @@ template <class Real, class Space>
 struct BothSlotWalk {
   NeighborList<Real, Space> list;
   Particles<Real, Space> p;
-  Kokkos::View<Real* [3], typename Space::memory_space> hist;
+  Kokkos::View<Real**, typename Space::memory_space> hist;
   template <class Emit>
   KOKKOS_INLINE_FUNCTION void operator()(int i, const Emit& emit) const {
-    for (int k = list.offsets(i); k < list.offsets(i + 1); ++k) emit(p.gid(list.nbr(k)), hist(k, 0), hist(k, 1), hist(k, 2));
+    for (int k = list.offsets(i); k < list.offsets(i + 1); ++k) emit(p.gid(list.nbr(k)), hist, k);
   }
 };
 
@@ -49,15 +49,17 @@ class PairsBoth {
                const NeighborList<Real, Space>& list, const HistoryCarry<Real, Space>& carry) {
     const std::size_t cap = list.nbr.extent(0);
     if (touched_.extent(0) != cap) {  // the list's capacity
-      hist_ = Kokkos::View<Real* [3], Mem>();  // all freed before any is allocated
+      hist_ = Kokkos::View<Real**, Mem>();  // all freed before any is allocated
       pair_const_ = Kokkos::View<Real*, Mem>();
       reallocate(touched_, "tumbler::neighbor::touched", cap);
       reallocate(pair_const_, "tumbler::neighbor::pair_const", cap);
     }
-    if (carry.enabled && hist_.extent(0) < touched_.extent(0)) reallocate(hist_, "tumbler::neighbor::hist", cap);
+    const int width = carry.width;
+    if (carry.enabled() && (hist_.extent(0) < touched_.extent(0) || int(hist_.extent(1)) != width))
+      reallocate(hist_, "tumbler::neighbor::hist", cap, width);
     prepare_rows<false>(space, p, list, Kokkos::View<int*, Mem>(), Kokkos::View<int*, Mem>());
     const BothRows<Real, Space> rows{list.offsets, list.split, list.nbr, pair_const_, hist_, touched_};
-    const bool tangential = carry.enabled;
+    const bool tangential = carry.enabled();
     Kokkos::parallel_for(
         "tumbler::forces::prepare_both", Kokkos::RangePolicy<Space>(space, 0, list.n_rows), KOKKOS_LAMBDA(int i) {
           for (int k = rows.offsets(i); k < rows.offsets(i + 1); ++k) {
@@ -70,7 +72,7 @@ class PairsBoth {
           carry_row(
               carry, i, rows.offsets(i), rows.offsets(i + 1), [&](int k) { return p.gid(rows.nbr(k)); },
               [&](int k, int q) {
-                for (int d = 0; d < 3; ++d) rows.hist(k, d) = q >= 0 ? carry.old.hist(q, d) : Real(0);
+                for (int d = 0; d < width; ++d) rows.hist(k, d) = q >= 0 ? carry.old.hist(q, d) : Real(0);
               });
         });
   }
@@ -108,18 +110,18 @@ class PairsBoth {
   PairHistories<Real, Space> histories(const Space& space, const Particles<Real, Space>& p,
                                        const NeighborList<Real, Space>& list) const {
     if (list.n_rows == 0 || list.n_rows != p.n_local || hist_.extent(0) == 0) return {};
-    return collect_histories<Real>(space, list.n_rows, BothSlotWalk<Real, Space>{list, p, hist_});
+    return collect_histories<Real>(space, list.n_rows, int(hist_.extent(1)), BothSlotWalk<Real, Space>{list, p, hist_});
   }
 
   // Device bytes per slot of the list (of the capacity).
-  static std::size_t bytes_per_slot(bool tangential) {
-    return entry_bytes<decltype(touched_)>() + entry_bytes<decltype(pair_const_)>() + (tangential ? entry_bytes<decltype(hist_)>() : 0);
+  static std::size_t bytes_per_slot(int history_width) {
+    return entry_bytes<decltype(touched_)>() + entry_bytes<decltype(pair_const_)>() + sizeof(Real) * std::size_t(history_width);
   }
 
  private:
   // per slot, the list's capacity long
   Kokkos::View<Real*, Mem> pair_const_;
-  Kokkos::View<Real* [3], Mem> hist_;
+  Kokkos::View<Real**, Mem> hist_;  // history_width per slot
   Kokkos::View<int*, Mem> touched_;
 };
 

@@ -29,7 +29,7 @@ struct CanonicalPairs {
   Kokkos::View<int*, Mem> split;      // = offsets
   Kokkos::View<int*, Mem> nbr;        // entry index of the neighbor
   Kokkos::View<Real*, Mem> pair_const; // the normal model's constant of the pair (Hooke: kn, Hertz: R*)
-  Kokkos::View<Real* [3], Mem> hist;  // tangential history (current while stepping)
+  Kokkos::View<Real**, Mem> hist;     // history, the law's width per pair (current while stepping)
   Kokkos::View<int*, Mem> target;     // index in pair_out of the partner's share, -1 for a ghost
   Kokkos::View<int*, Mem> touched;    // the pair touched at the last evaluation, or the packing is new (1)
   int n_pairs = 0;
@@ -44,7 +44,7 @@ struct GhostPairs {
   Kokkos::View<int*, Mem> offsets;    // n_rows + 1
   Kokkos::View<int*, Mem> slot;       // the pair's slot in the list
   Kokkos::View<Real*, Mem> pair_const;
-  Kokkos::View<Real* [3], Mem> hist;
+  Kokkos::View<Real**, Mem> hist;
 };
 
 // Row i's histories, slot by slot (collect_histories' walk; at namespace
@@ -68,8 +68,8 @@ struct OnceSlotWalk {
       int h = -1;
       if (k >= lower_end) h = pairs.offsets(i) + (k - lower_end);
       else if (j < p.n_local) h = find_by_gid(p, pairs.nbr, pairs.offsets(j), pairs.offsets(j + 1), gi);
-      if (h >= 0) emit(p.gid(j), pairs.hist(h, 0), pairs.hist(h, 1), pairs.hist(h, 2));
-      else { emit(p.gid(j), ghosts.hist(g, 0), ghosts.hist(g, 1), ghosts.hist(g, 2)); ++g; }
+      if (h >= 0) emit(p.gid(j), pairs.hist, h);
+      else { emit(p.gid(j), ghosts.hist, g); ++g; }
     }
   }
 };
@@ -190,20 +190,21 @@ class PairsOnce {
   PairHistories<Real, Space> histories(const Space& space, const Particles<Real, Space>& p,
                                        const NeighborList<Real, Space>& list) const {
     if (list.n_rows == 0 || list.n_rows != p.n_local || pairs_.hist.extent(0) == 0) return {};
-    return collect_histories<Real>(space, list.n_rows, OnceSlotWalk<Real, Space>{list, p, pairs_, ghosts_});
+    return collect_histories<Real>(space, list.n_rows, int(pairs_.hist.extent(1)),
+                                   OnceSlotWalk<Real, Space>{list, p, pairs_, ghosts_});
   }
 
   // Device bytes per slot of the list (of the capacity): its mirror (at a
   // rebuild), and for half the slots a packed pair, for the other half a
   // partner's share. (The lower-gid ghost pairs, a few per cent of the
   // slots, are left out.)
-  static std::size_t bytes_per_slot(bool tangential) {
-    return sizeof(int) + (bytes_per_pair(tangential) + entry_bytes<decltype(pair_out_)>()) / 2;  // sizeof(int): the mirror
+  static std::size_t bytes_per_slot(int history_width) {
+    return sizeof(int) + (bytes_per_pair(history_width) + entry_bytes<decltype(pair_out_)>()) / 2;  // sizeof(int): the mirror
   }
-  static std::size_t bytes_per_pair(bool tangential) {  // a packed canonical pair
+  static std::size_t bytes_per_pair(int history_width) {  // a packed canonical pair
     using C = CanonicalPairs<Real, Space>;
     return entry_bytes<decltype(C::nbr)>() + entry_bytes<decltype(C::pair_const)>() +
-           (tangential ? entry_bytes<decltype(C::hist)>() : 0) + entry_bytes<decltype(C::target)>() +
+           sizeof(Real) * std::size_t(history_width) + entry_bytes<decltype(C::target)>() +
            entry_bytes<decltype(C::touched)>();
   }
   static std::size_t bytes_per_row() {  // the offsets, and the count of lower ghosts (at a rebuild)
@@ -242,23 +243,27 @@ class PairsOnce {
         },
         n_ghost_pairs);
     const int n_lower = list.n_slots - n_pairs;
-    const bool tangential = carry.enabled;
-    if (should_resize(pairs_.nbr.extent(0), n_pairs) || (tangential && pairs_.hist.extent(0) < pairs_.nbr.extent(0))) {
+    const bool tangential = carry.enabled();
+    const int width = carry.width;
+    const auto wrong_width = [&](const auto& hist, std::size_t need) {
+      return tangential && (hist.extent(0) < need || int(hist.extent(1)) != width);
+    };
+    if (should_resize(pairs_.nbr.extent(0), n_pairs) || wrong_width(pairs_.hist, pairs_.nbr.extent(0))) {
       const int cap = capacity_for(n_pairs);
       pairs_ = CanonicalPairs<Real, Space>{pairs_.offsets, pairs_.split, {}, {}, {}, {}, {}, 0};  // all freed first
       reallocate(pairs_.nbr, "tumbler::neighbor::canonical::nbr", cap);
       reallocate(pairs_.pair_const, "tumbler::neighbor::canonical::pair_const", cap);
-      if (tangential) reallocate(pairs_.hist, "tumbler::neighbor::canonical::hist", cap);
+      if (tangential) reallocate(pairs_.hist, "tumbler::neighbor::canonical::hist", cap, width);
       reallocate(pairs_.target, "tumbler::neighbor::canonical::target", cap);
       reallocate(pairs_.touched, "tumbler::neighbor::canonical::touched", cap);
     }
     pairs_.n_pairs = n_pairs;
-    if (should_resize(ghosts_.slot.extent(0), n_ghost_pairs) || (tangential && ghosts_.hist.extent(0) < ghosts_.slot.extent(0))) {
+    if (should_resize(ghosts_.slot.extent(0), n_ghost_pairs) || wrong_width(ghosts_.hist, ghosts_.slot.extent(0))) {
       const int cap = capacity_for(n_ghost_pairs);
       ghosts_ = GhostPairs<Real, Space>{ghosts_.offsets, {}, {}, {}};  // all freed first
       reallocate(ghosts_.slot, "tumbler::neighbor::ghost_pairs::slot", cap);
       reallocate(ghosts_.pair_const, "tumbler::neighbor::ghost_pairs::pair_const", cap);
-      if (tangential) reallocate(ghosts_.hist, "tumbler::neighbor::ghost_pairs::hist", cap);
+      if (tangential) reallocate(ghosts_.hist, "tumbler::neighbor::ghost_pairs::hist", cap, width);
     }
     if (should_resize(pair_out_.extent(0), n_lower)) reallocate(pair_out_, "tumbler::neighbor::pair_out", capacity_for(n_lower));
     // Prefetch the shares rows ahead only where the step's pair data exceed
@@ -266,7 +271,7 @@ class PairsOnce {
     // particles, 0.9x at 2e4, whose data stay in the cache (perf/results/changes.md,
     // "Prefetching the partners' shares").
     const std::size_t pair_bytes = std::size_t(n_lower) * entry_bytes<decltype(pair_out_)>() +
-                                   std::size_t(n_pairs) * bytes_per_pair(tangential);
+                                   std::size_t(n_pairs) * bytes_per_pair(width);
     static const std::size_t cache = host_last_level_cache();
     shares_ahead_ = Kokkos::SpaceAccessibility<Kokkos::HostSpace, Mem>::accessible && pair_bytes > cache
                         ? shares_prefetch_rows : 0;
@@ -296,14 +301,12 @@ class PairsOnce {
           carry_row(
               carry, i, full.offsets(i), row_end, [&](int k) { return p.gid(full.nbr(k)); },
               [&](int k, int q) {
-                Real h3[3] = {0, 0, 0};
-                if (q >= 0)
-                  for (int d = 0; d < 3; ++d) h3[d] = carry.old.hist(q, d);
+                const auto carried = [&](int d) { return q >= 0 ? carry.old.hist(q, d) : Real(0); };
                 if (k >= lower_end) {
                   const int h = packed.offsets(i) + (k - lower_end);
-                  for (int d = 0; d < 3; ++d) packed.hist(h, d) = h3[d];
+                  for (int d = 0; d < width; ++d) packed.hist(h, d) = carried(d);
                 } else if (mirror(k) < 0) {
-                  for (int d = 0; d < 3; ++d) ghosts.hist(g, d) = h3[d];
+                  for (int d = 0; d < width; ++d) ghosts.hist(g, d) = carried(d);
                   ++g;
                 }
               });

@@ -18,10 +18,36 @@ namespace tumbler {
 
 using GlobalId = std::int64_t;
 
+constexpr int kMaxSpecies = 4;  // species a scene may name
+
 // Device bytes of one entry (first index) of a view type: its value type
 // times its static extents (the memory estimate sums them).
 template <class V>
 std::size_t entry_bytes() { return V::required_allocation_size(1); }
+
+// What a particle field is for, beyond being allocated: which of the
+// operations that move or keep particles take it (Particles::for_each_field).
+enum class FieldRole {
+  Motion,   // owned and ghost entries, carried; a ghost gets it every step (halo)
+  Static,   // owned and ghost entries, carried; a ghost gets it at rebuilds (halo)
+  Image,    // owned and ghost entries, 0 for owned ones; a ghost gets its own at rebuilds (halo)
+  State,    // owned only, carried
+  Scratch,  // owned only, rewritten every step or rebuild
+};
+
+// Carried: reordered, migrated, saved in snapshots and checkpoints, copied by
+// extend, with its particle.
+KOKKOS_INLINE_FUNCTION constexpr bool carried(FieldRole r) {
+  return r == FieldRole::Motion || r == FieldRole::Static || r == FieldRole::State;
+}
+
+// Copies entry `from` of a field to entry `to` (every component).
+template <class V>
+KOKKOS_FORCEINLINE_FUNCTION void copy_entry(const V& view, int from, int to, int width) {
+  if constexpr (V::rank == 1) view(to) = view(from);
+  else
+    for (int d = 0; d < width; ++d) view(to, d) = view(from, d);
+}
 
 template <class Real, class Space>
 struct Particles {
@@ -37,50 +63,93 @@ struct Particles {
   // owned only
   View<Real* [3]> f, t;          // force, torque
   View<Real* [3]> x_build;       // position at the last neighbor build
-  View<Real* [3]> hist_cyl;      // tangential history against the cylinder
-  View<Real* [3]> hist_end_lo, hist_end_hi;  // against the end plates (allocated only if used)
+  // a contact's history against the cylinder and the end plates (the law's
+  // history_width per particle: tangential, then rolling; end plates only
+  // with end walls, none without a history)
+  View<Real**> hist_cyl, hist_end_lo, hist_end_hi;
   View<Real*> wall_torque_x;     // axial torque the particle exerts on the cylinder
   View<Real*> overlap_ratio;     // largest wall overlap / radius this step (pairs: measure_state)
   View<Real*> wall_const;        // the normal model's constant against a wall (set_wall_stiffness, at every rebuild)
 
   int n_local = 0;
   int n_ghost = 0;
+  int history_width = 3;         // the law's history per contact (ContactModel::history_width)
 
   int n_total() const { return n_local + n_ghost; }
   int capacity() const { return int(x.extent(0)); }
 
-  // Every field with its label, the end-plate histories only with end
-  // walls: the one list that allocation, growth and the memory estimate use.
-  template <class F>
-  void for_each_field(bool end_walls, F&& visit) {
-    visit(x, "tumbler::x"); visit(v, "tumbler::v"); visit(w, "tumbler::w");
-    visit(radius, "tumbler::radius"); visit(mass, "tumbler::mass");
-    visit(species, "tumbler::species"); visit(gid, "tumbler::gid"); visit(image, "tumbler::image");
-    visit(f, "tumbler::f"); visit(t, "tumbler::t"); visit(x_build, "tumbler::x_build");
-    visit(hist_cyl, "tumbler::hist_cyl");
-    if (end_walls) { visit(hist_end_lo, "tumbler::hist_end_lo"); visit(hist_end_hi, "tumbler::hist_end_hi"); }
-    visit(wall_torque_x, "tumbler::wall_torque_x"); visit(overlap_ratio, "tumbler::overlap_ratio");
-    visit(wall_const, "tumbler::wall_const");
+  // Every field, declared once: visit(view, name, role, width) for each that
+  // the scene has (the end-plate histories only with end walls, the wall
+  // histories only with a history). Allocation, growth, the memory estimate,
+  // reordering, the halo records, both migrations, the snapshot, the
+  // checkpoint and extend follow this list (the host copy of a state names
+  // the same carried fields: StateSnapshot::for_each_field).
+#if defined(__CUDACC__) && !defined(__clang__)
+#pragma nv_exec_check_disable
+#endif
+  template <class Self, class F>
+  KOKKOS_INLINE_FUNCTION static void for_each_field(Self& p, bool end_walls, F&& visit) {
+    for_each_ghost_field(p, visit);
+    using R = FieldRole;
+    visit(p.f, "f", R::State, 3); visit(p.t, "t", R::State, 3); visit(p.x_build, "x_build", R::State, 3);
+    if (p.history_width > 0) {
+      visit(p.hist_cyl, "hist_cyl", R::State, p.history_width);
+      if (end_walls) {
+        visit(p.hist_end_lo, "hist_end_lo", R::State, p.history_width);
+        visit(p.hist_end_hi, "hist_end_hi", R::State, p.history_width);
+      }
+    }
+    visit(p.wall_torque_x, "wall_torque_x", R::Scratch, 1); visit(p.overlap_ratio, "overlap_ratio", R::Scratch, 1);
+    visit(p.wall_const, "wall_const", R::Scratch, 1);
+  }
+
+  // The first part of that list, the fields of ghost entries too (what a
+  // halo sends). Both lists are callable in kernels (p: a Particles, const
+  // or not).
+#if defined(__CUDACC__) && !defined(__clang__)
+#pragma nv_exec_check_disable
+#endif
+  template <class Self, class F>
+  KOKKOS_INLINE_FUNCTION static void for_each_ghost_field(Self& p, F&& visit) {
+    using R = FieldRole;
+    visit(p.x, "x", R::Motion, 3); visit(p.v, "v", R::Motion, 3); visit(p.w, "w", R::Motion, 3);
+    visit(p.radius, "radius", R::Static, 1); visit(p.mass, "mass", R::Static, 1);
+    visit(p.species, "species", R::Static, 1); visit(p.gid, "gid", R::Static, 1);
+    visit(p.image, "image", R::Image, 1);
   }
 
   // Grow (never shrink) to hold n entries, keeping the contents.
   void reserve(int n, bool end_walls) {
-    if (n <= capacity() && (!end_walls || hist_end_lo.extent(0) >= x.extent(0))) return;
+    const bool missing = history_width > 0 && (hist_cyl.extent(0) < x.extent(0) ||
+                                               (end_walls && hist_end_lo.extent(0) < x.extent(0)));
+    if (n <= capacity() && !missing) return;
     int cap = capacity();
     if (n > cap) cap = n + n / 4 + 16;
-    for_each_field(end_walls, [&](auto& view, const char* label) {
+    for_each_field(*this, end_walls, [&](auto& view, const char* name, FieldRole, int width) {
       using V = std::decay_t<decltype(view)>;
-      if (view.extent(0) == 0) view = V(std::string(label), cap);
+      if (view.extent(0) == 0) view = make_view<V>(name, cap, width);
+      else if constexpr (V::rank_dynamic == 2) Kokkos::resize(view, cap, std::size_t(width));
       else Kokkos::resize(view, cap);
     });
   }
 
+  // A field's view of n entries: its label "tumbler::name", its width where
+  // the width is not in the type.
+  template <class V>
+  static V make_view(const char* name, std::size_t n, int width) {
+    const std::string label = std::string("tumbler::") + name;
+    if constexpr (V::rank_dynamic == 2) return V(label, n, std::size_t(width));
+    else return V(label, n);
+  }
+
   // Device bytes per entry (of the capacity).
-  static std::size_t bytes_per_entry(bool end_walls) {
+  static std::size_t bytes_per_entry(bool end_walls, int history_width) {
     std::size_t bytes = 0;
     Particles none;
-    none.for_each_field(end_walls, [&](auto& view, const char*) {
-      bytes += entry_bytes<std::decay_t<decltype(view)>>();
+    none.history_width = history_width;
+    for_each_field(none, end_walls, [&](auto& view, const char*, FieldRole, int width) {
+      using V = std::decay_t<decltype(view)>;
+      bytes += V::rank_dynamic == 2 ? sizeof(typename V::value_type) * std::size_t(width) : entry_bytes<V>();
     });
     return bytes;
   }

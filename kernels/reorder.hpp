@@ -18,37 +18,38 @@ void wrap_axial(const Space& space, Real length, const Particles<Real, Space>& p
       });
 }
 
-template <class Space, class T>
-void permute_rows(const Space& space, Kokkos::View<T, typename Space::memory_space>& view,
-                  Kokkos::View<const int*, typename Space::memory_space> perm, int n) {
+template <class Space, class V>
+void permute_rows(const Space& space, V& view, Kokkos::View<const int*, typename Space::memory_space> perm, int n,
+                  int width) {
   if (view.extent(0) == 0) return;
-  auto copy = Kokkos::View<T, typename Space::memory_space>(
-      Kokkos::view_alloc(Kokkos::WithoutInitializing, view.label()), view.extent(0));
+  V copy;
+  if constexpr (V::rank_dynamic == 2)
+    copy = V(Kokkos::view_alloc(Kokkos::WithoutInitializing, view.label()), view.extent(0), view.extent(1));
+  else
+    copy = V(Kokkos::view_alloc(Kokkos::WithoutInitializing, view.label()), view.extent(0));
   using Policy = Kokkos::RangePolicy<Space>;
-  if constexpr (Kokkos::View<T>::rank == 1) {
+  if constexpr (V::rank == 1) {
     Kokkos::parallel_for("tumbler::reorder::permute", Policy(space, 0, n),
                          KOKKOS_LAMBDA(int i) { copy(i) = view(perm(i)); });
   } else {
     Kokkos::parallel_for("tumbler::reorder::permute", Policy(space, 0, n), KOKKOS_LAMBDA(int i) {
-      for (int d = 0; d < 3; ++d) copy(i, d) = view(perm(i), d);
+      for (int d = 0; d < width; ++d) copy(i, d) = view(perm(i), d);
     });
   }
   view = copy;
 }
 
-// Apply new -> old permutation `perm` to every owned field.
+// Apply new -> old permutation `perm` to every carried field of the owned
+// particles (Particles::for_each_field; the end-plate histories where
+// allocated).
 template <class Space, class Real>
 void permute_particles(const Space& space, Particles<Real, Space>& p,
                        Kokkos::View<const int*, typename Space::memory_space> perm) {
   const int n = p.n_local;
-  permute_rows(space, p.x, perm, n); permute_rows(space, p.v, perm, n); permute_rows(space, p.w, perm, n);
-  permute_rows(space, p.f, perm, n); permute_rows(space, p.t, perm, n);
-  permute_rows(space, p.radius, perm, n); permute_rows(space, p.mass, perm, n);
-  permute_rows(space, p.species, perm, n); permute_rows(space, p.gid, perm, n);
-  permute_rows(space, p.image, perm, n);
-  permute_rows(space, p.x_build, perm, n);
-  permute_rows(space, p.hist_cyl, perm, n);
-  permute_rows(space, p.hist_end_lo, perm, n); permute_rows(space, p.hist_end_hi, perm, n);
+  const bool end_plates = p.hist_end_lo.extent(0) > 0;
+  Particles<Real, Space>::for_each_field(p, end_plates, [&](auto& view, const char*, FieldRole role, int width) {
+    if (carried(role)) permute_rows(space, view, perm, n, width);
+  });
 }
 
 // old_row(i) = the row particle i had in the previous neighbor list: perm(i)

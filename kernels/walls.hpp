@@ -4,7 +4,8 @@
 // x = L. The same law as pairs (Normal: the normal model) with R* = R_i,
 // m* = m_i and the wall's side of the contact arm zero (docs/model.md
 // section 3, walls, ends and rotation). Each returns the force and torque
-// on the particle and updates its wall history. wall_const is the normal
+// on the particle and updates its wall histories (s: tangential, roll:
+// rolling). wall_const is the normal
 // model's constant of the particle against a wall (Hooke: its kn,
 // hooke_kn(c, R_i, m_i); Hertz: R_i): it depends only on the particle, so it
 // is kept per particle (Particles::wall_const, from set_wall_stiffness
@@ -28,12 +29,14 @@ struct WallContact {
 template <class Real, bool HasTangential, class Normal = HookeNormal, class Rolling = NoRolling>
 KOKKOS_FORCEINLINE_FUNCTION WallContact<Real> cylinder_contact(const ContactCoeffs<Real>& c, Real wall_const, Real cyl_radius,
                                                           Real omega, Real dt, Vec3<Real> x, Vec3<Real> v,
-                                                          Vec3<Real> w, Real r, Real m, Vec3<Real>& s) {
+                                                          Vec3<Real> w, Real r, Real m, Vec3<Real>& s,
+                                                          Vec3<Real>& roll) {
   WallContact<Real> out;
   const Real rho = tsqrt(x.y * x.y + x.z * x.z);
   const Real delta = rho + r - cyl_radius;
   if (delta <= 0 || rho == Real(0)) {
     s = {0, 0, 0};
+    roll = {0, 0, 0};
     return out;
   }
   const Real inv_rho = Real(1) / rho;
@@ -45,8 +48,9 @@ KOKKOS_FORCEINLINE_FUNCTION WallContact<Real> cylinder_contact(const ContactCoef
   // rolling resistance against the turning wall: a sphere turning with it feels none
   const ContactResult<Real> res = contact_force<Normal, HasTangential, Rolling>(
       c, wall_const, m, ContactKinematics<Real>{delta, n, v - v_wall, arm, w, Real(0), Vec3<Real>{0, 0, 0}}, dt, s, r,
-      Vec3<Real>{w.x - omega, w.y, w.z});
+      Vec3<Real>{w.x - omega, w.y, w.z}, roll);
   s = res.history;
+  roll = res.roll_history;
   out.force = res.force_i;
   out.torque = res.torque_i;
   out.overlap_ratio = delta / r;
@@ -61,17 +65,19 @@ KOKKOS_FORCEINLINE_FUNCTION WallContact<Real> cylinder_contact(const ContactCoef
 template <class Real, bool HasTangential, class Normal = HookeNormal, class Rolling = NoRolling>
 KOKKOS_INLINE_FUNCTION WallContact<Real> plate_contact(const ContactCoeffs<Real>& c, Real wall_const, Vec3<Real> n, Real gap,
                                                        Real dt, Vec3<Real> v, Vec3<Real> w, Real r, Real m,
-                                                       Vec3<Real>& s) {
+                                                       Vec3<Real>& s, Vec3<Real>& roll) {
   WallContact<Real> out;
   const Real delta = r - gap;
   if (delta <= 0) {
     s = {0, 0, 0};
+    roll = {0, 0, 0};
     return out;
   }
   const Real arm = r - Real(0.5) * delta;
   const ContactResult<Real> res = contact_force<Normal, HasTangential, Rolling>(
-      c, wall_const, m, ContactKinematics<Real>{delta, n, v, arm, w, Real(0), Vec3<Real>{0, 0, 0}}, dt, s, r, w);
+      c, wall_const, m, ContactKinematics<Real>{delta, n, v, arm, w, Real(0), Vec3<Real>{0, 0, 0}}, dt, s, r, w, roll);
   s = res.history;
+  roll = res.roll_history;
   out.force = res.force_i;
   out.torque = res.torque_i;
   out.overlap_ratio = delta / r;

@@ -118,7 +118,7 @@ TEMPLATE_LIST_TEST_CASE("neighbor list equals a brute-force search with periodic
   Bins<TestType> bins;
   bin_particles(TestType(), grid, length, p, p.n_total(), bins);
   NeighborList<double, TestType> list;
-  build_neighbor_list(TestType(), NeighborSearch<double, TestType>{grid, bins, length, skin}, p, list);
+  build_neighbor_list(TestType(), one_grid_search(grid, bins, length, skin), p, list);
 
   auto hx = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.x);
   auto hr = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.radius);

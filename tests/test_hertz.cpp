@@ -1,7 +1,7 @@
 // The Hertz law (material.law = "hertz", docs/model.md section 2b): its
 // force against the overlap, head-on impacts (contact time, largest overlap,
 // restitution at several speeds) and the oblique-impact benchmark of Chung &
-// Ooi (Granular Matter 13, 643-656, 2011) in its tests 1-5, each through the
+// Ooi (Granular Matter 13, 643-656, 2011) in its tests 1-8, each through the
 // whole pipeline on every enabled backend, against the analytic results,
 // written out here independently of the kernels. A sphere meets a plane at
 // the bottom of a wide cylinder (its contact is a plane's, R* = R_i,
@@ -375,6 +375,47 @@ TEMPLATE_LIST_TEST_CASE("Chung & Ooi test 7: two equal spheres, one spinning, be
       CHECK(o.after.v[4] == Approx(dv_t).epsilon(0.006));
       CHECK(o.after.w[2] == Approx(omega0 - dw).epsilon(0.002));
       CHECK(o.after.w[5] == Approx(-dw).epsilon(0.006));
+    }
+  }
+}
+
+// Test 8 (its case B, one material): a sphere of R = 0.1 m spinning at
+// omega0 about z hits, at v_n along +x, a sphere of 0.5 m at rest that is
+// 1000 times denser (125000 times heavier): nearly a plane, but with
+// R* = R1 R2 / (R1 + R2) and m* = m1 m2 / (m1 + m2). Normal impulse
+// J_n = (1 + e) m* v_n; beyond the sliding limit the tangential one is mu J_n
+// (times abs_impulse_ratio(e), as in test 6); each sphere's spin changes by
+// J_t c / I with its own arm c = R - delta/2.
+TEMPLATE_LIST_TEST_CASE("Chung & Ooi test 8: a small spinning sphere against a large heavy one, beyond the sliding limit",
+                        "[physics][hertz][chung-ooi][friction]", EnabledBackends) {
+  const double mu = 0.4, e = 0.5, v_n = 0.2, r1 = 0.1, r2 = 0.5;
+  for (const Material& mat : {kAlAlloy, kNylon}) {
+    const double m1 = mass_of(mat, r1), m2 = 1000 * mat.rho * 4.0 / 3.0 * M_PI * r2 * r2 * r2;
+    const double y = y_star(mat.E, mat.nu, mat.E, mat.nu), r_eff = r1 * r2 / (r1 + r2), m_eff = m1 * m2 / (m1 + m2);
+    const double t_c = hertz_contact_time(r_eff, m_eff, y, v_n), d_max = hertz_max_overlap(r_eff, m_eff, y, v_n);
+    const double tail = abs_impulse_ratio(e);
+    for (const double omega0 : {10.0, 21.0}) {
+      const Scene s = hertz_scene(mat, 2 * r1, 4.0, t_c / 1000, e, mu,
+                                  {"material.tangential_damping=false", "species.large.diameter=" + num(2 * r2),
+                                   "species.large.density=" + num(1000 * mat.rho), "tumbler.length=5.0",
+                                   "neighbor.skin=0.05"});
+      const double xc = 0.5 * s.length, gap = 1e-4 * d_max;
+      const HostParticles hp = make_particles(s, {{kSmall, {xc - r1 - gap, 0, 0}, {v_n, 0, 0}, {0, 0, omega0}},
+                                                  {kLarge, {xc + r2 + gap, 0, 0}, {0, 0, 0}, {0, 0, 0}}});
+      REQUIRE(hp.mass[1] / hp.mass[0] == Approx(m2 / m1).epsilon(1e-12));
+      const Impact o = collide<TestType>(s, hp);
+      const double j_n = (1 + e) * m_eff * v_n, j_t = mu * j_n * tail;
+      const double arm1 = r1 - kMeanArmOverlap * d_max / 2, arm2 = r2 - kMeanArmOverlap * d_max / 2;
+      const double dw1 = j_t * arm1 / (0.4 * m1 * r1 * r1), dw2 = j_t * arm2 / (0.4 * m2 * r2 * r2);
+      INFO(mat.name << ", omega0 " << omega0 << ": v_y " << o.after.v[1] << " (" << -j_t / m1 << "); omega_z "
+                    << o.after.w[2] << ", " << o.after.w[5] << " (" << omega0 - dw1 << ", " << -dw2 << ")");
+      CHECK(o.after.v[0] == Approx(v_n - j_n / m1).epsilon(2e-3));
+      CHECK(o.after.v[3] == Approx(j_n / m2).epsilon(2e-3));
+      // the re-stretch where F_n changes sign, as in tests 6 and 7
+      CHECK(o.after.v[1] == Approx(-j_t / m1).epsilon(0.006));
+      CHECK(o.after.v[4] == Approx(j_t / m2).epsilon(0.006));
+      CHECK(o.after.w[2] == Approx(omega0 - dw1).epsilon(0.002));
+      CHECK(o.after.w[5] == Approx(-dw2).epsilon(0.006));
     }
   }
 }

@@ -115,3 +115,25 @@ TEST_CASE("restart from a snapshot continues bitwise (in process)", "[io][restar
   CHECK(a.w == b.w);
   CHECK(straight.wall_angle() == second.wall_angle());
 }
+
+// Particles::for_each_field is the one declaration of a particle's fields;
+// the host copy of a state (StateSnapshot::for_each_field) must name its
+// carried ones, in the same order, with the same widths.
+TEST_CASE("a state's host arrays are the carried particle fields, in order", "[io]") {
+  for (const int width : {0, 3, 6}) {
+    std::vector<std::pair<std::string, int>> device, host;
+    Particles<double, Kokkos::DefaultHostExecutionSpace> p;
+    p.history_width = width;
+    Particles<double, Kokkos::DefaultHostExecutionSpace>::for_each_field(
+        p, true, [&](const auto&, const char* name, FieldRole role, int w) {
+          if (carried(role)) device.push_back({name, w});
+        });
+    StateSnapshot s;
+    s.history_width = width;
+    StateSnapshot::for_each_field(s, [&](const auto&, const char* name, int w, bool) {
+      if (w > 0) host.push_back({name, w});
+    });
+    INFO("history width " << width);
+    CHECK(device == host);
+  }
+}

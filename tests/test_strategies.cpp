@@ -94,8 +94,8 @@ std::vector<double> forces_with_lanes(const Simulation<double, Space>& sim, bool
   for (int i = 0; i < p.n_local; ++i) rows(i) = i;
   Kokkos::deep_copy(same_row, rows);
   PairStrategy<double, Space> pairs = make_pair_strategy<double, Space>(sim.pairs_once());
-  prepare_pairs(Space(), prm.table, p, list, HistoryCarry<double, Space>{sim.pair_histories(), same_row, true}, pairs);
-  using History = Kokkos::View<double* [3], typename Space::memory_space>;
+  prepare_pairs(Space(), prm.table, p, list, HistoryCarry<double, Space>{sim.pair_histories(), same_row, p.history_width}, pairs);
+  using History = Kokkos::View<double**, typename Space::memory_space>;
   const std::vector<History> walls = {p.hist_cyl, p.hist_end_lo, p.hist_end_hi};
   std::vector<History> before;
   for (const auto& h : walls) before.push_back(clone(h));
@@ -110,7 +110,7 @@ std::vector<double> forces_with_lanes(const Simulation<double, Space>& sim, bool
   const auto push = [&](const History& view, int used) {
     const auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), view);
     for (int k = 0; k < used && std::size_t(k) < h.extent(0); ++k)
-      for (int d = 0; d < 3; ++d) out.push_back(h(k, d));
+      for (int d = 0; d < int(h.extent(1)); ++d) out.push_back(h(k, d));
   };
   push(after.hist, after.n_slots);
   const auto gids = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), after.nbr_gid);

@@ -182,10 +182,10 @@ def contact_model(sc, none_model="off"):
         words += ["tangential", "no_history"]
     else:
         raise SceneError(f"material.tangential = {tang!r}: expected 'history' or 'none'")
-    if sc["rolling"] == "cdt":
-        words += ["rolling_friction", "cdt"]
+    if sc["rolling"] in ("cdt", "epsd2"):
+        words += ["rolling_friction", sc["rolling"]]
     elif sc["rolling"] != "none":
-        raise SceneError(f"material.rolling = {sc['rolling']!r}: expected 'none' or 'cdt'")
+        raise SceneError(f"material.rolling = {sc['rolling']!r}: expected 'none', 'cdt' or 'epsd2'")
     keywords = []
     if tang != "none" and sc["law"] == "hooke":
         kr = sc["kt_ratio"]
@@ -421,7 +421,7 @@ def make(scene_path, h5_path, outdir, steps=2000, facets=None,
         + matrix(mu, mu_w, nsp),
         f"fix m5 all property/global characteristicVelocity scalar {sc['char_vel']:.10g}",
     ] + ([f"fix m6 all property/global coefficientRollingFriction peratomtypepair {wtype} &\n    "
-          + matrix(sc["rolling_friction"], sc["wall_rolling_friction"], nsp)] if sc["rolling"] == "cdt" else []) + [
+          + matrix(sc["rolling_friction"], sc["wall_rolling_friction"], nsp)] if sc["rolling"] != "none" else []) + [
         "",
         f"pair_style      gran {model} {model_kw}".rstrip(),
         "pair_coeff      * *",

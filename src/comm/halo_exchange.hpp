@@ -41,7 +41,7 @@ class HaloExchange {
 
  private:
   void exchange(const Slabs& slabs, Particles<Real, Space>& p, bool with_static) {
-    const int w = with_static ? kGhostAll : kGhostMotion;
+    const int w = ghost_record_width<Real, Space>(with_static);
     if (with_static) {  // counts first: what each neighbor sends us
       const int send_l = to_left_.n, send_r = to_right_.n;
       n_from_right_ = exchange_count(slabs, send_l, slabs.left(), slabs.right(), 1);

@@ -6,49 +6,47 @@
 namespace tumbler {
 namespace {
 
-// One particle record: x v w (9) radius mass species gid (4) f t x_build
-// hist_cyl hist_end_lo hist_end_hi (18) n_row, then (gid, h0, h1, h2) per slot.
+// One particle record: every per-particle array of the snapshot
+// (StateSnapshot::for_each_field, zeros for one it leaves empty), n_row,
+// then (gid, history_width values) per slot.
 void append_record(const StateSnapshot& s, std::size_t i, std::vector<double>& out) {
-  const auto& p = s.particles;
-  for (int d = 0; d < 3; ++d) out.push_back(p.x[3 * i + d]);
-  for (int d = 0; d < 3; ++d) out.push_back(p.v[3 * i + d]);
-  for (int d = 0; d < 3; ++d) out.push_back(p.w[3 * i + d]);
-  out.push_back(p.radius[i]);
-  out.push_back(p.mass[i]);
-  out.push_back(p.species[i]);
-  out.push_back(double(p.gid[i]));
-  auto vec3 = [&](const std::vector<double>& v) {
-    for (int d = 0; d < 3; ++d) out.push_back(v.empty() ? 0.0 : v[3 * i + d]);
-  };
-  vec3(s.f); vec3(s.t); vec3(s.x_build); vec3(s.hist_cyl); vec3(s.hist_end_lo); vec3(s.hist_end_hi);
+  StateSnapshot::for_each_field(s, [&](const auto& values, const char*, int width, bool) {
+    for (int d = 0; d < width; ++d) out.push_back(values.empty() ? 0.0 : double(values[std::size_t(width) * i + d]));
+  });
   const int b = s.list_offsets.empty() ? 0 : s.list_offsets[i], e = s.list_offsets.empty() ? 0 : s.list_offsets[i + 1];
   out.push_back(e - b);
+  const int h = s.history_width;
   for (int k = b; k < e; ++k) {
     out.push_back(double(s.list_gid[k]));
-    for (int d = 0; d < 3; ++d) out.push_back(s.list_hist[3 * k + d]);
+    for (int d = 0; d < h; ++d) out.push_back(s.list_hist[std::size_t(h) * k + d]);
   }
 }
 
-void read_records(const std::vector<double>& in, bool end_walls, StateSnapshot& s) {
-  auto& p = s.particles;
+// Which of the snapshot's per-particle arrays it has (1) or leaves empty (0).
+std::vector<int> arrays_present(const StateSnapshot& s) {
+  std::vector<int> present;
+  StateSnapshot::for_each_field(s, [&](const auto& values, const char*, int, bool) { present.push_back(!values.empty()); });
+  return present;
+}
+
+// Appends the records to s, keeping the arrays marked in `kept` (the others
+// stay empty).
+void read_records(const std::vector<double>& in, const std::vector<int>& kept, StateSnapshot& s) {
   if (s.list_offsets.empty()) s.list_offsets.push_back(0);
+  const int h = s.history_width;
   std::size_t q = 0;
   while (q < in.size()) {
-    for (int d = 0; d < 3; ++d) p.x.push_back(in[q++]);
-    for (int d = 0; d < 3; ++d) p.v.push_back(in[q++]);
-    for (int d = 0; d < 3; ++d) p.w.push_back(in[q++]);
-    p.radius.push_back(in[q++]);
-    p.mass.push_back(in[q++]);
-    p.species.push_back(int(in[q++]));
-    p.gid.push_back(std::int64_t(in[q++]));
-    for (auto* v : {&s.f, &s.t, &s.x_build, &s.hist_cyl})
-      for (int d = 0; d < 3; ++d) v->push_back(in[q++]);
-    for (auto* v : {&s.hist_end_lo, &s.hist_end_hi})
-      for (int d = 0; d < 3; ++d) { if (end_walls) v->push_back(in[q]); ++q; }
+    std::size_t field = 0;
+    StateSnapshot::for_each_field(s, [&](auto& values, const char*, int width, bool) {
+      using T = typename std::decay_t<decltype(values)>::value_type;
+      const bool keep = kept[field++] != 0;
+      for (int d = 0; d < width; ++d, ++q)
+        if (keep) values.push_back(T(in[q]));
+    });
     const int n_row = int(in[q++]);
     for (int k = 0; k < n_row; ++k) {
       s.list_gid.push_back(std::int64_t(in[q++]));
-      for (int d = 0; d < 3; ++d) s.list_hist.push_back(in[q++]);
+      for (int d = 0; d < h; ++d) s.list_hist.push_back(in[q++]);
     }
     s.list_offsets.push_back(int(s.list_gid.size()));
   }
@@ -59,6 +57,7 @@ StateSnapshot empty_like(const StateSnapshot& s) {
   o.step = s.step;
   o.wall_angle = s.wall_angle;
   o.n_rebuilds = s.n_rebuilds;
+  o.history_width = s.history_width;
   return o;
 }
 
@@ -71,7 +70,7 @@ StateSnapshot select_slab(const Slabs& slabs, const StateSnapshot& global) {
   std::vector<double> mine;
   for (std::size_t i = 0; i < global.particles.size(); ++i)
     if (slabs.owner(wrapped(global.particles.x[3 * i], slabs.length())) == slabs.rank) append_record(global, i, mine);
-  read_records(mine, !global.hist_end_lo.empty(), out);
+  read_records(mine, arrays_present(global), out);
   return out;
 }
 
@@ -109,8 +108,11 @@ StateSnapshot gather(const Slabs& slabs, const StateSnapshot& local) {
   for (int r = 1; r < slabs.size; ++r) displs[r] = displs[r - 1] + counts[r - 1];
   std::vector<double> all(std::size_t(displs.back() + counts.back()));
   MPI_Allgatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, slabs.comm);
+  // a rank without particles has empty arrays: every rank's say counts
+  std::vector<int> present = arrays_present(local);
+  MPI_Allreduce(MPI_IN_PLACE, present.data(), int(present.size()), MPI_INT, MPI_MAX, slabs.comm);
   StateSnapshot out = empty_like(local);
-  read_records(all, !slabs.periodic, out);
+  read_records(all, present, out);
   return out;
 }
 

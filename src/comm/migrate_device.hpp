@@ -62,15 +62,15 @@ class DeviceMigration {
     }
     // The exchange is collective: every rank takes part, with zero counts
     // where it has nothing to move.
-    const int width = record_width(end_walls);
+    const int width = record_width(p, end_walls), slot_width = 1 + p.history_width;
     std::vector<int> p_send(ranks), p_sdispl(ranks), p_recv(ranks), p_rdispl(ranks);
     std::vector<int> s_send(ranks), s_sdispl(ranks), s_recv(ranks), s_rdispl(ranks);
     int ps = 0, pr = 0, ss = 0, sr = 0;
     for (int r = 0; r < ranks; ++r) {
       p_sdispl[r] = ps; p_send[r] = width * send[2 * r]; ps += p_send[r];
       p_rdispl[r] = pr; p_recv[r] = width * recv[2 * r]; pr += p_recv[r];
-      s_sdispl[r] = ss; s_send[r] = kSlotWidth * send[2 * r + 1]; ss += s_send[r];
-      s_rdispl[r] = sr; s_recv[r] = kSlotWidth * recv[2 * r + 1]; sr += s_recv[r];
+      s_sdispl[r] = ss; s_send[r] = slot_width * send[2 * r + 1]; ss += s_send[r];
+      s_rdispl[r] = sr; s_recv[r] = slot_width * recv[2 * r + 1]; sr += s_recv[r];
     }
     if (n_send > 0) pack(space, slabs, p, list, rows, end_walls, send, int(n_send), int(slots_send));
     grow(recv_p_, std::size_t(pr));
@@ -84,11 +84,16 @@ class DeviceMigration {
 
   // The steps of migrate(), public only because nvcc requires the function
   // that encloses a device lambda to be public.
-  // A particle record: x v w (9), radius mass species gid (4), f t x_build
-  // hist_cyl (12), the two end-plate histories (6, with end walls), the
-  // length of its history row; a history slot: partner gid, 3 components.
-  static int record_width(bool end_walls) { return 26 + (end_walls ? 6 : 0); }
-  static constexpr int kSlotWidth = 4;
+  // A particle record: its carried fields (Particles::for_each_field, as
+  // doubles, in that order), then the length of its history row; a history
+  // slot: the partner's gid, then its history (the list's width).
+  static int record_width(const Particles<Real, Space>& p, bool end_walls) {
+    int width = 1;
+    Particles<Real, Space>::for_each_field(p, end_walls, [&](const auto&, const char*, FieldRole role, int w) {
+      if (carried(role)) width += w;
+    });
+    return width;
+  }
 
   template <class V>
   static void grow(V& v, std::size_t n) {
@@ -165,9 +170,9 @@ class DeviceMigration {
                             if (final) stayer(k) = i;
                             ++k;
                           });
-    const int width = record_width(end_walls);
+    const int width = record_width(p, end_walls), slot_width = 1 + p.history_width;
     grow(send_p_, std::size_t(n_send) * width);
-    grow(send_s_, std::size_t(slots_send) * kSlotWidth);
+    grow(send_s_, std::size_t(slots_send) * slot_width);
     grow(slot_at_, std::size_t(n_send) + 1);
     const auto offsets = list.offsets;
     const auto slot_at = slot_at_;
@@ -185,24 +190,18 @@ class DeviceMigration {
       const int i = leaver(k);
       double* o = &out(std::size_t(k) * width);
       int c = 0;
-      for (int d = 0; d < 3; ++d) o[c++] = q.x(i, d);
-      for (int d = 0; d < 3; ++d) o[c++] = q.v(i, d);
-      for (int d = 0; d < 3; ++d) o[c++] = q.w(i, d);
-      o[c++] = q.radius(i); o[c++] = q.mass(i); o[c++] = q.species(i); o[c++] = double(q.gid(i));
-      for (int d = 0; d < 3; ++d) o[c++] = q.f(i, d);
-      for (int d = 0; d < 3; ++d) o[c++] = q.t(i, d);
-      for (int d = 0; d < 3; ++d) o[c++] = q.x_build(i, d);
-      for (int d = 0; d < 3; ++d) o[c++] = q.hist_cyl.extent(0) ? q.hist_cyl(i, d) : Real(0);
-      if (end_walls) {
-        for (int d = 0; d < 3; ++d) o[c++] = q.hist_end_lo(i, d);
-        for (int d = 0; d < 3; ++d) o[c++] = q.hist_end_hi(i, d);
-      }
+      Particles<Real, Space>::for_each_field(q, end_walls, [&](const auto& view, const char*, FieldRole role, int w) {
+        if (!carried(role)) return;
+        if constexpr (std::decay_t<decltype(view)>::rank == 1) o[c++] = double(view(i));
+        else
+          for (int d = 0; d < w; ++d) o[c++] = double(view(i, d));
+      });
       const int b = rows ? offsets(i) : 0, e = rows ? offsets(i + 1) : 0;
       o[c++] = e - b;
       for (int s = b; s < e; ++s) {
-        double* h = &slots(std::size_t(slot_at(k) + s - b) * kSlotWidth);
+        double* h = &slots(std::size_t(slot_at(k) + s - b) * slot_width);
         h[0] = double(nbr_gid(s));
-        for (int d = 0; d < 3; ++d) h[1 + d] = hist(s, d);
+        for (int d = 0; d + 1 < slot_width; ++d) h[1 + d] = hist(s, d);
       }
     });
   }
@@ -247,27 +246,22 @@ class DeviceMigration {
     p.n_ghost = 0;
     p.reserve(n_new, end_walls);
     p.n_local = n_new;
-    const int width = record_width(end_walls);
+    const int width = record_width(p, end_walls), slot_width = 1 + p.history_width;
     const auto in = recv_p_;
     const Particles<Real, Space> q = p;
     Kokkos::parallel_for("tumbler::migrate::unpack", Kokkos::RangePolicy<Space>(space, 0, n_recv), KOKKOS_LAMBDA(int k) {
       const int i = n_stay + k;
       const double* r = &in(std::size_t(k) * width);
       int c = 0;
-      for (int d = 0; d < 3; ++d) q.x(i, d) = Real(r[c++]);
-      for (int d = 0; d < 3; ++d) q.v(i, d) = Real(r[c++]);
-      for (int d = 0; d < 3; ++d) q.w(i, d) = Real(r[c++]);
-      q.radius(i) = Real(r[c++]); q.mass(i) = Real(r[c++]); q.species(i) = int(r[c++]);
-      q.gid(i) = GlobalId(r[c++]);
-      q.image(i) = 0;
-      for (int d = 0; d < 3; ++d) q.f(i, d) = Real(r[c++]);
-      for (int d = 0; d < 3; ++d) q.t(i, d) = Real(r[c++]);
-      for (int d = 0; d < 3; ++d) q.x_build(i, d) = Real(r[c++]);
-      for (int d = 0; d < 3; ++d) { if (q.hist_cyl.extent(0)) q.hist_cyl(i, d) = Real(r[c]); ++c; }
-      if (end_walls) {
-        for (int d = 0; d < 3; ++d) q.hist_end_lo(i, d) = Real(r[c++]);
-        for (int d = 0; d < 3; ++d) q.hist_end_hi(i, d) = Real(r[c++]);
-      }
+      Particles<Real, Space>::for_each_field(q, end_walls, [&](const auto& view, const char*, FieldRole role, int w) {
+        using Value = typename std::decay_t<decltype(view)>::non_const_value_type;
+        if constexpr (std::decay_t<decltype(view)>::rank == 1)
+          if (role == FieldRole::Image) view(i) = 0;  // an owned particle sits at its raw position
+        if (!carried(role)) return;
+        if constexpr (std::decay_t<decltype(view)>::rank == 1) view(i) = Value(r[c++]);
+        else
+          for (int d = 0; d < w; ++d) view(i, d) = Value(r[c++]);
+      });
     });
     // the history rows in the new order
     PairHistories<Real, Space> moved;
@@ -285,7 +279,7 @@ class DeviceMigration {
                           },
                           moved.n_slots);
     moved.nbr_gid = View<GlobalId*>("tumbler::migrate::nbr_gid", std::max(1, moved.n_slots));
-    if (tangential) moved.hist = View<Real* [3]>("tumbler::migrate::hist", std::max(1, moved.n_slots));
+    if (tangential) moved.hist = View<Real**>("tumbler::migrate::hist", std::max(1, moved.n_slots), std::size_t(slot_width - 1));
     if (rows && moved.n_slots > 0) {
       const auto gid_out = moved.nbr_gid;
       const auto hist_out = moved.hist;
@@ -298,14 +292,14 @@ class DeviceMigration {
           const int from = old_off(stayer(i));
           for (int s = 0; s < e - b; ++s) {
             gid_out(b + s) = gid_in(from + s);
-            for (int d = 0; d < 3; ++d) hist_out(b + s, d) = hist_in(from + s, d);
+            for (int d = 0; d + 1 < slot_width; ++d) hist_out(b + s, d) = hist_in(from + s, d);
           }
         } else {
           const int from = b - new_off(n_stay);
           for (int s = 0; s < e - b; ++s) {
-            const double* h = &slots(std::size_t(from + s) * kSlotWidth);
+            const double* h = &slots(std::size_t(from + s) * slot_width);
             gid_out(b + s) = GlobalId(h[0]);
-            for (int d = 0; d < 3; ++d) hist_out(b + s, d) = Real(h[1 + d]);
+            for (int d = 0; d + 1 < slot_width; ++d) hist_out(b + s, d) = Real(h[1 + d]);
           }
         }
       });

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <type_traits>
 
 #include "h5.hpp"
 
@@ -27,8 +28,7 @@ struct Fnv {
 std::uint64_t checksum(const StateSnapshot& s) {
   Fnv f;
   const auto& p = s.particles;
-  f.add(p.x); f.add(p.v); f.add(p.w); f.add(p.radius); f.add(p.mass); f.add(p.species); f.add(p.gid);
-  f.add(s.f); f.add(s.t); f.add(s.x_build); f.add(s.hist_cyl); f.add(s.hist_end_lo); f.add(s.hist_end_hi);
+  StateSnapshot::for_each_field(s, [&](const auto& values, const char*, int, bool) { f.add(values); });
   f.add(s.list_offsets); f.add(s.list_gid); f.add(s.list_hist);
   f.add(std::vector<long>{s.step, s.n_rebuilds});
   f.add(std::vector<double>{s.wall_angle});
@@ -84,23 +84,17 @@ std::string write_checkpoint(const std::string& dir, const Checkpoint& c, int ke
     const std::size_t n = p.size();
     std::vector<int> counts(n);
     for (std::size_t i = 0; i < n; ++i) counts[i] = s.list_offsets[i + 1] - s.list_offsets[i];
-    auto pad3 = [&](const std::vector<double>& v) { return v.empty() ? std::vector<double>(3 * n, 0.0) : v; };
-    h5::write_distributed(f, "x", p.x, 3, comm);
-    h5::write_distributed(f, "v", p.v, 3, comm);
-    h5::write_distributed(f, "w", p.w, 3, comm);
-    h5::write_distributed(f, "radius", p.radius, 1, comm);
-    h5::write_distributed(f, "mass", p.mass, 1, comm);
-    h5::write_distributed(f, "species", p.species, 1, comm);
-    h5::write_distributed(f, "gid", p.gid, 1, comm);
-    h5::write_distributed(f, "f", s.f, 3, comm);
-    h5::write_distributed(f, "t", s.t, 3, comm);
-    h5::write_distributed(f, "x_build", s.x_build, 3, comm);
-    h5::write_distributed(f, "hist_cyl", pad3(s.hist_cyl), 3, comm);
-    h5::write_distributed(f, "hist_end_lo", pad3(s.hist_end_lo), 3, comm);
-    h5::write_distributed(f, "hist_end_hi", pad3(s.hist_end_hi), 3, comm);
+    // every per-particle array (one the scene lacks as zeros, so that every
+    // rank writes every dataset); the histories only with a history
+    StateSnapshot::for_each_field(s, [&](const auto& values, const char* name, int width, bool) {
+      using T = typename std::decay_t<decltype(values)>::value_type;
+      if (width == 0) return;
+      h5::write_distributed(f, name, values.empty() ? std::vector<T>(std::size_t(width) * n, T(0)) : values,
+                            hsize_t(width), comm);
+    });
     h5::write_distributed(f, "list_count", counts, 1, comm);
     h5::write_distributed(f, "list_gid", s.list_gid, 1, comm);
-    h5::write_distributed(f, "list_hist", s.list_hist, 3, comm);
+    if (s.history_width > 0) h5::write_distributed(f, "list_hist", s.list_hist, hsize_t(s.history_width), comm);
     // one integrity record per writer: its sizes and the checksum of its part
     h5::write_distributed(f, "part_particles", std::vector<std::int64_t>{std::int64_t(n)}, 1, comm);
     h5::write_distributed(f, "part_slots", std::vector<std::int64_t>{std::int64_t(s.list_gid.size())}, 1, comm);
@@ -120,6 +114,7 @@ std::string write_checkpoint(const std::string& dir, const Checkpoint& c, int ke
     h5::set_attr(f, "n_rebuilds", std::int64_t(s.n_rebuilds));
     h5::set_attr(f, "wall_angle", s.wall_angle);
     h5::set_attr(f, "end_walls", std::int64_t(s.hist_end_lo.empty() ? 0 : 1));
+    h5::set_attr(f, "history_width", std::int64_t(s.history_width));
     h5::set_attr(f, "complete", std::int64_t(1));
     H5Fflush(f, H5F_SCOPE_GLOBAL);
   }
@@ -143,16 +138,20 @@ Checkpoint read_checkpoint(const std::string& path) {
     if (H5Aexists(f, "complete") <= 0) throw CheckpointError(path + ": incomplete checkpoint (no 'complete' mark)");
     auto& s = c.state;
     auto& p = s.particles;
-    p.x = h5::read_doubles(f, "x"); p.v = h5::read_doubles(f, "v"); p.w = h5::read_doubles(f, "w");
-    p.radius = h5::read_doubles(f, "radius"); p.mass = h5::read_doubles(f, "mass");
-    p.species = h5::read_ints(f, "species"); p.gid = h5::read_int64s(f, "gid");
-    s.f = h5::read_doubles(f, "f"); s.t = h5::read_doubles(f, "t"); s.x_build = h5::read_doubles(f, "x_build");
-    s.hist_cyl = h5::read_doubles(f, "hist_cyl");
+    // files written before the width was stored hold 3 (the tangential history)
+    s.history_width = H5Aexists(f, "history_width") > 0 ? int(h5::get_attr_int(f, "history_width")) : 3;
     const bool end_walls = h5::get_attr_int(f, "end_walls") != 0;
-    if (end_walls) { s.hist_end_lo = h5::read_doubles(f, "hist_end_lo"); s.hist_end_hi = h5::read_doubles(f, "hist_end_hi"); }
+    StateSnapshot::for_each_field(s, [&](auto& values, const char* name, int, bool) {
+      using T = typename std::decay_t<decltype(values)>::value_type;
+      const std::string field = name;
+      if (!h5::exists(f, field) || (!end_walls && field.rfind("hist_end_", 0) == 0)) return;
+      if constexpr (std::is_same_v<T, int>) values = h5::read_ints(f, field);
+      else if constexpr (std::is_same_v<T, std::int64_t>) values = h5::read_int64s(f, field);
+      else values = h5::read_doubles(f, field);
+    });
     const std::vector<int> counts = h5::read_ints(f, "list_count");
     s.list_gid = h5::read_int64s(f, "list_gid");
-    s.list_hist = h5::read_doubles(f, "list_hist");
+    if (h5::exists(f, "list_hist")) s.list_hist = h5::read_doubles(f, "list_hist");
     s.step = long(h5::get_attr_int(f, "step"));
     s.n_rebuilds = long(h5::get_attr_int(f, "n_rebuilds"));
     s.wall_angle = h5::get_attr_double(f, "wall_angle");
@@ -175,8 +174,11 @@ Checkpoint read_checkpoint(const std::string& path) {
         throw CheckpointError(path + ": checksum mismatch in the field sums (the file is corrupt)");
     }
     const std::size_t n = p.radius.size();
-    if (p.x.size() != 3 * n || counts.size() != n || s.list_hist.size() != 3 * s.list_gid.size())
-      throw CheckpointError(path + ": inconsistent array sizes (the file is corrupt)");
+    bool sizes_agree = counts.size() == n && s.list_hist.size() == std::size_t(s.history_width) * s.list_gid.size();
+    StateSnapshot::for_each_field(s, [&](const auto& values, const char*, int width, bool) {
+      sizes_agree = sizes_agree && (values.empty() || values.size() == std::size_t(width) * n);
+    });
+    if (!sizes_agree || p.x.size() != 3 * n) throw CheckpointError(path + ": inconsistent array sizes (the file is corrupt)");
     s.list_offsets.assign(1, 0);
     for (int k : counts) s.list_offsets.push_back(s.list_offsets.back() + k);
     if (std::size_t(s.list_offsets.back()) != s.list_gid.size())
@@ -190,20 +192,23 @@ Checkpoint read_checkpoint(const std::string& path) {
       if (i0 + ni > n || k0 + nk > s.list_gid.size()) throw CheckpointError(path + ": part sizes do not fit (corrupt)");
       StateSnapshot q;
       q.step = s.step; q.n_rebuilds = s.n_rebuilds; q.wall_angle = s.wall_angle;
-      auto sl = [&](const std::vector<double>& v, std::size_t a, std::size_t len, int w) {
-        return v.empty() ? std::vector<double>() : std::vector<double>(v.begin() + w * a, v.begin() + w * (a + len));
+      q.history_width = s.history_width;
+      const auto sl = [](const auto& v, std::size_t a, std::size_t len, int w) {
+        using V = std::decay_t<decltype(v)>;
+        return v.empty() ? V() : V(v.begin() + w * a, v.begin() + w * (a + len));
       };
-      q.particles.x = sl(p.x, i0, ni, 3); q.particles.v = sl(p.v, i0, ni, 3); q.particles.w = sl(p.w, i0, ni, 3);
-      q.particles.radius = sl(p.radius, i0, ni, 1); q.particles.mass = sl(p.mass, i0, ni, 1);
-      q.particles.species.assign(p.species.begin() + i0, p.species.begin() + i0 + ni);
-      q.particles.gid.assign(p.gid.begin() + i0, p.gid.begin() + i0 + ni);
-      q.f = sl(s.f, i0, ni, 3); q.t = sl(s.t, i0, ni, 3); q.x_build = sl(s.x_build, i0, ni, 3);
-      q.hist_cyl = sl(s.hist_cyl, i0, ni, 3);
-      q.hist_end_lo = sl(s.hist_end_lo, i0, ni, 3); q.hist_end_hi = sl(s.hist_end_hi, i0, ni, 3);
+      // the part's arrays, matched to the whole's by their place in the one list
+      std::size_t field = 0;
+      std::vector<const void*> whole;
+      StateSnapshot::for_each_field(s, [&](const auto& values, const char*, int, bool) { whole.push_back(&values); });
+      StateSnapshot::for_each_field(q, [&](auto& values, const char*, int width, bool) {
+        const auto& from = *static_cast<const std::decay_t<decltype(values)>*>(whole[field++]);
+        values = sl(from, i0, ni, width);
+      });
       q.list_offsets.assign(1, 0);
       for (std::size_t i = i0; i < i0 + ni; ++i) q.list_offsets.push_back(q.list_offsets.back() + counts[i]);
       q.list_gid.assign(s.list_gid.begin() + k0, s.list_gid.begin() + k0 + nk);
-      q.list_hist = sl(s.list_hist, k0, nk, 3);
+      q.list_hist = sl(s.list_hist, k0, nk, s.history_width);
       if (std::int64_t(checksum(q)) != sums[part])
         throw CheckpointError(path + ": checksum mismatch in part " + std::to_string(part) + " (the file is corrupt)");
       i0 += ni;

@@ -46,7 +46,7 @@ const std::map<std::string, std::vector<KeySpec>>& schema() {
       {"species",
        {{"diameter", Kind::real, true, 1e-6, 1, nullptr, "nominal diameter (m)"},
         {"spread", Kind::real, false, 0, 0.5, nullptr, "relative half-width of the uniform size distribution"},
-        {"density", Kind::real, true, 1, 1e5, nullptr, "particle density (kg/m^3)"},
+        {"density", Kind::real, true, 1, 1e7, nullptr, "particle density (kg/m^3; up to 1e7 for the heavy bodies of benchmarks)"},
         {"volume_fraction", Kind::real, true, 1e-9, 1, nullptr, "share of the solid volume"}}},
       {"material",
        {{"youngs_modulus", Kind::real, true, 1e2, 1e13, nullptr, "Young's modulus E (Pa)"},
@@ -63,7 +63,7 @@ const std::map<std::string, std::vector<KeySpec>>& schema() {
         {"tangential", Kind::text, false, 0, 0, "history|none", "tangential model"},
         {"kt_ratio", Kind::real, false, 1e-3, 10, nullptr, "kt / kn (1 as LIGGGHTS; 2/7 option)"},
         {"tangential_damping", Kind::boolean, false, 0, 0, nullptr, "gamma_t = gamma_n (true) or 0"},
-        {"rolling", Kind::text, false, 0, 0, "none|cdt", "rolling resistance model (LIGGGHTS rolling_friction)"},
+        {"rolling", Kind::text, false, 0, 0, "none|cdt|epsd2", "rolling resistance model (LIGGGHTS rolling_friction)"},
         {"rolling_friction", Kind::real, false, 0, 1e3, nullptr, "particle-particle rolling friction mu_r"},
         {"wall_rolling_friction", Kind::real, false, 0, 1e3, nullptr, "particle-wall mu_r, default: rolling_friction"}}},
       {"gravity",
@@ -386,11 +386,12 @@ Scene build(toml::table& root, const std::string& file) {
   s.tangential = r.text("material", "tangential", "history") == "history";
   s.kt_ratio = r.real("material", "kt_ratio", 1.0);
   s.tangential_damping = r.boolean("material", "tangential_damping", true);
-  s.rolling = r.text("material", "rolling", "none") == "cdt" ? RollingModel::cdt : RollingModel::none;
+  const std::string rolling = r.text("material", "rolling", "none");
+  s.rolling = rolling == "cdt" ? RollingModel::cdt : rolling == "epsd2" ? RollingModel::epsd2 : RollingModel::none;
   if (s.rolling == RollingModel::none) {
     for (const char* key : {"rolling_friction", "wall_rolling_friction"})
       if (r.has(std::string("material.") + key))
-        r.fail(std::string("material.") + key, "needs a rolling resistance model: add material.rolling = \"cdt\", or "
+        r.fail(std::string("material.") + key, "needs a rolling resistance model: add material.rolling = \"cdt\" or \"epsd2\", or "
                                                "remove the key");
   } else {
     if (!r.has("material.rolling_friction"))

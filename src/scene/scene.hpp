@@ -18,7 +18,7 @@ enum class PairEvaluation { automatic, once, both };
 // material.law: the normal contact model (kernels/contact_law.hpp).
 enum class ContactLaw { hooke, hertz };
 // material.rolling: the rolling resistance (kernels/contact_law.hpp).
-enum class RollingModel { none, cdt };
+enum class RollingModel { none, cdt, epsd2 };
 
 struct SceneError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -55,7 +55,7 @@ struct Scene {
   bool tangential = true;      // tangential = "history" | "none"
   double kt_ratio = 1.0;       // kt / kn
   bool tangential_damping = true;
-  RollingModel rolling = RollingModel::none;   // rolling = "none" | "cdt"
+  RollingModel rolling = RollingModel::none;   // rolling = "none" | "cdt" | "epsd2"
   double rolling_friction = 0, wall_rolling_friction = 0;  // mu_r
 
   double gravity = 9.81, gravity_start = 0;   // along -z from gravity_start on

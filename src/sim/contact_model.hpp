@@ -35,8 +35,17 @@ void with_contact_model(const Scene& s, F&& f) {
     };
     if (!s.tangential) ends(std::false_type{}, NoRolling{});
     else if (s.rolling == RollingModel::cdt) ends(std::true_type{}, RollingCdt{});
+    else if (s.rolling == RollingModel::epsd2) ends(std::true_type{}, RollingEpsd2{});
     else ends(std::true_type{}, NoRolling{});
   });
+}
+
+// The scene's history per contact (ContactModel::history_width): what a
+// pair slot and a particle's wall contact carry.
+inline int history_width(const Scene& s) {
+  int width = 0;
+  with_contact_model(s, [&](auto model) { width = decltype(model)::history_width; });
+  return width;
 }
 
 }  // namespace tumbler

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "contact_model.hpp"
 #include "simulation.hpp"
 
 namespace tumbler {
@@ -37,20 +38,20 @@ MemoryEstimate estimate(const Scene& s, double n) {
   const double entries = n * growth * std::max(1.0, (1 + m.ghosts_per_particle) / growth);
   const double slots = growth * n * m.neighbors_per_particle, rows = growth * n;
   using List = NeighborList<Real, Space>;
-  m.particles = entries * double(Particles<Real, Space>::bytes_per_entry(!s.periodic));
+  m.particles = entries * double(Particles<Real, Space>::bytes_per_entry(!s.periodic, history_width(s)));
   const auto list_bytes = [&](double n_slots) {
     return n_slots * double(List::bytes_per_slot()) + rows * double(List::bytes_per_row());
   };
   const bool once = evaluates_pairs_once<Space>(s.pair_evaluation);
   const auto strategy_bytes = [&](double n_slots) {
-    return once ? n_slots * double(PairsOnce<Real, Space>::bytes_per_slot(s.tangential)) +
+    return once ? n_slots * double(PairsOnce<Real, Space>::bytes_per_slot(history_width(s))) +
                       rows * double(PairsOnce<Real, Space>::bytes_per_row())
-                : n_slots * double(PairsBoth<Real, Space>::bytes_per_slot(s.tangential));
+                : n_slots * double(PairsBoth<Real, Space>::bytes_per_slot(history_width(s)));
   };
   // the list, and at each rebuild the pair histories it carries from (at
   // most one per slot: a bound, since only the pairs with a history are kept)
   using Histories = PairHistories<Real, Space>;
-  const double histories = s.tangential ? slots * double(Histories::bytes_per_slot()) + rows * double(Histories::bytes_per_row()) : 0;
+  const double histories = s.tangential ? slots * double(Histories::bytes_per_slot(history_width(s))) + rows * double(Histories::bytes_per_row()) : 0;
   m.neighbor_lists = list_bytes(slots) + histories;
   m.pair_strategy = strategy_bytes(slots);
   const double restart_slots = growth * n * neighbors_in_packing(s, s.fill_packing, 2 * s.skin);

@@ -7,34 +7,52 @@
 #include <Kokkos_Timer.hpp>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numeric>
+#include <stdexcept>
 #include <utility>
 #include <sstream>
 
 namespace tumbler {
 namespace {
 
-template <class T, class Mem>
-void to_device(Kokkos::View<T*, Mem> dst, const std::vector<double>& src, std::size_t n) {
-  auto h = Kokkos::create_mirror_view(dst);
-  for (std::size_t i = 0; i < n; ++i) h(i) = T(src[i]);
-  Kokkos::deep_copy(dst, h);
+// Entry i, component d of a field (rank 1: d is 0).
+template <class V>
+KOKKOS_INLINE_FUNCTION auto& component(const V& v, std::size_t i, int d) {
+  if constexpr (V::rank == 1) return v(i);
+  else return v(i, d);
 }
-template <class T, class Mem>
-void to_device3(Kokkos::View<T* [3], Mem> dst, const std::vector<double>& src, std::size_t n) {
+
+// n entries of `width` values from the host into a device field.
+template <class V, class T>
+void field_to_device(const V& dst, const std::vector<T>& src, std::size_t n, int width) {
+  using Value = typename V::non_const_value_type;
   auto h = Kokkos::create_mirror_view(dst);
   for (std::size_t i = 0; i < n; ++i)
-    for (int d = 0; d < 3; ++d) h(i, d) = T(src[3 * i + d]);
+    for (int d = 0; d < width; ++d) component(h, i, d) = Value(src[std::size_t(width) * i + d]);
   Kokkos::deep_copy(dst, h);
 }
-template <class V>
-std::vector<double> to_host3(const V& v, int n) {
-  std::vector<double> out(3 * std::size_t(n));
+// The first n entries of a device field, `width` values each, on the host.
+template <class T, class V>
+std::vector<T> field_to_host(const V& v, std::size_t n, int width) {
+  std::vector<T> out(std::size_t(width) * n);
   if (v.extent(0) == 0) return out;
   auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
-  for (int i = 0; i < n; ++i)
-    for (int d = 0; d < 3; ++d) out[3 * std::size_t(i) + d] = double(h(i, d));
+  for (std::size_t i = 0; i < n; ++i)
+    for (int d = 0; d < width; ++d) out[std::size_t(width) * i + d] = T(component(h, i, d));
   return out;
+}
+template <class V>
+std::vector<double> to_host3(const V& v, int n) { return field_to_host<double>(v, std::size_t(n), 3); }
+
+// f(values) for the snapshot's array of the device field `name`.
+template <class Snapshot, class F>
+void with_snapshot_field(Snapshot& s, const char* name, F&& f) {
+  bool found = false;
+  StateSnapshot::for_each_field(s, [&](auto& values, const char* n, int, bool) {
+    if (std::strcmp(n, name) == 0) { f(values); found = true; }
+  });
+  if (!found) throw std::logic_error(std::string("StateSnapshot has no array for the particle field ") + name);
 }
 
 }  // namespace
@@ -75,55 +93,59 @@ Simulation<Real, ExecSpace>::Simulation(const Scene& scene, const StateSnapshot&
 
 template <class Real, class ExecSpace>
 PairHistories<Real, typename Simulation<Real, ExecSpace>::Space> Simulation<Real, ExecSpace>::load_snapshot(const StateSnapshot& s) {
-  upload(s.particles);
-  const int n = p_.n_local;
-  to_device3(p_.f, s.f, n);
-  to_device3(p_.t, s.t, n);
-  to_device3(p_.x_build, s.x_build, n);
-  if (scene_.tangential) to_device3(p_.hist_cyl, s.hist_cyl, n);
-  if (!scene_.periodic && scene_.tangential) {
-    to_device3(p_.hist_end_lo, s.hist_end_lo, n);
-    to_device3(p_.hist_end_hi, s.hist_end_hi, n);
-  }
+  const int width = history_width(scene_);
+  if (width > 0 && (!s.hist_cyl.empty() || !s.list_hist.empty()) && s.history_width != width)
+    throw std::runtime_error("the saved state holds contact histories of " + std::to_string(s.history_width) +
+                             " values, the scene's contact law needs " + std::to_string(width) +
+                             " (a state saved under another material.tangential or material.rolling)");
+  load_fields(s);
   step_ = s.step;
   wall_angle_ = s.wall_angle;
   n_rebuilds_ = s.n_rebuilds;
   // The saved pair histories, rows in saved order, for the first build.
   using Mem = typename Space::memory_space;
+  const int n = p_.n_local;
   PairHistories<Real, Space> saved;
   saved.n_rows = n;
   saved.n_slots = int(s.list_gid.size());
   saved.offsets = Kokkos::View<int*, Mem>("tumbler::saved::offsets", n + 1);
   saved.nbr_gid = Kokkos::View<GlobalId*, Mem>("tumbler::saved::gid", std::max<std::size_t>(1, s.list_gid.size()));
-  saved.hist = Kokkos::View<Real* [3], Mem>("tumbler::saved::hist", std::max<std::size_t>(1, s.list_gid.size()));
-  auto ho = Kokkos::create_mirror_view(saved.offsets);
-  for (int i = 0; i <= n; ++i) ho(i) = s.list_offsets.empty() ? 0 : s.list_offsets[i];
-  Kokkos::deep_copy(saved.offsets, ho);
-  auto hg = Kokkos::create_mirror_view(saved.nbr_gid);
-  for (std::size_t k = 0; k < s.list_gid.size(); ++k) hg(k) = s.list_gid[k];
-  Kokkos::deep_copy(saved.nbr_gid, hg);
-  if (!s.list_gid.empty()) to_device3(saved.hist, s.list_hist, s.list_gid.size());
+  saved.hist = Kokkos::View<Real**, Mem>("tumbler::saved::hist", std::max<std::size_t>(1, s.list_gid.size()),
+                                         std::size_t(width));
+  if (!s.list_offsets.empty()) field_to_device(saved.offsets, s.list_offsets, std::size_t(n) + 1, 1);
+  field_to_device(saved.nbr_gid, s.list_gid, s.list_gid.size(), 1);
+  if (width > 0) field_to_device(saved.hist, s.list_hist, s.list_gid.size(), width);
   return saved;
 }
 
 template <class Real, class ExecSpace>
 void Simulation<Real, ExecSpace>::upload(const HostParticles& hp) {
-  const int n = int(hp.size());
-  p_.n_local = n;
+  StateSnapshot s;
+  s.particles = hp;
+  load_fields(s);
+}
+
+// Every carried field from the snapshot's array of the same name (a field
+// the snapshot leaves empty starts at zero), images at 0.
+template <class Real, class ExecSpace>
+void Simulation<Real, ExecSpace>::load_fields(const StateSnapshot& s) {
+  const std::size_t n = s.particles.size();
+  p_.n_local = int(n);
   p_.n_ghost = 0;
-  p_.reserve(n + n / 4 + 64, !scene_.periodic);
-  to_device3(p_.x, hp.x, n);
-  to_device3(p_.v, hp.v, n);
-  to_device3(p_.w, hp.w, n);
-  to_device(p_.radius, hp.radius, n);
-  to_device(p_.mass, hp.mass, n);
-  auto hs = Kokkos::create_mirror_view(p_.species);
-  auto hg = Kokkos::create_mirror_view(p_.gid);
-  auto hi = Kokkos::create_mirror_view(p_.image);
-  for (int i = 0; i < n; ++i) { hs(i) = hp.species[i]; hg(i) = hp.gid[i]; hi(i) = 0; }
-  Kokkos::deep_copy(p_.species, hs);
-  Kokkos::deep_copy(p_.gid, hg);
-  Kokkos::deep_copy(p_.image, hi);
+  p_.history_width = history_width(scene_);
+  p_.reserve(int(n + n / 4 + 64), !scene_.periodic);
+  Particles<Real, Space>::for_each_field(p_, !scene_.periodic, [&](auto& view, const char* name, FieldRole role, int width) {
+    if (role == FieldRole::Image) Kokkos::deep_copy(view, 0);
+    if (!carried(role)) return;
+    with_snapshot_field(s, name, [&](const auto& values) {
+      if (values.empty()) return;
+      if (values.size() != n * std::size_t(width))
+        throw std::runtime_error(std::string("the saved state's ") + name + " holds " + std::to_string(values.size()) +
+                                 " values, not " + std::to_string(width) + " for each of " + std::to_string(n) +
+                                 " particles");
+      field_to_device(view, values, n, width);
+    });
+  });
 
   params_.table = make_contact_table<Real>(scene_);
   params_.dt = Real(scene_.dt);
@@ -184,11 +206,11 @@ void Simulation<Real, ExecSpace>::rebuild(const RebuildOptions& how, PairHistori
   });
   timed("rebuild::bin", [&] { bin_particles(space, grid, length, p_, p_.n_total(), bins_); });
   timed("rebuild::neighbor", [&] {
-    build_neighbor_list(space, NeighborSearch<Real, Space>{grid, bins_, length, build_skin}, p_, list_);
+    build_neighbor_list(space, one_grid_search(grid, bins_, length, build_skin), p_, list_);
     with_normal_model(scene_, [&](auto normal) {
       using Normal = decltype(normal);
       prepare_pairs<Normal>(space, params_.table, p_, list_,
-                            HistoryCarry<Real, Space>{histories, old_row_, scene_.tangential}, pairs_);
+                            HistoryCarry<Real, Space>{histories, old_row_, p_.history_width}, pairs_);
       set_wall_stiffness<Normal>(space, params_.table, p_);
     });
   });
@@ -328,33 +350,22 @@ StateSnapshot Simulation<Real, ExecSpace>::snapshot() const {
   s.step = step_;
   s.wall_angle = wall_angle_;
   s.n_rebuilds = n_rebuilds_;
+  s.history_width = p_.history_width;
   const int n = p_.n_local;
-  auto& hp = s.particles;
-  hp.x = to_host3(p_.x, n);
-  hp.v = to_host3(p_.v, n);
-  hp.w = to_host3(p_.w, n);
-  auto r = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p_.radius);
-  auto m = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p_.mass);
-  auto sp = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p_.species);
-  auto g = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p_.gid);
-  for (int i = 0; i < n; ++i) {
-    hp.radius.push_back(r(i)); hp.mass.push_back(m(i)); hp.species.push_back(sp(i)); hp.gid.push_back(g(i));
-  }
-  s.f = to_host3(p_.f, n);
-  s.t = to_host3(p_.t, n);
-  s.x_build = to_host3(p_.x_build, n);
-  s.hist_cyl = to_host3(p_.hist_cyl, n);
-  if (!scene_.periodic) { s.hist_end_lo = to_host3(p_.hist_end_lo, n); s.hist_end_hi = to_host3(p_.hist_end_hi, n); }
+  Particles<Real, Space>::for_each_field(p_, !scene_.periodic, [&](const auto& view, const char* name, FieldRole role, int width) {
+    if (!carried(role)) return;
+    with_snapshot_field(s, name, [&](auto& values) {
+      values = field_to_host<typename std::decay_t<decltype(values)>::value_type>(view, std::size_t(n), width);
+    });
+  });
   const PairHistories<Real, Space> h = pair_histories();
   if (!scene_.tangential || h.n_rows == 0) {  // none, or no list yet
     s.list_offsets.assign(std::size_t(n) + 1, 0);
     return s;
   }
-  auto off = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), h.offsets);
-  s.list_offsets.assign(off.data(), off.data() + n + 1);
-  auto gid = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), h.nbr_gid);
-  s.list_gid.assign(gid.data(), gid.data() + h.n_slots);
-  s.list_hist = to_host3(h.hist, h.n_slots);
+  s.list_offsets = field_to_host<int>(h.offsets, std::size_t(n) + 1, 1);
+  s.list_gid = field_to_host<std::int64_t>(h.nbr_gid, std::size_t(h.n_slots), 1);
+  s.list_hist = field_to_host<double>(h.hist, std::size_t(h.n_slots), h.width());
   return s;
 }
 

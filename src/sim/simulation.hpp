@@ -114,6 +114,7 @@ class Simulation {
 
  private:
   void upload(const HostParticles& hp);
+  void load_fields(const StateSnapshot& s);  // every carried particle field
   PairHistories<Real, Space> load_snapshot(const StateSnapshot& s);  // the state; returns its pair histories
   bool needs_rebalance() const;                 // collective
   // `histories`: a checkpoint's pair histories for a restart's first build

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <numeric>
 #include <stdexcept>
 #include <unordered_map>
@@ -36,27 +37,30 @@ StateSnapshot extend_periodic(const StateSnapshot& s, double length, int copies)
   out.step = s.step;
   out.wall_angle = s.wall_angle;
   out.n_rebuilds = s.n_rebuilds;
-  auto& p = out.particles;
+  out.history_width = s.history_width;
   const bool has_list = s.list_offsets.size() == n + 1;
   out.list_offsets.assign(1, 0);
-  std::vector<std::pair<std::int64_t, std::array<double, 3>>> row;
+  const int h = s.history_width;
+  std::vector<std::pair<std::int64_t, std::vector<double>>> row;
   for (int c = 0; c < copies; ++c) {
     const double shift = c * length;
-    for (std::size_t i = 0; i < n; ++i) {
-      for (int d = 0; d < 3; ++d) p.x.push_back(in.x[3 * i + d] + (d == 0 ? shift : 0.0));
-      for (int d = 0; d < 3; ++d) out.x_build.push_back(s.x_build[3 * i + d] + (d == 0 ? shift : 0.0));
-      p.gid.push_back(c * N + rank[i]);
-    }
-    append_copy(p.v, in.v);
-    append_copy(p.w, in.w);
-    append_copy(p.radius, in.radius);
-    append_copy(p.mass, in.mass);
-    append_copy(p.species, in.species);
-    append_copy(out.f, s.f);
-    append_copy(out.t, s.t);
-    append_copy(out.hist_cyl, s.hist_cyl);
-    append_copy(out.hist_end_lo, s.hist_end_lo);
-    append_copy(out.hist_end_hi, s.hist_end_hi);
+    // every per-particle array copied (StateSnapshot::for_each_field), the
+    // positions shifted along the axis, the ids renumbered
+    std::vector<const void*> from;
+    StateSnapshot::for_each_field(s, [&](const auto& values, const char*, int, bool) { from.push_back(&values); });
+    std::size_t field = 0;
+    StateSnapshot::for_each_field(out, [&](auto& values, const char* name, int width, bool axial) {
+      using V = std::decay_t<decltype(values)>;
+      const V& in_values = *static_cast<const V*>(from[field++]);
+      if (std::strcmp(name, "gid") == 0) {
+        for (std::size_t i = 0; i < n; ++i) values.push_back(c * N + rank[i]);
+      } else if (axial) {
+        for (std::size_t i = 0; i < n; ++i)
+          for (int d = 0; d < width; ++d) values.push_back(in_values[std::size_t(width) * i + d] + (d == 0 ? shift : 0.0));
+      } else {
+        append_copy(values, in_values);
+      }
+    });
     for (std::size_t i = 0; i < n; ++i) {
       row.clear();
       if (has_list) {
@@ -70,15 +74,17 @@ StateSnapshot extend_periodic(const StateSnapshot& s, double length, int copies)
           const long cj = ((long(c) - image) % copies + copies) % copies;
           const std::int64_t gi = c * N + rank[i], gj = cj * N + rank[j];
           const bool flip = (in.gid[i] < in.gid[j]) != (gi < gj);
-          std::array<double, 3> h{};
-          for (int d = 0; d < 3; ++d) h[d] = flip ? -s.list_hist[3 * k + d] : s.list_hist[3 * k + d];
-          row.push_back({gj, h});
+          // a history is kept in the canonical orientation (lower gid first):
+          // a pair whose order turns changes the sign of every component
+          std::vector<double> values(static_cast<std::size_t>(h));
+          for (int d = 0; d < h; ++d) values[d] = flip ? -s.list_hist[std::size_t(h) * k + d] : s.list_hist[std::size_t(h) * k + d];
+          row.push_back({gj, std::move(values)});
         }
       }
       std::sort(row.begin(), row.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-      for (const auto& [g, h] : row) {
+      for (const auto& [g, values] : row) {
         out.list_gid.push_back(g);
-        out.list_hist.insert(out.list_hist.end(), h.begin(), h.end());
+        out.list_hist.insert(out.list_hist.end(), values.begin(), values.end());
       }
       out.list_offsets.push_back(int(out.list_gid.size()));
     }

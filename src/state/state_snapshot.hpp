@@ -14,11 +14,30 @@ struct StateSnapshot {
   long step = 0;
   double wall_angle = 0;
   long n_rebuilds = 0;
+  int history_width = 3;            // a contact's history: per pair slot, per particle and wall
   HostParticles particles;          // owned, in index order
-  std::vector<double> f, t, x_build, hist_cyl, hist_end_lo, hist_end_hi;  // 3 per particle
-  std::vector<int> list_offsets;    // CSR rows of the contact history
+  std::vector<double> f, t, x_build;                  // 3 per particle
+  std::vector<double> hist_cyl, hist_end_lo, hist_end_hi;  // history_width per particle (empty: none)
+  std::vector<int> list_offsets;    // CSR rows of the pair histories
   std::vector<std::int64_t> list_gid;
-  std::vector<double> list_hist;    // 3 per slot
+  std::vector<double> list_hist;    // history_width per slot
+
+  // Every per-particle array: visit(values, name, width, axial), axial for
+  // the positions (which extend shifts along the axis). The names and order
+  // are those of the carried fields of Particles::for_each_field, the one
+  // declaration of a particle's fields (tests/test_io.cpp checks that they
+  // agree); an empty array is a field the scene does not have.
+  template <class Self, class F>
+  static void for_each_field(Self& s, F&& visit) {
+    auto& p = s.particles;
+    visit(p.x, "x", 3, true); visit(p.v, "v", 3, false); visit(p.w, "w", 3, false);
+    visit(p.radius, "radius", 1, false); visit(p.mass, "mass", 1, false);
+    visit(p.species, "species", 1, false); visit(p.gid, "gid", 1, false);
+    visit(s.f, "f", 3, false); visit(s.t, "t", 3, false); visit(s.x_build, "x_build", 3, true);
+    visit(s.hist_cyl, "hist_cyl", s.history_width, false);
+    visit(s.hist_end_lo, "hist_end_lo", s.history_width, false);
+    visit(s.hist_end_hi, "hist_end_hi", s.history_width, false);
+  }
 };
 
 }  // namespace tumbler

@@ -1,5 +1,5 @@
 # tumbler extend: a 3x longer periodic bed from a run, continued with
-# --restart on one rank and on two (and a Hertz + cdt bed); bad arguments refused with exit 2 and a
+# --restart on one rank and on two (and a Hertz + epsd2 bed); bad arguments refused with exit 2 and a
 # message naming the flag or file.
 source "$(dirname "$0")/common.sh"
 "$TUMBLER" run "$SCENE" --max-steps 2000 --out short > short.log 2>&1 || fail "short run: $(tail -3 short.log)"
@@ -18,8 +18,8 @@ MPIRUN=${MPIRUN:-mpirun --oversubscribe $([ "$(id -u)" = 0 ] && echo --allow-run
 "$TUMBLER" extend short --copies 2 --out long2 > /dev/null 2>&1 || fail "extend x2"
 OMP_NUM_THREADS=1 $MPIRUN -np 2 "$TUMBLER" run --restart long2 --max-steps 30 > np2.log 2>&1 || fail "np 2: $(tail -5 np2.log)"
 grep -q "done: 30 steps of 2120 particles" np2.log || fail "np 2: $(tail -3 np2.log)"
-# a Hertz + cdt bed extends and continues under its own law
-"$TUMBLER" run "$SCENE" --set material.law=hertz --set material.rolling=cdt --set material.rolling_friction=0.2 \
+# a Hertz + epsd2 bed (6 history values per contact) extends and continues under its own law
+"$TUMBLER" run "$SCENE" --set material.law=hertz --set material.rolling=epsd2 --set material.rolling_friction=0.2 \
   --max-steps 2000 --out hshort > hshort.log 2>&1 || fail "Hertz run: $(tail -3 hshort.log)"
 "$TUMBLER" extend hshort --copies 2 --out hlong > hext.log 2>&1 || fail "extend of the Hertz bed: $(cat hext.log)"
 "$TUMBLER" run --restart hlong --max-steps 30 > hlong.log 2>&1 || fail "restart of the extended Hertz bed: $(tail -3 hlong.log)"
@@ -29,7 +29,7 @@ import h5py, tomllib
 f = h5py.File("hlong/tumbler.h5", "r")
 text = f.attrs["scene_toml"]
 scene = tomllib.loads(text if isinstance(text, str) else text.decode())
-assert scene["material"]["law"] == "hertz" and scene["material"]["rolling"] == "cdt", scene["material"]
+assert scene["material"]["law"] == "hertz" and scene["material"]["rolling"] == "epsd2", scene["material"]
 PY
 
 expect_refusal() {  # expected text, then the command

@@ -20,9 +20,10 @@ $MPIRUN -np 2 "$TUMBLER" run "$SCENE" --out split --max-steps 5000 > split1.log 
 $MPIRUN -np 3 "$TUMBLER" run --restart split > split2.log 2>&1 || { cat split2.log; fail "3-rank restart"; }
 grep -q "restarted at step 5000" split2.log || fail "3-rank restart did not continue at step 5000"
 same_final_state np1 split
-# the Hertz law on 2 ranks (histories migrating with their particles) against 1
-"$TUMBLER" run "$SCENE" --set material.law=hertz --out hertz1 > hertz1.log
-$MPIRUN -np 2 "$TUMBLER" run "$SCENE" --set material.law=hertz --out hertz2 > hertz2.log 2>&1 || { cat hertz2.log; fail "np 2 Hertz run"; }
+# the Hertz law with epsd2 rolling on 2 ranks (histories of 6 values migrating with their
+# particles) against 1
+"$TUMBLER" run "$SCENE" --set material.law=hertz --set material.rolling=epsd2 --set material.rolling_friction=0.2 --out hertz1 > hertz1.log
+$MPIRUN -np 2 "$TUMBLER" run "$SCENE" --set material.law=hertz --set material.rolling=epsd2 --set material.rolling_friction=0.2 --out hertz2 > hertz2.log 2>&1 || { cat hertz2.log; fail "np 2 Hertz run"; }
 same_final_state hertz1 hertz2
 # more ranks than slabs wider than the interaction range: a clear error
 rc=0; $MPIRUN -np 6 "$TUMBLER" run "$SCENE" --out six > six.log 2>&1 || rc=$?
