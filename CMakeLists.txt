@@ -109,6 +109,13 @@ add_library(tumbler_kernel_timer MODULE perf/kernel_timer.cpp)
 target_compile_options(tumbler_kernel_timer PRIVATE ${TUMBLER_WARNINGS})
 set_target_properties(tumbler_kernel_timer PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
+# A step's launches, fences, deep copies, allocations and host round trips,
+# steady and rebuild steps apart (perf/kokkos_counts.cpp):
+# KOKKOS_PROFILE_LIBRARY=build/libtumbler_kokkos_counts.so build/tumbler run ...
+add_library(tumbler_kokkos_counts MODULE perf/kokkos_counts.cpp)
+target_compile_options(tumbler_kokkos_counts PRIVATE ${TUMBLER_WARNINGS})
+set_target_properties(tumbler_kokkos_counts PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
 # Experiments behind the measurements in docs/performance.md (not part of the
 # product; their results stay in perf/results): -DTUMBLER_BUILD_EXPERIMENTS=ON
 option(TUMBLER_BUILD_EXPERIMENTS "build perf/pair_model.cpp and perf/launch_cost.cpp" OFF)

@@ -37,6 +37,25 @@ std::vector<double> to_host3(const V& v, int n) {
   return out;
 }
 
+// A Kokkos profile region for the extent of a scope, when a tool is loaded:
+// "tumbler::run_steps", "tumbler::step" and "tumbler::rebuild" let a tool
+// tell a step's work from the rest, and a rebuild step from a steady one
+// (perf/kokkos_counts.cpp). Without a tool, one test of a flag.
+class ProfileRegion {
+ public:
+  explicit ProfileRegion(const char* name) : on_(Kokkos::Profiling::profileLibraryLoaded()) {
+    if (on_) Kokkos::Profiling::pushRegion(name);
+  }
+  ~ProfileRegion() {
+    if (on_) Kokkos::Profiling::popRegion();
+  }
+  ProfileRegion(const ProfileRegion&) = delete;
+  ProfileRegion& operator=(const ProfileRegion&) = delete;
+
+ private:
+  bool on_;
+};
+
 }  // namespace
 
 template <class Real, class ExecSpace>
@@ -133,6 +152,7 @@ void Simulation<Real, ExecSpace>::upload(const HostParticles& hp) {
 
 template <class Real, class ExecSpace>
 void Simulation<Real, ExecSpace>::rebuild(const RebuildOptions& how, PairHistories<Real, Space> histories) {
+  const ProfileRegion region("tumbler::rebuild");
   const Real build_skin = Real(how.skin);
   const Space space;
   const Real length = Real(scene_.length);
@@ -213,7 +233,9 @@ void Simulation<Real, ExecSpace>::compute_forces_now() {
 // kicks); the last step's is applied before returning.
 template <class Real, class ExecSpace>
 void Simulation<Real, ExecSpace>::run_steps(long n) {
+  const ProfileRegion stretch("tumbler::run_steps");
   for (long k = 0; k < n; ++k) {
+    const ProfileRegion region("tumbler::step");
     const bool moved_half_skin = kick_and_drift(k > 0);
     update_neighbors(moved_half_skin);
     wall_angle_ += omega_at(time()) * scene_.dt;  // rotation over this step
