@@ -137,3 +137,27 @@ TEST_CASE("a state's host arrays are the carried particle fields, in order", "[i
     CHECK(device == host);
   }
 }
+
+// A saved state under a law that keeps another number of history values:
+// each contact keeps its first ones (the tangential history), the rest zero.
+TEST_CASE("a saved state takes another history width: the first values kept, the rest zero", "[io]") {
+  StateSnapshot s;
+  s.particles.radius = {1, 1};
+  s.history_width = 3;
+  s.hist_cyl = {1, 2, 3, 4, 5, 6};
+  s.list_offsets = {0, 1, 1};
+  s.list_gid = {7};
+  s.list_hist = {-1, -2, -3};
+  const StateSnapshot wide = with_history_width(s, 6);
+  CHECK(wide.history_width == 6);
+  CHECK(wide.hist_cyl == std::vector<double>{1, 2, 3, 0, 0, 0, 4, 5, 6, 0, 0, 0});
+  CHECK(wide.list_hist == std::vector<double>{-1, -2, -3, 0, 0, 0});
+  CHECK(wide.list_gid == s.list_gid);
+  const StateSnapshot back = with_history_width(wide, 3);
+  CHECK(back.hist_cyl == s.hist_cyl);
+  CHECK(back.list_hist == s.list_hist);
+  const StateSnapshot none = with_history_width(s, 0);
+  CHECK(none.hist_cyl.empty());
+  CHECK(none.list_gid.empty());
+  CHECK(none.list_offsets == std::vector<int>{0, 0, 0});
+}

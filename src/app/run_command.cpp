@@ -27,6 +27,7 @@
 #include "../io/run_output.hpp"
 #include "../scene/contact_params.hpp"
 #include "../comm/slabs.hpp"
+#include "../sim/contact_model.hpp"
 #include "../sim/memory_estimate.hpp"
 #include "progress.hpp"
 
@@ -558,6 +559,11 @@ int run_command(const RunOptions& opt) {
   const double n_expected = restarting ? double(restart.state.particles.size())
                                        : !opt.from.empty() ? double(from_state.particles.size()) : expected_particle_count(scene);
   if (is_root()) print_header(scene, c, n_expected);
+  const StateSnapshot* saved_state = restarting ? &restart.state : !opt.from.empty() ? &from_state : nullptr;
+  if (saved_state && is_root() && saved_state->history_width != history_width(scene))
+    std::printf("note: the saved contact histories hold %d values per contact, this scene's law %d: each keeps its "
+                "first %d (the tangential history), the rest start at zero\n",
+                saved_state->history_width, history_width(scene), std::min(saved_state->history_width, history_width(scene)));
   check_resources(scene, n_expected);
   check_time_step(scene, c);
   {  // an output path that cannot be made (under a regular file, too long) is bad input, said before any work

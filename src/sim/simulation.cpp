@@ -113,10 +113,7 @@ Simulation<Real, ExecSpace>::Simulation(const Scene& scene, const StateSnapshot&
 template <class Real, class ExecSpace>
 PairHistories<Real, typename Simulation<Real, ExecSpace>::Space> Simulation<Real, ExecSpace>::load_snapshot(const StateSnapshot& s) {
   const int width = history_width(scene_);
-  if (width > 0 && (!s.hist_cyl.empty() || !s.list_hist.empty()) && s.history_width != width)
-    throw std::runtime_error("the saved state holds contact histories of " + std::to_string(s.history_width) +
-                             " values, the scene's contact law needs " + std::to_string(width) +
-                             " (a state saved under another material.tangential or material.rolling)");
+  if (s.history_width != width) return load_snapshot(with_history_width(s, width));
   load_fields(s);
   step_ = s.step;
   wall_angle_ = s.wall_angle;

@@ -1,6 +1,7 @@
 // The full state of a run in host memory (double precision for any Real):
 // what checkpoints store, what migrates between ranks.
 #pragma once
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -39,5 +40,33 @@ struct StateSnapshot {
     visit(s.hist_end_hi, "hist_end_hi", s.history_width, false);
   }
 };
+
+// The state with `width` history values per contact, for a scene whose law
+// keeps another number than the one saved (a bed settled under Hooke run on
+// with epsd2 rolling, say): each contact keeps its first values (the
+// tangential history comes first in every law), the rest start at zero.
+inline StateSnapshot with_history_width(StateSnapshot s, int width) {
+  const int old = s.history_width;
+  if (old == width) return s;
+  const auto resize = [&](std::vector<double>& values) {
+    if (values.empty() || old == 0) { values.clear(); return; }
+    const std::size_t n = values.size() / std::size_t(old);
+    std::vector<double> out(n * std::size_t(width), 0.0);
+    for (std::size_t i = 0; i < n; ++i)
+      for (int d = 0; d < std::min(old, width); ++d) out[i * std::size_t(width) + d] = values[i * std::size_t(old) + d];
+    values.swap(out);
+  };
+  for (auto* v : {&s.hist_cyl, &s.hist_end_lo, &s.hist_end_hi, &s.list_hist}) resize(*v);
+  if (width == 0) {  // no history at all: no pair keeps one
+    s.list_gid.clear();
+    s.list_offsets.assign(s.particles.size() + 1, 0);
+  } else if (old == 0) {  // none was saved: every pair starts at zero
+    s.list_gid.clear();
+    s.list_hist.clear();
+    s.list_offsets.assign(s.particles.size() + 1, 0);
+  }
+  s.history_width = width;
+  return s;
+}
 
 }  // namespace tumbler

@@ -31,6 +31,14 @@ text = f.attrs["scene_toml"]
 scene = tomllib.loads(text if isinstance(text, str) else text.decode())
 assert scene["material"]["law"] == "hertz" and scene["material"]["rolling"] == "epsd2", scene["material"]
 PY
+# a Hooke bed (3 history values per contact) run on with epsd2 (6), and the
+# Hertz + epsd2 bed back under Hooke: the tangential part carries over
+"$TUMBLER" run "$SCENE" --from short --set material.rolling=epsd2 --set material.rolling_friction=0.2 --max-steps 30 \
+  --out widen > widen.log 2>&1 || fail "Hooke bed under epsd2: $(tail -3 widen.log)"
+grep -q "note: the saved contact histories hold 3 values per contact, this scene's law 6" widen.log || fail "no note: $(head -20 widen.log)"
+grep -q "done: 30 steps of 1060 particles" widen.log || fail "$(tail -3 widen.log)"
+"$TUMBLER" run "$SCENE" --from hshort --max-steps 30 --out narrow > narrow.log 2>&1 || fail "epsd2 bed under Hooke: $(tail -3 narrow.log)"
+grep -q "hold 6 values per contact, this scene's law 3" narrow.log || fail "no note: $(head -20 narrow.log)"
 
 expect_refusal() {  # expected text, then the command
   local want=$1; shift
