@@ -111,7 +111,7 @@ set_target_properties(tumbler_kernel_timer PROPERTIES LIBRARY_OUTPUT_DIRECTORY $
 
 # Experiments behind the measurements in docs/performance.md (not part of the
 # product; their results stay in perf/results): -DTUMBLER_BUILD_EXPERIMENTS=ON
-option(TUMBLER_BUILD_EXPERIMENTS "build perf/pair_model.cpp and perf/launch_cost.cpp" OFF)
+option(TUMBLER_BUILD_EXPERIMENTS "build perf/pair_model.cpp, perf/launch_cost.cpp and perf/warp_traffic.cpp" OFF)
 if(TUMBLER_BUILD_EXPERIMENTS)
   # A standalone model of the host pair kernel (perf/pair_model.cpp):
   # build/tumbler_pair_model runs/perf/bench_20k-settled/checkpoint-*.h5
@@ -130,6 +130,13 @@ if(TUMBLER_BUILD_EXPERIMENTS)
   target_link_libraries(tumbler_launch_cost PRIVATE Kokkos::kokkos)
   target_compile_options(tumbler_launch_cost PRIVATE ${TUMBLER_WARNINGS})
   set_target_properties(tumbler_launch_cost PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+  # A model of the device pair kernels' memory traffic, warp by warp, on a
+  # saved bed (perf/warp_traffic.cpp): build/tumbler_warp_traffic CHECKPOINT
+  add_executable(tumbler_warp_traffic perf/warp_traffic.cpp)
+  target_link_libraries(tumbler_warp_traffic PRIVATE tumbler_core)
+  target_compile_options(tumbler_warp_traffic PRIVATE ${TUMBLER_WARNINGS})
+  set_target_properties(tumbler_warp_traffic PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 endif()
 
 # configure-time summary

@@ -62,7 +62,7 @@ foreach(t threads_bitwise restart_bitwise start_from bad_input series_rewind fig
 endforeach()
 
 if(TUMBLER_BUILD_EXPERIMENTS)  # the experiments' own checks (CMakeLists.txt, TUMBLER_BUILD_EXPERIMENTS)
-  foreach(t pair_model launch_cost)
+  foreach(t pair_model launch_cost warp_traffic)
     add_test(NAME cli_${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/${t}.sh $<TARGET_FILE:tumbler>
                                    ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_${t})
     set_tests_properties(cli_${t} PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false;TUMBLER_PY=${TUMBLER_PY};MPIRUN=${TUMBLER_MPIRUN}")
