@@ -76,7 +76,34 @@ def pivot(rows, beds_, strategies, cell):
     return "\n".join(out)
 
 
-def write_md(path, rows, commands, names):
+def where_dram_goes(arrays_csv, bed, configs):
+    """Per array, the pair kernels' DRAM bytes (fetched + written back) per particle-step, double."""
+    if not os.path.exists(arrays_csv):
+        return []
+    sums, n = {}, 0
+    for r in csv.DictReader(open(arrays_csv)):
+        if r["bed"] != bed or r["real"] != "double" or not r["kernel"].startswith("forces"):
+            continue
+        c = (r["order"], r["pairs"], r["layout"])
+        if c not in configs:
+            continue
+        n = int(r["n"])
+        b = 32.0 * (int(r["dram_read_sectors"]) + int(r["dram_write_sectors"]))
+        sums.setdefault(r["array"], {}).setdefault(c, 0.0)
+        sums[r["array"]][c] += b
+    if not n:
+        return []
+    arrays = sorted(sums, key=lambda a: -max(sums[a].values()))
+    out = ["| array | " + " | ".join(f"{o}, {s}, {v}" for o, s, v in configs) + " |", "|" + "---|" * (1 + len(configs))]
+    for a in arrays:
+        if max(sums[a].values()) / n < 1:
+            continue
+        out.append(f"| {a} | " + " | ".join(f"{sums[a].get(c, 0) / n:.0f}" for c in configs) + " |")
+    out.append("| all | " + " | ".join(f"{sum(sums[a].get(c, 0) for a in sums) / n:.0f}" for c in configs) + " |")
+    return out
+
+
+def write_md(path, rows, commands, names, arrays_csv=None, commit=""):
     d = [r for r in rows if r["real"] == "double" and float(r["l2_mib"]) == 50]
     f = [r for r in rows if r["real"] == "float" and float(r["l2_mib"]) == 50]
     big = names[-1]
@@ -90,6 +117,7 @@ def write_md(path, rows, commands, names):
         "modelled particle-steps/s are 3.35e12 B/s (an H100's DRAM) over the step's DRAM bytes per",
         "particle-step: a bound from DRAM traffic alone, not a GPU timing. \"in L2\": the step's data",
         "stay in the L2 from one step to the next, so the model gives no DRAM bound.",
+        *([f"The tool of {commit}." ] if commit else []),
         "",
         "```",
         *commands,
@@ -133,6 +161,12 @@ def write_md(path, rows, commands, names):
         ("DRAM B/particle-step (pairs)", lambda r: f"{float(r['dram_bytes_pairs']):.0f}"),
         ("DRAM B/particle-step (step)", lambda r: f"{float(r['dram_bytes_step']):.0f}"),
         ("modelled particle-steps/s (step)", lambda r: fmt_rate(r["modelled_rate_step"]))]))
+    configs = [("cell", "both", "csr"), ("cell", "once", "csr"), ("cell", "both", "ell"), ("shuffled", "both", "csr"),
+               ("shuffled", "once", "csr")]
+    where = where_dram_goes(arrays_csv or "", big, configs)
+    if where:
+        lines += ["", f"## Where the DRAM bytes go ({big}, double, pair kernels, B/particle-step)", "", *where,
+                  "", "(a line dirtied in one kernel and evicted in the next counts in the latter)"]
     for real, sel in (("double", d), ("float", f)):
         for b in names:
             rs = [r for r in sel if r["bed"] == b]
@@ -195,8 +229,10 @@ def main():
             if p.returncode != 0:
                 sys.exit(p.stdout[-3000:])
     rows = list(csv.DictReader(open(out_csv)))
+    commit = subprocess.run(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"], stdout=subprocess.PIPE,
+                            text=True).stdout.strip()
     write_md(os.path.join(a.out, "warp_traffic.md"), rows, ["perf/warp_traffic.py   # makes the beds, then:"] + commands,
-             [n for n, _ in bed_list])
+             [n for n, _ in bed_list], arrays, commit)
     print(f"[warp] wrote {out_csv} and {os.path.join(a.out, 'warp_traffic.md')}")
 
 
