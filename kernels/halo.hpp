@@ -39,11 +39,12 @@ void copy_ghosts(const Space& space, const HaloPlan<Space>& plan, int first, con
       Kokkos::RangePolicy<Space>(space, 0, plan.n), KOKKOS_LAMBDA(int g) {
         const int i = src(g);
         const int e = first + g;
+        const int image_shift = with_static ? shift(g) : 0;  // read here: CUDA captures nothing first in an if constexpr
         Particles<Real, Space>::for_each_ghost_field(p, [&](const auto& view, const char*, FieldRole role, int width) {
           if (role != FieldRole::Motion && !with_static) return;
           copy_entry(view, i, e, width);
           if constexpr (std::decay_t<decltype(view)>::rank == 1)
-            if (role == FieldRole::Image) view(e) += shift(g);
+            if (role == FieldRole::Image) view(e) += image_shift;
         });
       });
 }
@@ -98,10 +99,11 @@ void pack_ghosts(const Space& space, const HaloPlan<Space>& plan, const Particle
     const int i = src(g);
     double* out = &buf(std::size_t(g) * w);
     int c = 0;
+    const double image_shift = with_static ? double(shift(g)) : 0.0;  // read here, as in copy_ghosts
     Particles<Real, Space>::for_each_ghost_field(p, [&](const auto& view, const char*, FieldRole role, int width) {
       if (role != FieldRole::Motion && !with_static) return;
       if constexpr (std::decay_t<decltype(view)>::rank == 1)
-        out[c++] = double(view(i)) + (role == FieldRole::Image ? double(shift(g)) : 0.0);
+        out[c++] = double(view(i)) + (role == FieldRole::Image ? image_shift : 0.0);
       else
         for (int d = 0; d < width; ++d) out[c++] = double(view(i, d));
     });
