@@ -151,3 +151,78 @@ TEMPLATE_LIST_TEST_CASE("neighbor list equals a brute-force search with periodic
   CHECK(halo.n_ghosts() > 0);
   CHECK(p.n_ghost == halo.n_ghosts());
 }
+
+// One grid per species (NeighborSearch with n_sets = species), as
+// Simulation builds it for a wide size range: the list equals a brute-force
+// search, row by row in gid order, for 4:1 in sizes and for three species,
+// with periodic images; and equals the one-grid search's list slot by slot.
+TEMPLATE_LIST_TEST_CASE("a grid per species gives the brute-force list: 4:1 and three species", "[neighbor]",
+                        EnabledBackends) {
+  const std::vector<double> radii = GENERATE(std::vector<double>{0.001, 0.004}, std::vector<double>{0.001, 0.002, 0.004});
+  CAPTURE(radii.size(), radii.back() / radii.front());
+  const double length = 0.06, big_r = 0.03, skin = 0.0005, spread = 0.05;
+  const int n = 2500, n_species = int(radii.size());
+  auto p = random_particles<TestType>(n, length, big_r, 9);
+  {  // species by turns (the large ones few by number), radii within +-spread of each species' size
+    auto hr = Kokkos::create_mirror_view(p.radius);
+    auto hs = Kokkos::create_mirror_view(p.species);
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(-spread, spread);
+    for (int i = 0; i < n; ++i) {
+      const int s = i % 10 == 0 ? n_species - 1 : (i % n_species == n_species - 1 ? 0 : i % n_species);
+      hs(i) = s;
+      hr(i) = radii[s] * (1 + u(rng));
+    }
+    Kokkos::deep_copy(p.radius, hr);
+    Kokkos::deep_copy(p.species, hs);
+  }
+  const double range = 2 * radii.back() * (1 + spread) + skin;
+  HaloExchange<double, TestType> halo;
+  halo.plan(Slabs::single(length, true), range, p);
+  const double lo[3] = {-2 * range, -big_r, -big_r}, hi[3] = {length + 2 * range, big_r, big_r};
+  // one grid: cells of the largest cutoff
+  const CellGrid<double> coarse = make_grid(lo, hi, range);
+  Bins<TestType> one;
+  bin_particles(TestType(), coarse, length, p, p.n_total(), one);
+  NeighborList<double, TestType> single, multi;
+  build_neighbor_list(TestType(), one_grid_search(coarse, one, length, skin), p, single);
+  // a grid per species: cells of each species' own cutoff, in Z-order for one of them
+  NeighborSearch<double, TestType> search = one_grid_search(coarse, one, length, skin);
+  search.n_sets = n_species;
+  std::vector<Bins<TestType>> per(n_species);
+  for (int s = 0; s < n_species; ++s) {
+    const CellGrid<double> g = make_grid(lo, hi, 2 * radii[s] * (1 + spread) + skin);
+    search.grid[s] = s == 1 ? z_ordered(g) : g;
+    bin_particles(TestType(), search.grid[s], length, p, p.n_total(), per[s], s);
+    search.bins[s] = per[s];
+  }
+  build_neighbor_list(TestType(), search, p, multi);
+  REQUIRE(multi.n_slots == single.n_slots);
+  const auto rows = [&](const NeighborList<double, TestType>& list) {
+    auto off = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.offsets);
+    auto nbr = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.nbr);
+    return std::make_pair(std::vector<int>(off.data(), off.data() + n + 1), std::vector<int>(nbr.data(), nbr.data() + list.n_slots));
+  };
+  const auto [off_one, nbr_one] = rows(single);
+  const auto [off_multi, nbr_multi] = rows(multi);
+  CHECK(off_one == off_multi);
+  CHECK(nbr_one == nbr_multi);  // the same entries, in the same (gid) order
+  // against brute force
+  auto hx = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.x);
+  auto hr = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.radius);
+  auto hg = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.gid);
+  std::set<std::pair<GlobalId, GlobalId>> mine, ref;
+  for (int i = 0; i < n; ++i) {
+    for (int k = off_multi[i]; k < off_multi[i + 1]; ++k) mine.insert({hg(i), hg(nbr_multi[k])});
+    for (int j = 0; j < n; ++j) {
+      if (j == i) continue;
+      double dx = hx(i, 0) - hx(j, 0);
+      dx -= length * std::round(dx / length);
+      const double dy = hx(i, 1) - hx(j, 1), dz = hx(i, 2) - hx(j, 2);
+      const double cut = hr(i) + hr(j) + skin;
+      if (dx * dx + dy * dy + dz * dz < cut * cut) ref.insert({hg(i), hg(j)});
+    }
+  }
+  CHECK(ref.size() > 2000);
+  CHECK(mine == ref);
+}

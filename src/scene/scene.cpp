@@ -78,6 +78,7 @@ const std::map<std::string, std::vector<KeySpec>>& schema() {
        {{"skin", Kind::real, false, 0, 1, nullptr, "Verlet skin (m), default 0.25 x smallest diameter"},
         {"reorder", Kind::boolean, false, 0, 0, nullptr, "sort particles by cell at rebuilds"},
         {"evaluate_pairs", Kind::text, false, 0, 0, "auto|once|both", "contact evaluation strategy (same results)"},
+        {"search", Kind::text, false, 0, 0, "auto|single|multi", "cell grids of the neighbor search: one, or one per species (same list)"},
         {"row_sort", Kind::text, false, 0, 0, "auto|fused|kokkos-kernels", "kept for old scenes: rows are always sorted by the fused sort"}}},
       {"output",
        {{"dir", Kind::text, false, 0, 0, nullptr, "output directory"},
@@ -437,6 +438,9 @@ Scene build(toml::table& root, const std::string& file) {
   const std::string pairs = r.text("neighbor", "evaluate_pairs", "auto");
   s.pair_evaluation = pairs == "once" ? PairEvaluation::once
                       : pairs == "both" ? PairEvaluation::both : PairEvaluation::automatic;
+  const std::string search = r.text("neighbor", "search", "auto");
+  s.neighbor_grids = search == "single" ? NeighborGrids::single
+                     : search == "multi" ? NeighborGrids::multi : NeighborGrids::automatic;
   // Rows get their gid order from the sort fused into the fill kernel only:
   // Kokkos Kernels' CRS sort, the other choice, was slower in 3 of 4
   // measurements and was removed (perf/results/changes.md, "Neighbor-list row
@@ -509,6 +513,20 @@ double Scene::max_radius() const {
   double r = 0;
   for (const auto& s : species) r = std::max(r, 0.5 * s.diameter * (1 + s.spread));
   return r;
+}
+// auto: one grid per species when the species' own cutoffs (2 r_max + skin)
+// span at least kMultiGridRatio (measured: perf/results/neighbor_grids.md).
+constexpr double kMultiGridRatio = 3.0;
+bool Scene::grid_per_species() const {
+  if (species.size() < 2 || neighbor_grids == NeighborGrids::single) return false;
+  if (neighbor_grids == NeighborGrids::multi) return true;
+  double lo = 1e300, hi = 0;
+  for (const auto& sp : species) {
+    const double cut = sp.diameter * (1 + sp.spread) + skin;
+    lo = std::min(lo, cut);
+    hi = std::max(hi, cut);
+  }
+  return hi >= kMultiGridRatio * lo;
 }
 double Scene::min_radius() const {
   double r = 1e300;

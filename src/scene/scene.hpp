@@ -14,6 +14,9 @@ namespace tumbler {
 // both ("both"); "auto" leaves the choice to the execution space the
 // simulation runs on (sim/simulation.hpp).
 enum class PairEvaluation { automatic, once, both };
+// neighbor.search: one cell grid for every particle, or one per species
+// (kernels/neighbor.hpp, NeighborSearch); the same list either way.
+enum class NeighborGrids { automatic, single, multi };
 
 // material.law: the normal contact model (kernels/contact_law.hpp).
 enum class ContactLaw { hooke, hertz };
@@ -69,6 +72,8 @@ struct Scene {
   double skin = 0;
   bool reorder = true;
   PairEvaluation pair_evaluation = PairEvaluation::automatic;  // neighbor.evaluate_pairs (same forces bitwise)
+  NeighborGrids neighbor_grids = NeighborGrids::automatic;     // neighbor.search (the same list)
+  bool grid_per_species() const;  // the search's grids: one per species (multi, or auto for a wide size range)
 
   std::string out_dir;
   double series_every = 0, snapshot_every = 0, checkpoint_every = 0;

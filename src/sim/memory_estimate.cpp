@@ -65,6 +65,11 @@ MemoryEstimate estimate(const Scene& s, double n) {
   const double cells = box / std::pow(range, 3);
   m.search = 2 * entries * per_entry + rows * sizeof(int) + 2 * growth * n * m.ghosts_per_particle * sizeof(int) +
              2 * cells * double(entry_bytes<decltype(Bin::offsets)>());
+  if (s.grid_per_species())  // a grid and bins per species besides the reordering's
+    for (const auto& sp : s.species) {
+      const double cut = sp.diameter * (1 + sp.spread) + s.skin;
+      m.search += entries * per_entry + box / std::pow(cut, 3) * double(entry_bytes<decltype(Bin::offsets)>());
+    }
   return m;
 }
 

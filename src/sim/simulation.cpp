@@ -221,9 +221,29 @@ void Simulation<Real, ExecSpace>::rebuild(const RebuildOptions& how, PairHistori
     exchange_.set_gpu_aware(scene_.gpu_aware_mpi);
     exchange_.plan(slabs_, range, p_);
   });
-  timed("rebuild::bin", [&] { bin_particles(space, grid, length, p_, p_.n_total(), bins_); });
+  // the search: every entry on the grid above, or each species on a grid of
+  // its own, cells as large as its cutoff with itself
+  NeighborSearch<Real, Space> search = one_grid_search(grid, bins_, length, build_skin);
+  if (scene_.grid_per_species()) {
+    search.n_sets = int(scene_.species.size());
+    for (int s = 0; s < search.n_sets; ++s) {
+      const Real r_s = Real(0.5 * scene_.species[s].diameter * (1 + scene_.species[s].spread));
+      search.grid[s] = make_grid(lo, hi, 2 * r_s + build_skin);
+    }
+  }
+  timed("rebuild::bin", [&] {
+    if (search.n_sets == 1) {
+      bin_particles(space, grid, length, p_, p_.n_total(), bins_);
+      search.bins[0] = bins_;
+    } else {
+      for (int s = 0; s < search.n_sets; ++s) {
+        bin_particles(space, search.grid[s], length, p_, p_.n_total(), species_bins_[s], s);
+        search.bins[s] = species_bins_[s];
+      }
+    }
+  });
   timed("rebuild::neighbor", [&] {
-    build_neighbor_list(space, one_grid_search(grid, bins_, length, build_skin), p_, list_);
+    build_neighbor_list(space, search, p_, list_);
     with_normal_model(scene_, [&](auto normal) {
       using Normal = decltype(normal);
       prepare_pairs<Normal>(space, params_.table, p_, list_,

@@ -138,6 +138,7 @@ class Simulation {
   DeviceMigration<Real, Space> migration_;  // particles that change slab, at rebuilds
   long n_migrated_ = 0;
   Bins<Space> bins_, order_bins_;
+  Bins<Space> species_bins_[kMaxSpecies];  // the search's bins, one per species (Scene::grid_per_species)
   NeighborList<Real, Space> list_;
   PairStrategy<Real, Space> pairs_;  // owns what its way of evaluating the pairs needs
   Kokkos::View<int*, typename Space::memory_space> old_row_;
