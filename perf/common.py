@@ -81,3 +81,12 @@ def restart_run(settled, steps, out, extra=(), ranks=1, env=None, profile=False,
     stages = dict((k, float(v)) for k, v in re.findall(r"^  (\S+)\s+([0-9.]+)\s+[0-9.]+ %", text, re.M))
     return dict(n=int(done.group(1)), seconds=float(m.group(1)), rate=float(m.group(2)),
                 neighbors=float(m.group(3)), rebuilds=int(done.group(2)), stages=stages)
+
+
+def write_table(out_dir, name, lines):
+    """Print the table's lines and write them to OUT_DIR/NAME (a script's newest *.md)."""
+    text = "\n".join(lines) + "\n"
+    print(text)
+    os.makedirs(out_dir, exist_ok=True)
+    with open(os.path.join(out_dir, name), "w") as f:
+        f.write(text)

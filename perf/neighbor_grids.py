@@ -18,7 +18,7 @@ rebuild::bin + rebuild::neighbor (--profile) per rebuild per particle.
 import argparse
 import os
 
-from common import ROOT, OMP_ENV, machine, restart_run, set_up, settle_bed
+from common import ROOT, write_table, OMP_ENV, machine, restart_run, set_up, settle_bed
 
 BEDS = [("fig4_d25", "inputs/fig4_d25.toml"), ("fig4_d40", "inputs/fig4_d40.toml")]
 VARIANTS = ["single", "multi"]
@@ -67,11 +67,7 @@ def main():
         lines.append(f"| {r['bed']} | {r['variant']} | {r['n']} | {r['rebuilds']} in {r['steps']} | {r['step_rate']:.3g} |"
                      f" {r['rebuild_us_per_particle']:.3g} | {r['step_rate'] / ref['single']['step_rate']:.2f} |"
                      f" {r['rebuild_us_per_particle'] / ref['single']['rebuild_us_per_particle']:.2f} |")
-    text = "\n".join(lines) + "\n"
-    print(text)
-    os.makedirs(a.out, exist_ok=True)
-    with open(os.path.join(a.out, "neighbor_grids.md"), "w") as f:
-        f.write(text)
+    write_table(a.out, "neighbor_grids.md", lines)
 
 
 if __name__ == "__main__":

@@ -14,7 +14,7 @@ Writes perf/results/skin.md (--out DIR elsewhere).
 import argparse
 import os
 
-from common import ROOT, machine, restart_run, set_up
+from common import ROOT, write_table, machine, restart_run, set_up
 
 
 def main():
@@ -50,11 +50,7 @@ def main():
         r = best[skin]
         interval = a.steps / r["rebuilds"] if r["rebuilds"] else float("inf")
         lines.append(f"| {skin * 1e3:.2f} | {interval:.1f} | {r['neighbors']:.1f} | {r['rate']:.3g} | {r['rate'] / top['rate']:.2f} |")
-    text = "\n".join(lines) + "\n"
-    print(text)
-    os.makedirs(a.out, exist_ok=True)
-    with open(os.path.join(a.out, "skin.md"), "w") as f:
-        f.write(text)
+    write_table(a.out, "skin.md", lines)
 
 
 if __name__ == "__main__":
