@@ -8,6 +8,11 @@
 // m* = m_i), moving along the axis, which is straight.
 #include <catch2/catch.hpp>
 
+#include <cstdlib>
+#include <fstream>
+#include <functional>
+#include <iomanip>
+#include <memory>
 #include <regex>
 
 #include "helpers.hpp"
@@ -74,9 +79,11 @@ struct Impact {
 };
 
 // Run until the bodies have touched and separated again, measuring the
-// overlap from the positions after every step.
+// overlap from the positions after every step; on_step, if given, sees the
+// particles, the overlap and the time after each step.
+using StepObserver = std::function<void(const HostParticles&, double overlap, double t)>;
 template <class Space>
-Impact collide(const Scene& s, const HostParticles& hp, long max_steps = 200000) {
+Impact collide(const Scene& s, const HostParticles& hp, long max_steps = 200000, const StepObserver& on_step = {}) {
   Simulation<double, Space> sim(s, hp);
   const double big_r = s.cyl_radius();
   auto overlap = [&](const HostParticles& p) {
@@ -95,7 +102,9 @@ Impact collide(const Scene& s, const HostParticles& hp, long max_steps = 200000)
   long n_touch = 0;
   for (long k = 0; k < max_steps; ++k) {
     sim.step();
-    const double d = overlap(sim.particles_by_gid());
+    const HostParticles now = sim.particles_by_gid();
+    const double d = overlap(now);
+    if (on_step) on_step(now, d, sim.time());
     if (d > 0) { started = true; ++n_touch; out.max_overlap = std::max(out.max_overlap, d); }
     if (started && d <= 0) break;
   }
@@ -448,4 +457,232 @@ TEST_CASE("Hertz scenes: check's constants, the Rayleigh time bound on dt, and k
   CHECK_THROWS_WITH(load_scene_from_string(std::regex_replace(base_scene_toml(), std::regex("characteristic_velocity = 1.0\n"), ""),
                                            "h.toml"),
                     Catch::Contains("material.characteristic_velocity") && Catch::Contains("hooke"));
+}
+
+// The curves behind the figures of docs/model.md (Hertz, Chung & Ooi): each
+// test's parameter swept finely through collide() on the host backend, one
+// CSV per test with the analytic value beside each simulated one, into
+// $TUMBLER_CHUNG_OOI_DIR. Hidden: only `tumbler_tests "[.chung-ooi-curves]"`
+// runs it (analysis/chung_ooi.py does), and it does nothing without the variable.
+TEST_CASE("Chung & Ooi curves: tests 1-8 swept, simulated beside analytic, as CSV", "[.chung-ooi-curves]") {
+  using Space = Kokkos::DefaultHostExecutionSpace;
+  const char* dir_env = std::getenv("TUMBLER_CHUNG_OOI_DIR");
+  if (!dir_env || !*dir_env) {
+    WARN("TUMBLER_CHUNG_OOI_DIR is not set: no curves written");
+    return;
+  }
+  const std::string dir = dir_env;
+  auto open = [&](const std::string& name, const std::string& header) {
+    auto f = std::make_unique<std::ofstream>(dir + "/" + name);
+    REQUIRE(f->good());
+    *f << std::setprecision(10) << header << "\n";
+    return f;
+  };
+
+  // Tests 1 and 2: F_n against the overlap and the time over one elastic
+  // impact. F_n from the velocity change of body 0 over each step (velocity
+  // Verlet: the mean of the forces at its two ends), beside the law at the
+  // two ends' overlaps and the exact Hertz impact at that time: in units of
+  // delta_max and delta_max / v, x'' = -(5/4) x^(3/2), x(0) = 0, x'(0) = 1,
+  // F / F_max = x^(3/2) (RK4).
+  std::vector<double> hertz_x;  // x(tau) at tau = k h
+  const double h_tau = 1e-4;
+  {
+    double x = 0, v = 1;
+    const auto acc = [](double x) { return -1.25 * std::pow(std::max(x, 0.0), 1.5); };
+    hertz_x.push_back(0);
+    while (x >= 0 || hertz_x.size() < 10) {
+      const double k1x = v, k1v = acc(x), k2x = v + 0.5 * h_tau * k1v, k2v = acc(x + 0.5 * h_tau * k1x);
+      const double k3x = v + 0.5 * h_tau * k2v, k3v = acc(x + 0.5 * h_tau * k2x), k4x = v + h_tau * k3v, k4v = acc(x + h_tau * k3x);
+      x += h_tau / 6 * (k1x + 2 * k2x + 2 * k3x + k4x);
+      v += h_tau / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
+      hertz_x.push_back(x);
+    }
+  }
+  const auto hertz_x_at = [&](double tau) {
+    const double k = tau / h_tau;
+    const std::size_t i = std::size_t(std::max(0.0, k));
+    if (i + 1 >= hertz_x.size()) return 0.0;
+    return std::max(0.0, hertz_x[i] + (k - double(i)) * (hertz_x[i + 1] - hertz_x[i]));
+  };
+  // axis and sign: body 0's velocity component that the contact force pushes
+  // back (+1: the force is along +axis)
+  auto trace = [&](std::ofstream& f, const char* name, const Scene& s, const HostParticles& hp, double r_eff, double m0,
+                   double y, double v_rel, int axis, double sign) {
+    const double d_max = hertz_max_overlap(r_eff, m0 /* m* */, y, v_rel), t_c = hertz_contact_time(r_eff, m0, y, v_rel);
+    const double f_max = 4.0 / 3.0 * y * std::sqrt(r_eff) * std::pow(d_max, 1.5);
+    const double m_body = hp.mass[0];
+    double prev_v = hp.v[axis], prev_d = -1, prev_t = 0, t0 = -1;
+    long k = 0;
+    collide<Space>(s, hp, 200000, [&](const HostParticles& p, double d, double t) {
+      if (d > 0 && t0 < 0) t0 = t - d / v_rel;  // the touch, back along the approach
+      if ((d > 0 || prev_d > 0) && (k++ % 10 == 0)) {
+        const double f_sim = sign * m_body * (p.v[axis] - prev_v) / s.dt;
+        const double law = [&](double a, double b) {
+          const auto fl = [&](double z) { return z > 0 ? 4.0 / 3.0 * y * std::sqrt(r_eff) * std::pow(z, 1.5) : 0.0; };
+          return 0.5 * (fl(a) + fl(b));
+        }(prev_d, d);
+        const double t_mid = 0.5 * (t + prev_t) - t0;
+        f << name << "," << v_rel << "," << t_mid << "," << t_mid / t_c << "," << 0.5 * (std::max(prev_d, 0.0) + std::max(d, 0.0))
+          << "," << 0.5 * (std::max(prev_d, 0.0) + std::max(d, 0.0)) / d_max << "," << f_sim << "," << law << ","
+          << f_max * std::pow(hertz_x_at(t_mid * v_rel / d_max), 1.5) << "," << f_max << "\n";
+      }
+      prev_v = p.v[axis];
+      prev_d = d;
+      prev_t = t;
+    });
+  };
+  const std::string trace_header = "material,v_rel,t,t_over_tc,delta,delta_over_dmax,Fn_sim,Fn_law,Fn_hertz_t,Fn_max";
+  {
+    auto f = open("chung_ooi_test1.csv", trace_header);
+    for (const Material& mat : {kGlass, kLimestone}) {
+      const double r = 0.01, m = mass_of(mat, r), speed = 0.5;
+      const double y = y_star(mat.E, mat.nu, mat.E, mat.nu), r_eff = r / 2, m_eff = m / 2;
+      const double t_c = hertz_contact_time(r_eff, m_eff, y, 2 * speed);
+      const Scene s = hertz_scene(mat, 2 * r, 1.0, t_c / 2000, 1.0, 0.0);
+      const double xc = 0.5 * s.length, gap = 1e-4 * hertz_max_overlap(r_eff, m_eff, y, 2 * speed);
+      const HostParticles hp = make_particles(s, {{kSmall, {xc - r - gap, 0, 0}, {speed, 0, 0}, {0, 0, 0}},
+                                                  {kSmall, {xc + r + gap, 0, 0}, {-speed, 0, 0}, {0, 0, 0}}});
+      trace(*f, mat.name, s, hp, r_eff, m_eff, y, 2 * speed, 0, -1);
+    }
+  }
+  {
+    auto f = open("chung_ooi_test2.csv", trace_header);
+    for (const Material& mat : {kAlAlloy, kMgAlloy}) {
+      const double r = 0.1, m = mass_of(mat, r), v = 0.2;
+      const double y = y_on_rigid(mat);
+      const double t_c = hertz_contact_time(r, m, y, v);
+      const Scene s = hertz_scene(mat, 2 * r, 4.0, t_c / 2000, 1.0, 0.0, {"material.wall_poisson_ratio=" + num(mat.nu)});
+      trace(*f, mat.name, s, on_floor(s, r, 0, v, 1e-4 * hertz_max_overlap(r, m, y, v)), r, m, y, v, 2, +1);
+    }
+  }
+  // Test 3: rebound e against the input e.
+  {
+    auto f = open("chung_ooi_test3.csv", "material,e_in,e_out");
+    for (const Material& mat : {kAlOxide, kCastIron}) {
+      const double r = 0.0025, m = mass_of(mat, r), v = 3.9, y = y_on_rigid(mat);
+      const double t_c = hertz_contact_time(r, m, y, v);
+      for (int i = 0; i <= 40; ++i) {
+        const double e = 0.2 + 0.02 * i;
+        const Scene s = hertz_scene(mat, 2 * r, 0.2, t_c / 1000, e, 0.0, {"material.wall_poisson_ratio=" + num(mat.nu)});
+        const Impact o = collide<Space>(s, on_floor(s, r, 0, v, 1e-4 * hertz_max_overlap(r, m, y, v)));
+        *f << mat.name << "," << e << "," << o.after.v[2] / v << "\n";
+      }
+    }
+  }
+  // Test 4: against the incident angle; analytic: Coulomb's impulse on a
+  // rigid sphere, gross sliding beyond tan(theta) = 3.5 mu (1 + e), else the
+  // contact point stops (e_t = 5/7, omega R = (5/7) v_t, psi2 = 0).
+  {
+    auto f = open("chung_ooi_test4.csv",
+                  "material,theta_deg,e_n,e_t_sim,e_t_rigid,spin_sim,spin_rigid,psi2_deg_sim,psi2_deg_rigid");
+    const double mu = 0.092, e = 0.98, v = 3.9, r = 0.0025;
+    for (const Material& mat : {kAlOxide, kAlAlloy}) {
+      const double m = mass_of(mat, r), y = y_on_rigid(mat);
+      for (int i = 0; i <= 32; ++i) {
+        const double theta_deg = 5 + 2.5 * i, theta = theta_deg * M_PI / 180;
+        const double v_n = v * std::cos(theta), v_t = v * std::sin(theta);
+        const double t_c = hertz_contact_time(r, m, y, v_n);
+        const Scene s = hertz_scene(mat, 2 * r, 0.2, t_c / 1000, e, mu, {"material.wall_poisson_ratio=" + num(mat.nu)});
+        const Impact o = collide<Space>(s, on_floor(s, r, v_t, v_n, 1e-4 * hertz_max_overlap(r, m, y, v_n)));
+        const bool slides = std::tan(theta) >= 3.5 * mu * (1 + e);
+        const double e_t = slides ? 1 - mu * (1 + e) / std::tan(theta) : 5.0 / 7.0;
+        const double spin = slides ? 2.5 * mu * (1 + e) * std::cos(theta) : 5.0 / 7.0 * std::sin(theta);
+        const double psi2 = slides ? std::atan((std::tan(theta) - 3.5 * mu * (1 + e)) / e) : 0.0;
+        *f << mat.name << "," << theta_deg << "," << o.after.v[2] / v_n << "," << o.after.v[0] / v_t << "," << e_t << ","
+           << o.after.w[1] * r / v << "," << spin << ","
+           << std::atan2(o.after.v[0] - r * o.after.w[1], o.after.v[2]) * 180 / M_PI << "," << psi2 * 180 / M_PI << "\n";
+      }
+    }
+  }
+  // Test 5: against Psi1 = v_t / (mu v_n); rigid: Psi2 = Psi1 - 7 and
+  // R omega / (mu v_n) = 5 from Psi1 = 7, else Psi2 = 0 and (5/7) Psi1.
+  {
+    auto f = open("chung_ooi_test5.csv", "material,psi1,psi2_sim,psi2_rigid,spin_sim,spin_rigid,arm_over_r");
+    const double mu = 0.3, v_n = 5.0, r = 1e-5;
+    for (const Material& mat : {kSteel, kPolyethylene}) {
+      const double m = mass_of(mat, r), y = y_on_rigid(mat);
+      const double t_c = hertz_contact_time(r, m, y, v_n);
+      const double arm = 1 - kMeanArmOverlap * hertz_max_overlap(r, m, y, v_n) / (2 * r);
+      for (int i = 1; i <= 56; ++i) {
+        const double psi1 = 0.25 * i;
+        const Scene s = hertz_scene(mat, 2 * r, 0.002, t_c / 1000, 1.0, mu, {"material.wall_poisson_ratio=" + num(mat.nu)});
+        const Impact o = collide<Space>(s, on_floor(s, r, psi1 * mu * v_n, v_n, 1e-4 * hertz_max_overlap(r, m, y, v_n)));
+        *f << mat.name << "," << psi1 << "," << (o.after.v[0] - r * o.after.w[1]) / (mu * v_n) << ","
+           << (psi1 >= 7 ? psi1 - 7 : 0.0) << "," << r * o.after.w[1] / (mu * v_n) << ","
+           << (psi1 >= 7 ? 5.0 : 5.0 / 7.0 * psi1) << "," << arm << "\n";
+      }
+    }
+  }
+  // Tests 6-8: the contact point's tangential restitution u' / u0 against
+  // chi = omega0 R / (3.5 mu (1 + e) v_n), which is 1 at the sliding limit.
+  // Coulomb on rigid spheres: 1 - tail / chi where that is positive (tail =
+  // abs_impulse_ratio(e), the cap's |F_n| through the attractive tail), else 0
+  // (the contact point stops); 1 - 1 / chi without the tail.
+  const std::vector<double> chis = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.05, 1.1,
+                                    1.2, 1.35, 1.5, 1.75, 2.0, 2.5, 3.0, 4.0, 5.0};
+  const std::string spin_header = "material,tangential_damping,chi,omega0,et_sim,et_coulomb,et_rigid";
+  {
+    const double mu = 0.4, e = 0.5, v_n = 0.2, r = 0.1, tail = abs_impulse_ratio(e);
+    auto f = open("chung_ooi_test6.csv", spin_header);
+    for (const Material& mat : {kAlAlloy, kNylon}) {
+      const double m = mass_of(mat, r), y = y_on_rigid(mat);
+      const double t_c = hertz_contact_time(r, m, y, v_n);
+      for (const bool damping : {false, true}) {
+        for (const double chi : chis) {
+          const double omega0 = chi * 3.5 * mu * (1 + e) * v_n / r;
+          const Scene s = hertz_scene(mat, 2 * r, 4.0, t_c / 1000, e, mu,
+                                      {"material.wall_poisson_ratio=" + num(mat.nu),
+                                       std::string("material.tangential_damping=") + (damping ? "true" : "false")});
+          const Impact o = collide<Space>(s, on_floor(s, r, 0, v_n, 1e-4 * hertz_max_overlap(r, m, y, v_n), omega0));
+          const double u1 = o.after.v[0] - r * o.after.w[1], u0 = -omega0 * r;
+          *f << mat.name << "," << damping << "," << chi << "," << omega0 << "," << u1 / u0 << ","
+             << std::max(0.0, 1 - tail / chi) << "," << std::max(0.0, 1 - 1 / chi) << "\n";
+        }
+      }
+    }
+  }
+  {
+    const double mu = 0.4, e = 0.5, v_n = 0.2, r = 0.1, tail = abs_impulse_ratio(e);
+    auto f = open("chung_ooi_test7.csv", spin_header);
+    for (const Material& mat : {kAlAlloy, kCopper}) {
+      const double m = mass_of(mat, r);
+      const double y = y_star(mat.E, mat.nu, mat.E, mat.nu), r_eff = r / 2, m_eff = m / 2;
+      const double t_c = hertz_contact_time(r_eff, m_eff, y, v_n);
+      for (const double chi : chis) {
+        const double omega0 = chi * 3.5 * mu * (1 + e) * v_n / r;
+        const Scene s = hertz_scene(mat, 2 * r, 4.0, t_c / 1000, e, mu, {"material.tangential_damping=false"});
+        const double xc = 0.5 * s.length, gap = 1e-4 * hertz_max_overlap(r_eff, m_eff, y, v_n);
+        const HostParticles hp = make_particles(s, {{kSmall, {xc - r - gap, 0, 0}, {v_n, 0, 0}, {0, 0, omega0}},
+                                                    {kSmall, {xc + r + gap, 0, 0}, {0, 0, 0}, {0, 0, 0}}});
+        const Impact o = collide<Space>(s, hp);
+        const double u1 = o.after.v[1] + o.after.w[2] * r - o.after.v[4] + o.after.w[5] * r, u0 = omega0 * r;
+        *f << mat.name << ",0," << chi << "," << omega0 << "," << u1 / u0 << "," << std::max(0.0, 1 - tail / chi) << ","
+           << std::max(0.0, 1 - 1 / chi) << "\n";
+      }
+    }
+  }
+  {
+    const double mu = 0.4, e = 0.5, v_n = 0.2, r1 = 0.1, r2 = 0.5, tail = abs_impulse_ratio(e);
+    auto f = open("chung_ooi_test8.csv", spin_header);
+    for (const Material& mat : {kAlAlloy, kNylon}) {
+      const double m1 = mass_of(mat, r1), m2 = 1000 * mat.rho * 4.0 / 3.0 * M_PI * r2 * r2 * r2;
+      const double y = y_star(mat.E, mat.nu, mat.E, mat.nu), r_eff = r1 * r2 / (r1 + r2), m_eff = m1 * m2 / (m1 + m2);
+      const double t_c = hertz_contact_time(r_eff, m_eff, y, v_n), d_max = hertz_max_overlap(r_eff, m_eff, y, v_n);
+      for (const double chi : chis) {
+        const double omega0 = chi * 3.5 * mu * (1 + e) * v_n / r1;
+        const Scene s = hertz_scene(mat, 2 * r1, 4.0, t_c / 1000, e, mu,
+                                    {"material.tangential_damping=false", "species.large.diameter=" + num(2 * r2),
+                                     "species.large.density=" + num(1000 * mat.rho), "tumbler.length=5.0",
+                                     "neighbor.skin=0.05"});
+        const double xc = 0.5 * s.length, gap = 1e-4 * d_max;
+        const HostParticles hp = make_particles(s, {{kSmall, {xc - r1 - gap, 0, 0}, {v_n, 0, 0}, {0, 0, omega0}},
+                                                    {kLarge, {xc + r2 + gap, 0, 0}, {0, 0, 0}, {0, 0, 0}}});
+        const Impact o = collide<Space>(s, hp);
+        const double u1 = o.after.v[1] + o.after.w[2] * r1 - o.after.v[4] + o.after.w[5] * r2, u0 = omega0 * r1;
+        *f << mat.name << ",0," << chi << "," << omega0 << "," << u1 / u0 << "," << std::max(0.0, 1 - tail / chi) << ","
+           << std::max(0.0, 1 - 1 / chi) << "\n";
+      }
+    }
+  }
 }
