@@ -289,10 +289,11 @@ struct Model {
       for (int s2 = pairs.lower_first[i]; s2 < pairs.lower_first[i + 1]; ++s2)
         for (int e = 0; e < 6; ++e) acc[e] += shares[6 * s2 + e];
       for (int e = 0; e < 6; ++e) acc[e] += row_sums[6 * i + e];
-      Vec3<double> s_cyl{hist_cyl[3 * i], hist_cyl[3 * i + 1], hist_cyl[3 * i + 2]};
+      Vec3<double> s_cyl{hist_cyl[3 * i], hist_cyl[3 * i + 1], hist_cyl[3 * i + 2]}, no_roll{0, 0, 0};
       const WallContact<double> cyl = cylinder_contact<double, true>(
           c, wall_kn[i], cyl_radius, omega, dt, {bed.x[3 * i], bed.x[3 * i + 1], bed.x[3 * i + 2]},
-          {bed.v[3 * i], bed.v[3 * i + 1], bed.v[3 * i + 2]}, {bed.w[3 * i], bed.w[3 * i + 1], bed.w[3 * i + 2]}, bed.r[i], bed.m[i], s_cyl);
+          {bed.v[3 * i], bed.v[3 * i + 1], bed.v[3 * i + 2]}, {bed.w[3 * i], bed.w[3 * i + 1], bed.w[3 * i + 2]}, bed.r[i], bed.m[i], s_cyl,
+          no_roll);
       if (cyl.touching || hist_cyl[3 * i] != 0 || hist_cyl[3 * i + 1] != 0 || hist_cyl[3 * i + 2] != 0) {
         hist_cyl[3 * i] = s_cyl.x; hist_cyl[3 * i + 1] = s_cyl.y; hist_cyl[3 * i + 2] = s_cyl.z;
       }

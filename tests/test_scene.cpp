@@ -31,7 +31,7 @@ TEST_CASE("the base scene and every shipped scene load", "[scene]") {
   const char* moved = std::getenv("TUMBLER_SOURCE_DIR");
   const std::string root = moved ? moved : TUMBLER_SOURCE_DIR;
   for (const char* f : {"demo.toml", "ci.toml", "bench_20k.toml", "bench_50k.toml", "paper_1m.toml",
-                        "paper_short.toml", "short_scaled.toml", "fig4_d10.toml", "fig4_d15.toml", "fig4_d25.toml",
+                        "paper_short.toml", "short_scaled.toml", "fig4_d10.toml", "fig4_d15.toml", "fig4_d20.toml", "fig4_d25.toml", "fig4_d30.toml",
                         "fig4_d40.toml"}) {
     INFO(f);
     CHECK_NOTHROW(load_scene(root + "/inputs/" + f));
