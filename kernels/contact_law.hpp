@@ -33,6 +33,9 @@ struct ContactCoeffs {
 // The one list of ContactCoeffs' fields, for the code that copies, gathers
 // or compares them all: f(&ContactCoeffs<A>::x, &ContactCoeffs<B>::x) for
 // every field x.
+#if defined(__CUDACC__) && !defined(__clang__)
+#pragma nv_exec_check_disable  // called with host lambdas on the host (the table's cast) and in kernels (the lanes)
+#endif
 template <class A, class B, class F>
 KOKKOS_INLINE_FUNCTION void for_each_coeff(F&& f) {
   f(&ContactCoeffs<A>::y_eff, &ContactCoeffs<B>::y_eff);

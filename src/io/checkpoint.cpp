@@ -27,7 +27,6 @@ struct Fnv {
 
 std::uint64_t checksum(const StateSnapshot& s) {
   Fnv f;
-  const auto& p = s.particles;
   StateSnapshot::for_each_field(s, [&](const auto& values, const char*, int, bool) { f.add(values); });
   f.add(s.list_offsets); f.add(s.list_gid); f.add(s.list_hist);
   f.add(std::vector<long>{s.step, s.n_rebuilds});
