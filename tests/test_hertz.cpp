@@ -388,6 +388,34 @@ TEMPLATE_LIST_TEST_CASE("Chung & Ooi test 7: two equal spheres, one spinning, be
   }
 }
 
+// Chung & Ooi test 8's pair (its case B, one material): a sphere of
+// R1 = 0.1 m spinning at omega0 about z, moving at v_n along +x onto a sphere
+// of R2 = 0.5 m at rest, 1000 times denser; R*, m*, the largest overlap of
+// the impact, and the scene at t_c / 1000.
+struct HeavyPair {
+  Scene scene;
+  HostParticles hp;
+  double m1, m2, r_eff, m_eff, d_max;
+};
+constexpr double kTest8R1 = 0.1, kTest8R2 = 0.5;
+HeavyPair heavy_pair(const Material& mat, double omega0, double e, double mu, double v_n) {
+  const double r1 = kTest8R1, r2 = kTest8R2;
+  HeavyPair h;
+  h.m1 = mass_of(mat, r1);
+  h.m2 = 1000 * mat.rho * 4.0 / 3.0 * M_PI * r2 * r2 * r2;
+  const double y = y_star(mat.E, mat.nu, mat.E, mat.nu);
+  h.r_eff = r1 * r2 / (r1 + r2);
+  h.m_eff = h.m1 * h.m2 / (h.m1 + h.m2);
+  h.d_max = hertz_max_overlap(h.r_eff, h.m_eff, y, v_n);
+  h.scene = hertz_scene(mat, 2 * r1, 4.0, hertz_contact_time(h.r_eff, h.m_eff, y, v_n) / 1000, e, mu,
+                        {"material.tangential_damping=false", "species.large.diameter=" + num(2 * r2),
+                         "species.large.density=" + num(1000 * mat.rho), "tumbler.length=5.0", "neighbor.skin=0.05"});
+  const double xc = 0.5 * h.scene.length, gap = 1e-4 * h.d_max;
+  h.hp = make_particles(h.scene, {{kSmall, {xc - r1 - gap, 0, 0}, {v_n, 0, 0}, {0, 0, omega0}},
+                                  {kLarge, {xc + r2 + gap, 0, 0}, {0, 0, 0}, {0, 0, 0}}});
+  return h;
+}
+
 // Test 8 (its case B, one material): a sphere of R = 0.1 m spinning at
 // omega0 about z hits, at v_n along +x, a sphere of 0.5 m at rest that is
 // 1000 times denser (125000 times heavier): nearly a plane, but with
@@ -397,22 +425,14 @@ TEMPLATE_LIST_TEST_CASE("Chung & Ooi test 7: two equal spheres, one spinning, be
 // J_t c / I with its own arm c = R - delta/2.
 TEMPLATE_LIST_TEST_CASE("Chung & Ooi test 8: a small spinning sphere against a large heavy one, beyond the sliding limit",
                         "[physics][hertz][chung-ooi][friction]", EnabledBackends) {
-  const double mu = 0.4, e = 0.5, v_n = 0.2, r1 = 0.1, r2 = 0.5;
+  const double mu = 0.4, e = 0.5, v_n = 0.2, r1 = kTest8R1, r2 = kTest8R2;
   for (const Material& mat : {kAlAlloy, kNylon}) {
-    const double m1 = mass_of(mat, r1), m2 = 1000 * mat.rho * 4.0 / 3.0 * M_PI * r2 * r2 * r2;
-    const double y = y_star(mat.E, mat.nu, mat.E, mat.nu), r_eff = r1 * r2 / (r1 + r2), m_eff = m1 * m2 / (m1 + m2);
-    const double t_c = hertz_contact_time(r_eff, m_eff, y, v_n), d_max = hertz_max_overlap(r_eff, m_eff, y, v_n);
     const double tail = abs_impulse_ratio(e);
     for (const double omega0 : {10.0, 21.0}) {
-      const Scene s = hertz_scene(mat, 2 * r1, 4.0, t_c / 1000, e, mu,
-                                  {"material.tangential_damping=false", "species.large.diameter=" + num(2 * r2),
-                                   "species.large.density=" + num(1000 * mat.rho), "tumbler.length=5.0",
-                                   "neighbor.skin=0.05"});
-      const double xc = 0.5 * s.length, gap = 1e-4 * d_max;
-      const HostParticles hp = make_particles(s, {{kSmall, {xc - r1 - gap, 0, 0}, {v_n, 0, 0}, {0, 0, omega0}},
-                                                  {kLarge, {xc + r2 + gap, 0, 0}, {0, 0, 0}, {0, 0, 0}}});
-      REQUIRE(hp.mass[1] / hp.mass[0] == Approx(m2 / m1).epsilon(1e-12));
-      const Impact o = collide<TestType>(s, hp);
+      const HeavyPair h = heavy_pair(mat, omega0, e, mu, v_n);
+      const double m1 = h.m1, m2 = h.m2, m_eff = h.m_eff, d_max = h.d_max;
+      REQUIRE(h.hp.mass[1] / h.hp.mass[0] == Approx(m2 / m1).epsilon(1e-12));
+      const Impact o = collide<TestType>(h.scene, h.hp);
       const double j_n = (1 + e) * m_eff * v_n, j_t = mu * j_n * tail;
       const double arm1 = r1 - kMeanArmOverlap * d_max / 2, arm2 = r2 - kMeanArmOverlap * d_max / 2;
       const double dw1 = j_t * arm1 / (0.4 * m1 * r1 * r1), dw2 = j_t * arm2 / (0.4 * m2 * r2 * r2);
@@ -663,22 +683,13 @@ TEST_CASE("Chung & Ooi curves: tests 1-8 swept, simulated beside analytic, as CS
     }
   }
   {
-    const double mu = 0.4, e = 0.5, v_n = 0.2, r1 = 0.1, r2 = 0.5, tail = abs_impulse_ratio(e);
+    const double mu = 0.4, e = 0.5, v_n = 0.2, r1 = kTest8R1, r2 = kTest8R2, tail = abs_impulse_ratio(e);
     auto f = open("chung_ooi_test8.csv", spin_header);
     for (const Material& mat : {kAlAlloy, kNylon}) {
-      const double m1 = mass_of(mat, r1), m2 = 1000 * mat.rho * 4.0 / 3.0 * M_PI * r2 * r2 * r2;
-      const double y = y_star(mat.E, mat.nu, mat.E, mat.nu), r_eff = r1 * r2 / (r1 + r2), m_eff = m1 * m2 / (m1 + m2);
-      const double t_c = hertz_contact_time(r_eff, m_eff, y, v_n), d_max = hertz_max_overlap(r_eff, m_eff, y, v_n);
       for (const double chi : chis) {
         const double omega0 = chi * 3.5 * mu * (1 + e) * v_n / r1;
-        const Scene s = hertz_scene(mat, 2 * r1, 4.0, t_c / 1000, e, mu,
-                                    {"material.tangential_damping=false", "species.large.diameter=" + num(2 * r2),
-                                     "species.large.density=" + num(1000 * mat.rho), "tumbler.length=5.0",
-                                     "neighbor.skin=0.05"});
-        const double xc = 0.5 * s.length, gap = 1e-4 * d_max;
-        const HostParticles hp = make_particles(s, {{kSmall, {xc - r1 - gap, 0, 0}, {v_n, 0, 0}, {0, 0, omega0}},
-                                                    {kLarge, {xc + r2 + gap, 0, 0}, {0, 0, 0}, {0, 0, 0}}});
-        const Impact o = collide<Space>(s, hp);
+        const HeavyPair h = heavy_pair(mat, omega0, e, mu, v_n);
+        const Impact o = collide<Space>(h.scene, h.hp);
         const double u1 = o.after.v[1] + o.after.w[2] * r1 - o.after.v[4] + o.after.w[5] * r2, u0 = omega0 * r1;
         *f << mat.name << ",0," << chi << "," << omega0 << "," << u1 / u0 << "," << std::max(0.0, 1 - tail / chi) << ","
            << std::max(0.0, 1 - 1 / chi) << "\n";
