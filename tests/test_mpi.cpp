@@ -31,36 +31,32 @@ TEST_CASE("each rank's ghosts are exactly the brute-force set, with periodic ima
   const Slabs slabs = world_slabs(s);
   Simulation<double> sim(s, insert_particles(s), slabs);
   sim.run_steps(300);
-  const auto& p = sim.particles();
-  auto gid = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.gid);
-  auto img = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.image);
-  std::set<std::pair<GlobalId, int>> mine;
-  for (int e = p.n_local; e < p.n_total(); ++e) mine.insert({gid(e), img(e)});
   // brute force from the whole system, as it was at the last rebuild: the
   // ghost plan uses positions at that rebuild, so compare right after one
   sim.force_rebuild();
-  mine.clear();
-  gid = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().gid);
-  img = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().image);
-  for (int e = sim.particles().n_local; e < sim.particles().n_total(); ++e) mine.insert({gid(e), img(e)});
+  const auto& p = sim.particles();
+  const auto gid = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.gid);
+  const auto img = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.image);
+  std::set<std::pair<GlobalId, int>> mine;
+  for (int e = p.n_local; e < p.n_total(); ++e) mine.insert({gid(e), img(e)});
   const HostParticles all = sim.particles_by_gid();
   const Slabs& sl = sim.slabs();
   const double range = s.interaction_range(s.skin), length = s.length;
+  // a particle within range of a face goes to the rank across it (on one
+  // rank: itself, the periodic images at both ends); +1 / -1: shifted by +L / -L
   std::set<std::pair<GlobalId, int>> expected;
   for (std::size_t i = 0; i < all.size(); ++i) {
     double x = all.x[3 * i];
     x -= length * std::floor(x / length);
     const int owner = sl.owner(x);
-    if (sl.size == 1) break;
     if (owner == sl.right() && x < sl.bounds[owner] + range)
       expected.insert({all.gid[i], sl.rank == sl.size - 1 ? +1 : 0});
     if (owner == sl.left() && x >= sl.bounds[owner + 1] - range)
       expected.insert({all.gid[i], sl.rank == 0 ? -1 : 0});
   }
-  if (sl.size > 1) {
-    CHECK(mine == expected);
-    CHECK(expected.size() > 10);
-  }
+  INFO(sl.size << " ranks, rank " << sl.rank);
+  CHECK(mine == expected);
+  CHECK(expected.size() > 10);
 }
 
 TEST_CASE("load balance evens an uneven bed and leaves the results unchanged", "[mpi]") {
@@ -96,13 +92,6 @@ TEST_CASE("load balance evens an uneven bed and leaves the results unchanged", "
   CHECK(a.w == b.w);
   // every contact history, including those of pairs that crossed slab faces
   // and moved with migrating particles, equals the single-rank one
-  auto histories = [](const StateSnapshot& s) {
-    std::map<std::pair<GlobalId, GlobalId>, std::vector<double>> h;
-    for (std::size_t i = 0; i < s.particles.size(); ++i)
-      for (int k = s.list_offsets[i]; k < s.list_offsets[i + 1]; ++k)
-        h[{s.particles.gid[i], s.list_gid[k]}] = {s.list_hist[3 * k], s.list_hist[3 * k + 1], s.list_hist[3 * k + 2]};
-    return h;
-  };
   const auto ha = histories(one.global_snapshot()), hb = histories(many.global_snapshot());
   CHECK(ha.size() > 100);
   CHECK(ha == hb);

@@ -81,7 +81,6 @@ class Simulation {
   long step_count() const { return step_; }
   double time() const { return scene_.time_at(step_); }
   double wall_angle() const { return wall_angle_; }
-  double omega_now() const { return omega_at(time()); }
   long n_rebuilds() const { return n_rebuilds_; }
   int n_particles() const { return p_.n_local; }   // on this rank
   long n_particles_total() const;                  // on all ranks
