@@ -103,6 +103,31 @@ target_link_libraries(tumbler PRIVATE tumbler_core)
 target_compile_options(tumbler PRIVATE ${TUMBLER_WARNINGS})
 set_target_properties(tumbler PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
+# Every header compiles on its own, included twice (its own includes are
+# complete and it is guarded): `cmake --build build --target
+# tumbler_header_check`, run by scripts/test. Not part of the default build.
+file(GLOB TUMBLER_HEADERS RELATIVE ${CMAKE_SOURCE_DIR} CONFIGURE_DEPENDS
+     ${CMAKE_SOURCE_DIR}/src/*/*.hpp ${CMAKE_SOURCE_DIR}/kernels/*.hpp)
+set(TUMBLER_HEADER_CHECK_SOURCES)
+foreach(header ${TUMBLER_HEADERS})
+  string(MAKE_C_IDENTIFIER ${header} header_id)
+  set(check_source ${CMAKE_BINARY_DIR}/header_check/${header_id}.cpp)
+  set(check_text "#include \"${CMAKE_SOURCE_DIR}/${header}\"\n#include \"${CMAKE_SOURCE_DIR}/${header}\"\n")
+  if(EXISTS ${check_source})
+    file(READ ${check_source} old_text)
+  else()
+    set(old_text "")
+  endif()
+  if(NOT old_text STREQUAL check_text)
+    file(WRITE ${check_source} "${check_text}")
+  endif()
+  list(APPEND TUMBLER_HEADER_CHECK_SOURCES ${check_source})
+endforeach()
+add_library(tumbler_header_check OBJECT EXCLUDE_FROM_ALL ${TUMBLER_HEADER_CHECK_SOURCES})
+target_link_libraries(tumbler_header_check PRIVATE tumbler_core)
+target_include_directories(tumbler_header_check PRIVATE ${CMAKE_BINARY_DIR}/generated)
+target_compile_options(tumbler_header_check PRIVATE ${TUMBLER_WARNINGS})
+
 # Per-kernel times of any run through Kokkos' profiling hooks (perf/kernel_timer.cpp):
 # KOKKOS_PROFILE_LIBRARY=build/libtumbler_kernel_timer.so build/tumbler run ...
 add_library(tumbler_kernel_timer MODULE perf/kernel_timer.cpp)

@@ -3,6 +3,7 @@
 // the order atomics happened in (reproducible on every backend). Positions
 // are taken at x + image * L (ghost images where they sit).
 #pragma once
+#include "capacity.hpp"
 #include "particles.hpp"
 
 namespace tumbler {
@@ -83,10 +84,8 @@ void bin_particles(const Space& space, const CellGrid<Real>& grid, Real length,
   const int n_cells = grid.n_cells();
   if (int(bins.offsets.extent(0)) != n_cells + 1)
     bins.offsets = Kokkos::View<int*, Mem>("tumbler::bin::offsets", n_cells + 1);
-  if (int(bins.entries.extent(0)) < n) {
-    bins.entries = Kokkos::View<int*, Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::bin::entries"), n + n / 4 + 16);
-    bins.cell_of = Kokkos::View<int*, Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::bin::cell_of"), bins.entries.extent(0));
-  }
+  if (grow(bins.entries, "tumbler::bin::entries", std::size_t(n)))
+    reallocate(bins.cell_of, "tumbler::bin::cell_of", bins.entries.extent(0));
   auto offsets = bins.offsets;
   auto entries = bins.entries;
   auto cell_of = bins.cell_of;

@@ -7,6 +7,7 @@
 // ghost is a raw position + image either way, so kernels do not care where
 // it came from.
 #pragma once
+#include "capacity.hpp"
 #include "particles.hpp"
 
 namespace tumbler {
@@ -17,11 +18,8 @@ struct HaloPlan {
   Kokkos::View<int*, typename Space::memory_space> shift;  // image of the copy
   int n = 0;
 
-  void reserve(int count) {  // grows geometrically, contents not kept
-    if (int(src.extent(0)) >= count) return;
-    using V = Kokkos::View<int*, typename Space::memory_space>;
-    src = V(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::halo::src"), count + count / 4 + 16);
-    shift = V(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::halo::shift"), src.extent(0));
+  void reserve(int count) {  // contents not kept (capacity.hpp)
+    if (grow(src, "tumbler::halo::src", std::size_t(count))) reallocate(shift, "tumbler::halo::shift", src.extent(0));
   }
 };
 

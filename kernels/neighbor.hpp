@@ -9,6 +9,7 @@
 #include <string>
 
 #include "bin.hpp"
+#include "capacity.hpp"
 #include "math.hpp"
 
 namespace tumbler {
@@ -109,28 +110,6 @@ KOKKOS_INLINE_FUNCTION void for_each_candidate(const CellGrid<Real>& g, const Bi
   }
 }
 
-// Capacity of the per-slot and per-pair buffers: the need plus a quarter.
-// A buffer is resized when it is too small, or when it holds more than 1.25
-// times that capacity (as after a restart, whose first list reaches twice
-// the skin: 1.4 to 1.7 times the slots of the lists after it).
-inline int capacity_for(int need) { return need + need / 4 + 64; }
-inline bool should_resize(std::size_t extent, int need) {
-  return extent < std::size_t(need) || double(extent) > 1.25 * double(capacity_for(need));
-}
-// `view` made n entries long, uninitialized (its contents are rewritten);
-// the old buffer is released first, so one that grows never exists twice.
-template <class View>
-void reallocate(View& view, const std::string& label, std::size_t n) {
-  view = View();
-  view = View(Kokkos::view_alloc(Kokkos::WithoutInitializing, label), n);
-}
-// The same for a view of n rows of `width` values (a history table).
-template <class View>
-void reallocate(View& view, const std::string& label, std::size_t n, int width) {
-  view = View();
-  view = View(Kokkos::view_alloc(Kokkos::WithoutInitializing, label), n, std::size_t(width));
-}
-
 // Where a build looks: the entries binned on one grid (cells as large as
 // the largest cutoff) or, for a wide size range, one grid per species, each
 // with cells as large as that species' own cutoff with itself, as LAMMPS'
@@ -176,7 +155,7 @@ void build_neighbor_list(const Space& space, const NeighborSearch<Real, Space>& 
                          const Particles<Real, Space>& p, NeighborList<Real, Space>& out) {
   NeighborSearch<Real, Space> at = search;
   const int n = p.n_local, n_sets = search.n_sets;
-  if (int(out.offsets.extent(0)) < n + 1) reallocate(out.offsets, "tumbler::neighbor::offsets", n + n / 4 + 16);
+  grow(out.offsets, "tumbler::neighbor::offsets", std::size_t(n) + 1);
   auto offsets = out.offsets;
   // the largest radius in each set (every entry's, or its species')
   for (int s = 0; s < n_sets; ++s) {
@@ -203,7 +182,7 @@ void build_neighbor_list(const Space& space, const NeighborSearch<Real, Space>& 
         if (final) offsets(i) = acc;
       },
       total);
-  if (should_resize(out.nbr.extent(0), total)) reallocate(out.nbr, "tumbler::neighbor::nbr", capacity_for(total));
+  fit(out.nbr, "tumbler::neighbor::nbr", total);
   if (out.split.extent(0) < out.offsets.extent(0)) reallocate(out.split, "tumbler::neighbor::split", out.offsets.extent(0));
   out.n_rows = n;
   out.n_slots = total;

@@ -6,15 +6,19 @@
 
 namespace tumbler {
 
-// Streams the pairs of rows [first, last) through W-lane batches in row order:
-// row r contributes its slots [from(r), to(r)); pair (r, k) is evaluated with
-// r as "a" when k >= split(r). Only touching pairs fill lanes, and
-// consume(outcome, r, k) sees them in order; end_row(r) is called once per
-// row, in order, after its last pair. A pair that is apart contributes
-// nothing, so skipping it leaves every sum bitwise as it was; only when it
-// has just stopped touching (list.touched, which a new list sets for every
-// slot) does it drop its history and reach apart(r, k), which clears what
-// the pair wrote elsewhere; that stays cleared until it touches again.
+// Streams the pairs of rows [first, last) through W-lane batches in row
+// order, telling `sink` (a strategy's row sink: OnceRowSink, BothRowSink)
+// what each pair did:
+//   sink.from(r), sink.to(r)     row r's slots [from, to); pair (r, k) is
+//                                evaluated with r as "a" when k >= split(r)
+//   sink.consume(outcome, r, k)  each touching pair, in order
+//   sink.apart(r, k)             a pair that has just stopped touching
+//   sink.end_row(r)              once per row, in order, after its last pair
+// Only touching pairs fill lanes. A pair that is apart contributes nothing,
+// so skipping it leaves every sum bitwise as it was; only when it has just
+// stopped touching (list.touched, which a new list sets for every slot)
+// does it drop its history and reach apart(r, k), which clears what the
+// pair wrote elsewhere; that stays cleared until it touches again.
 //
 // With lanes (host), in two passes per block of pairs: first every pair's
 // distance test, without a branch, sorting the block into touching and
@@ -23,20 +27,17 @@ namespace tumbler {
 // pairs of a skin list touch) between each partner's loads and the next,
 // which cost 1.5x in a standalone model of the kernel (bench_20k bed, one
 // thread).
-template <class Model, int W, class Space, class Real, class List, class From, class To, class Apart, class Consume,
-          class EndRow>
+template <class Model, int W, class Space, class Real, class List, class Sink>
 KOKKOS_FORCEINLINE_FUNCTION void stream_pairs(const ForceParams<Real>& prm, const Particles<Real, Space>& p,
-                                              const List& list, int first, int last,
-                                              const From& from, const To& to, const Apart& apart,
-                                              const Consume& consume, const EndRow& end_row) {
+                                              const List& list, int first, int last, Sink& sink) {
   PairBatch<Real, W> b{};
-  int r = first, k = first < last ? from(first) : 0, k_end = first < last ? to(first) : 0;
+  int r = first, k = first < last ? sink.from(first) : 0, k_end = first < last ? sink.to(first) : 0;
   int split = first < last ? list.split(first) : 0;
   int next_to_end = first;  // rows before it are finished
   if constexpr (W == 1) {
     while (r < last) {
       if (k >= k_end) {
-        if (++r < last) { k = from(r); k_end = to(r); split = list.split(r); }
+        if (++r < last) { k = sink.from(r); k_end = sink.to(r); split = list.split(r); }
         continue;
       }
       const int kk = k++;
@@ -46,15 +47,15 @@ KOKKOS_FORCEINLINE_FUNCTION void stream_pairs(const ForceParams<Real>& prm, cons
       if (!g.touching) {
         if (was_touching) {
           drop_history<Model>(list, kk);
-          apart(r, kk);
+          sink.apart(r, kk);
         }
         continue;
       }
       load_pair<Model>(prm, p, list, g, kk, kk >= split, b, 0);
       contact_lanes<Model>(b, prm);
-      while (next_to_end < r) end_row(next_to_end++);
+      while (next_to_end < r) sink.end_row(next_to_end++);
       store_history<Model>(list, b, 0, kk);
-      consume(LaneOutcome<Real, W>(b, 0), r, kk);
+      sink.consume(LaneOutcome<Real, W>(b, 0), r, kk);
     }
   } else {
     constexpr int B = 16 * W;  // pairs per block (8 W and 32 W measured the same)
@@ -63,7 +64,7 @@ KOKKOS_FORCEINLINE_FUNCTION void stream_pairs(const ForceParams<Real>& prm, cons
       int n_touch = 0, n_apart = 0;
       while (n_touch + n_apart < B && r < last) {
         if (k >= k_end) {
-          if (++r < last) { k = from(r); k_end = to(r); split = list.split(r); }
+          if (++r < last) { k = sink.from(r); k_end = sink.to(r); split = list.split(r); }
           continue;
         }
         const PairGeometry<Real> g = pair_geometry(prm.length, p, list, r, k, k >= split);
@@ -76,7 +77,7 @@ KOKKOS_FORCEINLINE_FUNCTION void stream_pairs(const ForceParams<Real>& prm, cons
       }
       for (int q = 0; q < n_apart; ++q) {
         drop_history<Model>(list, apart_slot[q]);
-        apart(apart_row[q], apart_slot[q]);
+        sink.apart(apart_row[q], apart_slot[q]);
         list.touched(apart_slot[q]) = 0;
       }
       for (int q0 = 0; q0 < n_touch; q0 += W) {
@@ -89,15 +90,15 @@ KOKKOS_FORCEINLINE_FUNCTION void stream_pairs(const ForceParams<Real>& prm, cons
         contact_lanes<Model>(b, prm);
         for (int l = 0; l < fill; ++l) {
           const int q = q0 + l;
-          while (next_to_end < touch_row[q]) end_row(next_to_end++);
+          while (next_to_end < touch_row[q]) sink.end_row(next_to_end++);
           store_history<Model>(list, b, l, touch_slot[q]);
           list.touched(touch_slot[q]) = 1;
-          consume(LaneOutcome<Real, W>(b, l), touch_row[q], touch_slot[q]);
+          sink.consume(LaneOutcome<Real, W>(b, l), touch_row[q], touch_slot[q]);
         }
       }
     }
   }
-  while (next_to_end < last) end_row(next_to_end++);
+  while (next_to_end < last) sink.end_row(next_to_end++);
 }
 
 }  // namespace tumbler

@@ -36,6 +36,34 @@ struct BothSlotWalk {
   }
 };
 
+// What the "both" kernel does with the rows it streams (stream_pairs'
+// sink): a row's lower and upper parts summed apart (RowSum's order, which
+// "once" shares), the row finished at its end; nothing is stored elsewhere,
+// so an apart pair needs nothing.
+template <class Model, class Real, class Space, int W>
+struct BothRowSink {
+  const ForceParams<Real>& prm;
+  const Particles<Real, Space>& p;
+  const BothRows<Real, Space>& rows;
+  int last;
+  RowSum<Real> lower{}, upper{};
+
+  KOKKOS_INLINE_FUNCTION int from(int r) const { return rows.offsets(r); }
+  KOKKOS_INLINE_FUNCTION int to(int r) const { return rows.offsets(r + 1); }
+  KOKKOS_INLINE_FUNCTION void apart(int, int) const {}
+  KOKKOS_INLINE_FUNCTION void consume(const LaneOutcome<Real, W>& o, int, int) {
+    if (o.i_is_a) upper.add(o.f_i, o.t_i);
+    else lower.add(o.f_i, o.t_i);
+  }
+  KOKKOS_INLINE_FUNCTION void end_row(int r) {
+    lower.add(upper.f, upper.t);
+    finish_particle<Model>(prm, p, r, lower.f, lower.t);
+    lower = RowSum<Real>();
+    upper = RowSum<Real>();
+    if (r + 1 < last) lower.f = p.mass(r + 1) * prm.gravity;
+  }
+};
+
 template <class Real, class Space>
 class PairsBoth {
  public:
@@ -51,12 +79,12 @@ class PairsBoth {
     if (touched_.extent(0) != cap) {  // the list's capacity
       hist_ = Kokkos::View<Real**, Mem>();  // all freed before any is allocated
       pair_const_ = Kokkos::View<Real*, Mem>();
-      reallocate(touched_, "tumbler::neighbor::touched", cap);
-      reallocate(pair_const_, "tumbler::neighbor::pair_const", cap);
+      reallocate(touched_, "tumbler::pairs_both::touched", cap);
+      reallocate(pair_const_, "tumbler::pairs_both::pair_const", cap);
     }
     const int width = carry.width;
     if (carry.enabled() && (hist_.extent(0) < touched_.extent(0) || int(hist_.extent(1)) != width))
-      reallocate(hist_, "tumbler::neighbor::hist", cap, width);
+      reallocate(hist_, "tumbler::pairs_both::hist", cap, width);
     prepare_rows<false>(space, p, list, Kokkos::View<int*, Mem>(), Kokkos::View<int*, Mem>());
     const BothRows<Real, Space> rows{list.offsets, list.split, list.nbr, pair_const_, hist_, touched_};
     const bool tangential = carry.enabled();
@@ -87,22 +115,9 @@ class PairsBoth {
     Kokkos::parallel_for(
         "tumbler::forces", Kokkos::RangePolicy<Space>(space, 0, (n + R - 1) / R), KOKKOS_LAMBDA(int chunk) {
           const int first = chunk * R, last = first + R < n ? first + R : n;
-          RowSum<Real> lower, upper;
-          lower.f = p.mass(first) * prm.gravity;
-          stream_pairs<Model, W>(
-              prm, p, rows, first, last, [&](int r) { return rows.offsets(r); }, [&](int r) { return rows.offsets(r + 1); },
-              [](int, int) {},
-              [&](const LaneOutcome<Real, W>& o, int, int) {
-                if (o.i_is_a) upper.add(o.f_i, o.t_i);
-                else lower.add(o.f_i, o.t_i);
-              },
-              [&](int r) {
-                lower.add(upper.f, upper.t);
-                finish_particle<Model>(prm, p, r, lower.f, lower.t);
-                lower = RowSum<Real>();
-                upper = RowSum<Real>();
-                if (r + 1 < last) lower.f = p.mass(r + 1) * prm.gravity;
-              });
+          BothRowSink<Model, Real, Space, W> sink{prm, p, rows, last};
+          sink.lower.f = p.mass(first) * prm.gravity;
+          stream_pairs<Model, W>(prm, p, rows, first, last, sink);
         });
   }
 

@@ -8,44 +8,16 @@
 // each row from its slots and adds the upper part: bitwise the same forces as
 // "both" with half the contact evaluations, and only half of each row
 // streamed per step. Suits CPUs. It owns what a pair carries (the normal
-// model's pair constant, the tangential history), once per pair: in its packed canonical pairs, and
-// for the lower-gid ghosts in a small packed list of their own.
+// model's pair constant, the tangential history), once per pair: in its
+// packed canonical pairs, and for the lower-gid ghosts in a small packed
+// list of their own (canonical_pairs.hpp).
 #pragma once
 #include "body_forces.hpp"
+#include "canonical_pairs.hpp"
 #include "pair_prepare.hpp"
-#include "host_cache.hpp"
 #include "pair_stream.hpp"
 
 namespace tumbler {
-
-// The canonical pairs of a list (each row's neighbors with higher gids, in
-// row order), packed so that evaluating every pair once streams only them:
-// the neighbor, its pair constant, the pair's current history and where the partner's share
-// goes. Its rows' slots are all "upper", so split aliases offsets.
-template <class Real, class Space>
-struct CanonicalPairs {
-  using Mem = typename Space::memory_space;
-  Kokkos::View<int*, Mem> offsets;    // n_rows + 1
-  Kokkos::View<int*, Mem> split;      // = offsets
-  Kokkos::View<int*, Mem> nbr;        // entry index of the neighbor
-  Kokkos::View<Real*, Mem> pair_const; // the normal model's constant of the pair (Hooke: kn, Hertz: R*)
-  Kokkos::View<Real**, Mem> hist;     // history, the law's width per pair (current while stepping)
-  Kokkos::View<int*, Mem> target;     // index in pair_out of the partner's share, -1 for a ghost
-  Kokkos::View<int*, Mem> touched;    // the pair touched at the last evaluation, or the packing is new (1)
-  int n_pairs = 0;
-};
-
-// The pairs of each row with a lower-gid ghost (few: at the periodic seam or
-// a slab face), which the row evaluates itself with the ghost as "a": the
-// list slot, pair constant and the history of each, packed row by row.
-template <class Real, class Space>
-struct GhostPairs {
-  using Mem = typename Space::memory_space;
-  Kokkos::View<int*, Mem> offsets;    // n_rows + 1
-  Kokkos::View<int*, Mem> slot;       // the pair's slot in the list
-  Kokkos::View<Real*, Mem> pair_const;
-  Kokkos::View<Real**, Mem> hist;
-};
 
 // Row i's histories, slot by slot (collect_histories' walk; at namespace
 // scope: CUDA allows no private type in a device lambda's captures): a
@@ -92,6 +64,51 @@ KOKKOS_INLINE_FUNCTION void prefetch_shares(const Out& out, const Offsets& offse
 #endif
 }
 
+// Host tuning of the pair kernel, decided by the host code (src/sim):
+// prefetch the partners' shares `prefetch_rows` rows ahead once the step's
+// pair data exceed `cache_bytes` (the host's last-level cache). The default
+// prefetches nothing.
+struct OnceTuning {
+  std::size_t cache_bytes = ~std::size_t(0);
+  int prefetch_rows = 0;
+};
+
+// What the pair kernel does with the rows it streams (stream_pairs' sink):
+// the row's own share of each canonical pair summed in `upper`, the
+// partner's written to its packed lower slot, zeros there once the pair is
+// apart; at a row's end its upper sum parked in f and t for the sum kernel.
+template <class Real, class Space, class Out>
+struct OnceRowSink {
+  const Particles<Real, Space>& p;
+  const NeighborList<Real, Space>& list;
+  const CanonicalPairs<Real, Space>& pairs;
+  const Out& out;
+  int ahead;  // rows ahead whose shares are prefetched (0: none)
+  RowSum<Real> upper{};
+
+  KOKKOS_INLINE_FUNCTION int from(int r) const { return pairs.offsets(r); }
+  KOKKOS_INLINE_FUNCTION int to(int r) const { return pairs.offsets(r + 1); }
+  KOKKOS_INLINE_FUNCTION void apart(int, int h) const {  // the sum kernel adds every slot
+    const int m = pairs.target(h);
+    if (m >= 0)
+      for (int c = 0; c < 6; ++c) out(m, c) = 0;
+  }
+  template <int W>
+  KOKKOS_INLINE_FUNCTION void consume(const LaneOutcome<Real, W>& o, int, int h) {
+    upper.add(o.f_i, o.t_i);
+    const int m = pairs.target(h);
+    if (m < 0) return;  // a ghost partner: its owner computes its force
+    out(m, 0) = -o.f_i.x; out(m, 1) = -o.f_i.y; out(m, 2) = -o.f_i.z;
+    out(m, 3) = o.t_partner.x; out(m, 4) = o.t_partner.y; out(m, 5) = o.t_partner.z;
+  }
+  KOKKOS_INLINE_FUNCTION void end_row(int r) {
+    if (ahead > 0 && r + ahead < p.n_local) prefetch_shares(out, list.offsets, list.split, pairs.offsets, r + ahead);
+    store3(p.f, r, upper.f);
+    store3(p.t, r, upper.t);
+    upper = RowSum<Real>();
+  }
+};
+
 template <class Real, class Space>
 class PairsOnce {
  public:
@@ -106,16 +123,29 @@ class PairsOnce {
                const NeighborList<Real, Space>& list, const HistoryCarry<Real, Space>& carry) {
     if (pairs_.offsets.extent(0) < list.offsets.extent(0)) {
       pairs_.split = {};
-      reallocate(pairs_.offsets, "tumbler::neighbor::canonical::offsets", list.offsets.extent(0));
+      reallocate(pairs_.offsets, "tumbler::pairs_once::canonical::offsets", list.offsets.extent(0));
       pairs_.split = pairs_.offsets;
-      reallocate(ghosts_.offsets, "tumbler::neighbor::ghost_pairs::offsets", list.offsets.extent(0));
+      reallocate(ghosts_.offsets, "tumbler::pairs_once::ghost_pairs::offsets", list.offsets.extent(0));
     }
     Kokkos::View<int*, Mem> mirror, lower_ghosts;
-    reallocate(mirror, "tumbler::neighbor::mirror", list.n_slots);
-    reallocate(lower_ghosts, "tumbler::neighbor::lower_ghosts", list.n_rows);
+    reallocate(mirror, "tumbler::pairs_once::mirror", list.n_slots);
+    reallocate(lower_ghosts, "tumbler::pairs_once::lower_ghosts", list.n_rows);
     prepare_rows<true>(space, p, list, mirror, lower_ghosts);
-    pack<Normal>(space, table, p, list, mirror, lower_ghosts, carry);
+    const PackedCounts packed =
+        pack_canonical_pairs<Normal>(space, table, p, list, Kokkos::View<const int*, Mem>(mirror),
+                                     Kokkos::View<const int*, Mem>(lower_ghosts), carry, pairs_, ghosts_, pair_out_);
+    // Prefetch the shares rows ahead only where the step's pair data exceed
+    // the host's last-level cache: the pair kernel 1.12x faster on a settled
+    // bed of 1e6 particles, 0.9x at 2e4, whose data stay in the cache
+    // (perf/results/changes.md, "Prefetching the partners' shares").
+    const std::size_t pair_bytes = std::size_t(packed.n_lower) * entry_bytes<decltype(pair_out_)>() +
+                                   std::size_t(packed.n_pairs) * bytes_per_pair(carry.width);
+    shares_ahead_ = Kokkos::SpaceAccessibility<Kokkos::HostSpace, Mem>::accessible && pair_bytes > tuning_.cache_bytes
+                        ? tuning_.prefetch_rows : 0;
   }
+
+  // The host's tuning of the pair kernel (OnceTuning); kept across lists.
+  void set_tuning(const OnceTuning& tuning) { tuning_ = tuning; }
 
   // f, t (pairs, walls, gravity) of every owned particle; W: lanes per batch.
   template <class Model, int W = lanes_of<Space, Real>()>
@@ -151,28 +181,8 @@ class PairsOnce {
               out(slot, 0) = o.f_i.x; out(slot, 1) = o.f_i.y; out(slot, 2) = o.f_i.z;
               out(slot, 3) = o.t_i.x; out(slot, 4) = o.t_i.y; out(slot, 5) = o.t_i.z;
             }
-          RowSum<Real> upper;
-          stream_pairs<Model, W>(
-              prm, p, pairs, first, last, [&](int r) { return pairs.offsets(r); },
-              [&](int r) { return pairs.offsets(r + 1); },
-              [&](int, int h) {  // apart: the partner's slot gets zeros (the sum kernel adds every slot)
-                const int m = pairs.target(h);
-                if (m >= 0)
-                  for (int c = 0; c < 6; ++c) out(m, c) = 0;
-              },
-              [&](const LaneOutcome<Real, W>& o, int, int h) {
-                upper.add(o.f_i, o.t_i);
-                const int m = pairs.target(h);
-                if (m < 0) return;  // a ghost partner: its owner computes its force
-                out(m, 0) = -o.f_i.x; out(m, 1) = -o.f_i.y; out(m, 2) = -o.f_i.z;
-                out(m, 3) = o.t_partner.x; out(m, 4) = o.t_partner.y; out(m, 5) = o.t_partner.z;
-              },
-              [&](int r) {  // f and t hold the row's upper sum until the second kernel
-                if (ahead > 0 && r + ahead < n) prefetch_shares(out, list.offsets, list.split, pairs.offsets, r + ahead);
-                store3(p.f, r, upper.f);
-                store3(p.t, r, upper.t);
-                upper = RowSum<Real>();
-              });
+          OnceRowSink<Real, Space, decltype(out)> sink{p, list, pairs, out, ahead};
+          stream_pairs<Model, W>(prm, p, pairs, first, last, sink);
         });
     Kokkos::parallel_for(
         "tumbler::forces::sum", Kokkos::RangePolicy<Space>(space, 0, n), KOKKOS_LAMBDA(int i) {
@@ -212,113 +222,12 @@ class PairsOnce {
            entry_bytes<decltype(GhostPairs<Real, Space>::offsets)>() + sizeof(int);
   }
 
-  // The canonical pairs packed row by row, with their pair constants, the histories carried
-  // from the old list's and, for owned partners, where in the packed lower
-  // slots (pair_out) the partner's share goes; the lower-gid ghost pairs
-  // likewise. Needs split, mirror and the counts of lower ghosts
-  // (prepare_rows). (Public: CUDA allows no device lambda in a private
-  // member function.)
-  template <class Normal>
-  void pack(const Space& space, const ContactTable<Real>& table, const Particles<Real, Space>& p,
-            const NeighborList<Real, Space>& list, Kokkos::View<const int*, Mem> mirror,
-            Kokkos::View<const int*, Mem> lower_ghosts, const HistoryCarry<Real, Space>& carry) {
-    const auto offsets = list.offsets;
-    const auto split = list.split;
-    const auto c_offsets = pairs_.offsets;
-    const auto g_offsets = ghosts_.offsets;
-    const int n_rows = list.n_rows;
-    int n_pairs = 0, n_ghost_pairs = 0;
-    Kokkos::parallel_scan(
-        "tumbler::forces::count_canonical", Kokkos::RangePolicy<Space>(space, 0, n_rows + 1),
-        KOKKOS_LAMBDA(int i, int& sum, bool final) {
-          if (final) c_offsets(i) = sum;
-          if (i < n_rows) sum += offsets(i + 1) - split(i);
-        },
-        n_pairs);
-    Kokkos::parallel_scan(
-        "tumbler::forces::count_ghost_pairs", Kokkos::RangePolicy<Space>(space, 0, n_rows + 1),
-        KOKKOS_LAMBDA(int i, int& sum, bool final) {
-          if (final) g_offsets(i) = sum;
-          if (i < n_rows) sum += lower_ghosts(i);
-        },
-        n_ghost_pairs);
-    const int n_lower = list.n_slots - n_pairs;
-    const bool tangential = carry.enabled();
-    const int width = carry.width;
-    const auto wrong_width = [&](const auto& hist, std::size_t need) {
-      return tangential && (hist.extent(0) < need || int(hist.extent(1)) != width);
-    };
-    if (should_resize(pairs_.nbr.extent(0), n_pairs) || wrong_width(pairs_.hist, pairs_.nbr.extent(0))) {
-      const int cap = capacity_for(n_pairs);
-      pairs_ = CanonicalPairs<Real, Space>{pairs_.offsets, pairs_.split, {}, {}, {}, {}, {}, 0};  // all freed first
-      reallocate(pairs_.nbr, "tumbler::neighbor::canonical::nbr", cap);
-      reallocate(pairs_.pair_const, "tumbler::neighbor::canonical::pair_const", cap);
-      if (tangential) reallocate(pairs_.hist, "tumbler::neighbor::canonical::hist", cap, width);
-      reallocate(pairs_.target, "tumbler::neighbor::canonical::target", cap);
-      reallocate(pairs_.touched, "tumbler::neighbor::canonical::touched", cap);
-    }
-    pairs_.n_pairs = n_pairs;
-    if (should_resize(ghosts_.slot.extent(0), n_ghost_pairs) || wrong_width(ghosts_.hist, ghosts_.slot.extent(0))) {
-      const int cap = capacity_for(n_ghost_pairs);
-      ghosts_ = GhostPairs<Real, Space>{ghosts_.offsets, {}, {}, {}};  // all freed first
-      reallocate(ghosts_.slot, "tumbler::neighbor::ghost_pairs::slot", cap);
-      reallocate(ghosts_.pair_const, "tumbler::neighbor::ghost_pairs::pair_const", cap);
-      if (tangential) reallocate(ghosts_.hist, "tumbler::neighbor::ghost_pairs::hist", cap, width);
-    }
-    if (should_resize(pair_out_.extent(0), n_lower)) reallocate(pair_out_, "tumbler::neighbor::pair_out", capacity_for(n_lower));
-    // Prefetch the shares rows ahead only where the step's pair data exceed
-    // the host's last-level cache: the pair kernel 1.12x faster on a settled bed of 1e6
-    // particles, 0.9x at 2e4, whose data stay in the cache (perf/results/changes.md,
-    // "Prefetching the partners' shares").
-    const std::size_t pair_bytes = std::size_t(n_lower) * entry_bytes<decltype(pair_out_)>() +
-                                   std::size_t(n_pairs) * bytes_per_pair(width);
-    static const std::size_t cache = host_last_level_cache();
-    shares_ahead_ = Kokkos::SpaceAccessibility<Kokkos::HostSpace, Mem>::accessible && pair_bytes > cache
-                        ? shares_prefetch_rows : 0;
-    const NeighborList<Real, Space> full = list;
-    const CanonicalPairs<Real, Space> packed = pairs_;
-    const GhostPairs<Real, Space> ghosts = ghosts_;
-    Kokkos::parallel_for(
-        "tumbler::forces::pack_canonical", Kokkos::RangePolicy<Space>(space, 0, n_rows), KOKKOS_LAMBDA(int i) {
-          const int lower_end = full.split(i), row_end = full.offsets(i + 1);
-          int g = ghosts.offsets(i);
-          for (int k = full.offsets(i); k < row_end; ++k) {
-            const int j = full.nbr(k), m = mirror(k);
-            if (k >= lower_end) {
-              const int h = packed.offsets(i) + (k - lower_end);
-              packed.nbr(h) = j;
-              packed.pair_const(h) = pair_constant<Normal>(table, p, i, j);
-              packed.target(h) = m >= 0 ? m - packed.offsets(j) : -1;  // j's lower slot m, packed
-              packed.touched(h) = 1;  // new layout: the partner's slot holds nothing yet
-            } else if (m < 0) {  // a lower-gid ghost: this row evaluates it, the ghost as "a"
-              ghosts.slot(g) = k;
-              ghosts.pair_const(g) = pair_constant<Normal>(table, p, j, i);
-              ++g;
-            }
-          }
-          if (!tangential) return;
-          g = ghosts.offsets(i);
-          carry_row(
-              carry, i, full.offsets(i), row_end, [&](int k) { return p.gid(full.nbr(k)); },
-              [&](int k, int q) {
-                const auto carried = [&](int d) { return q >= 0 ? carry.old.hist(q, d) : Real(0); };
-                if (k >= lower_end) {
-                  const int h = packed.offsets(i) + (k - lower_end);
-                  for (int d = 0; d < width; ++d) packed.hist(h, d) = carried(d);
-                } else if (mirror(k) < 0) {
-                  for (int d = 0; d < width; ++d) ghosts.hist(g, d) = carried(d);
-                  ++g;
-                }
-              });
-        });
-  }
-
  private:
   CanonicalPairs<Real, Space> pairs_;     // the pairs each row evaluates, packed
   GhostPairs<Real, Space> ghosts_;        // and its lower-gid ghost pairs
   Kokkos::View<Real* [6], Mem> pair_out_; // per lower slot, packed (slot k of row i at k - pairs_.offsets(i)):
                                           // force and torque on the row's particle
-  static constexpr int shares_prefetch_rows = 256;  // 256, 2048 and 8192 measured alike; 256 rows: 65 KB
+  OnceTuning tuning_;
   int shares_ahead_ = 0;                  // rows ahead whose shares the pair kernel prefetches (0: none)
 };
 

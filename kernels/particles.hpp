@@ -9,10 +9,13 @@
 // one rank or many (pair_geometry in neighbor.hpp).
 #pragma once
 #include <Kokkos_Core.hpp>
+
 #include <cstddef>
 #include <cstdint>
 #include <string>
 #include <type_traits>
+
+#include "capacity.hpp"
 
 namespace tumbler {
 
@@ -124,7 +127,7 @@ struct Particles {
                                                (end_walls && hist_end_lo.extent(0) < x.extent(0)));
     if (n <= capacity() && !missing) return;
     int cap = capacity();
-    if (n > cap) cap = n + n / 4 + 16;
+    if (n > cap) cap = capacity_for(n);
     for_each_field(*this, end_walls, [&](auto& view, const char* name, FieldRole, int width) {
       using V = std::decay_t<decltype(view)>;
       if (view.extent(0) == 0) view = make_view<V>(name, cap, width);

@@ -20,7 +20,8 @@ add_executable(tumbler_tests
   test_diagnostics.cpp
   test_fields.cpp
   test_mpi.cpp
-  test_simd.cpp)
+  test_simd.cpp
+  test_capacity.cpp)
 target_link_libraries(tumbler_tests PRIVATE tumbler_core Catch2::Catch2)
 target_compile_options(tumbler_tests PRIVATE ${TUMBLER_WARNINGS})
 # GCC bug 105593 again (_mm512_undefined_pd inside _mm512_sqrt_pd), here as -Wuninitialized
@@ -36,7 +37,9 @@ if(TUMBLER_GPU_BUILD)
   add_test(NAME tumbler_tests_gpu COMMAND tumbler_tests)
   set_tests_properties(tumbler_tests_gpu PROPERTIES ENVIRONMENT "${TUMBLER_TEST_ENV}")
 else()
-  catch_discover_tests(tumbler_tests PROPERTIES ENVIRONMENT "${TUMBLER_TEST_ENV}")
+  # --warn NoTests: a CTest name that selects no test case (a name Catch2 and
+  # CTest split differently) fails instead of passing with nothing run
+  catch_discover_tests(tumbler_tests EXTRA_ARGS --warn NoTests PROPERTIES ENVIRONMENT "${TUMBLER_TEST_ENV}")
 endif()
 
 # MPI: the same binary's [mpi] tests at 2 ranks

@@ -39,7 +39,7 @@ Row diagnose(const Scene& s, const HostParticles& hp) {
   Diagnostics diag(s);
   Row row;
   std::map<std::string, std::string> units;
-  diag.append(sim, row, units);
+  diag.append(sim.particles(), sim.slabs(), row, units);
   return row;
 }
 }  // namespace

@@ -63,7 +63,7 @@ TEST_CASE("phi of simple cubic and FCC lattices comes out right inside the latti
     const HostParticles bed = lattice_bed(s, c.a, c.basis);
     Simulation<double> sim(s, bed);
     LayerFields fields(s);
-    fields.sample(sim, SurfaceFrame{0.0, 0.0});  // flat surface at z = 0: z' = z
+    fields.sample(sim.particles(), SurfaceFrame{0.0, 0.0});  // flat surface at z = 0: z' = z
     const FieldsResult r = fields.result(fields.local_sums(), fields.n_samples());
     // window top: the first bin edge (at -2R + m a / 6) below z = -4 mm
     const double dz = c.a / 6;
@@ -144,7 +144,7 @@ TEST_CASE("the cylindrical grid keeps every sphere's volume and sees a rigid rot
   volume += 4.0 / 3.0 * M_PI * std::pow(0.5 * s.species[kLarge].diameter, 3);
   Simulation<double> sim(s, make_particles(s, bodies));
   LayerFields fields(s);
-  fields.sample(sim, SurfaceFrame{0.0, 0.0});
+  fields.sample(sim.particles(), SurfaceFrame{0.0, 0.0});
   const FieldsResult r = fields.result(fields.local_sums(), fields.n_samples());
   const auto& phi = r.arrays.at("cyl_phi").data;
   const auto& vel = r.arrays.at("cyl_velocity").data;

@@ -97,7 +97,7 @@ TEST_CASE("load balance evens an uneven bed and leaves the results unchanged", "
   CHECK(ha == hb);
 }
 
-TEST_CASE("particles change slab on the device; a rebuild where none leaves moves nothing", "[mpi]") {
+TEST_CASE("particles change slab on the device, and a rebuild where none leaves moves nothing", "[mpi]") {
   for (const char* ends : {"periodic", "walls"}) {  // with end walls their plate histories travel too
     INFO(ends);
     const Scene s = mpi_scene({"gravity.g=100.0", std::string("tumbler.ends=") + ends});
@@ -121,7 +121,8 @@ TEST_CASE("particles change slab on the device; a rebuild where none leaves move
       if (many.n_rebuilds() > before) moved += many.n_migrated();  // at the chunk's last rebuild
     }
     INFO("particles sent + received at the sampled rebuilds: " << everywhere(moved));
-    CHECK(everywhere(moved) > 100);
+    if (many.slabs().distributed()) CHECK(everywhere(moved) > 100);
+    else CHECK(everywhere(moved) == 0);  // one rank: nothing to send anywhere
     CHECK(many.n_particles_total() == long(drifting.size()));
     const HostParticles a = one.particles_by_gid(), b = many.particles_by_gid();
     CHECK(a.gid == b.gid);

@@ -148,3 +148,40 @@ TEST_CASE("neighbor.row_sort still loads as auto or fused, and its removed choic
   CHECK_NOTHROW(make_scene({"neighbor.row_sort=auto"}));
   CHECK_THAT(error_of({"neighbor.row_sort=kokkos-kernels"}), Catch::Contains("was removed"));
 }
+
+TEST_CASE("the resolved scene reads back as the same scene, with every default filled in", "[scene]") {
+  const char* moved = std::getenv("TUMBLER_SOURCE_DIR");
+  const std::string root = moved ? moved : TUMBLER_SOURCE_DIR;
+  std::vector<Scene> scenes;
+  for (const char* f : {"demo.toml", "ci.toml", "drum_hertz_cdt.toml", "fig4_d25.toml", "paper_1m.toml"})
+    scenes.push_back(load_scene(root + "/inputs/" + f));
+  scenes.push_back(make_scene({"material.law=hertz", "material.rolling=epsd2", "material.rolling_friction=0.1",
+                               "tumbler.ends=walls", "neighbor.evaluate_pairs=both",
+                               "species.large.spread=0.0", "fields.start=0.1"}));
+  for (const Scene& s : scenes) {
+    INFO(s.source);
+    const std::string resolved = resolved_scene_toml(s);
+    const Scene back = load_scene_from_string(resolved, "resolved.toml");
+    CHECK(resolved_scene_toml(back) == resolved);  // a fixed point: nothing lost or changed on the way
+    // values a run uses that the file may leave out
+    CHECK(back.skin == s.skin);
+    CHECK(back.duration == s.duration);
+    CHECK(back.wall_friction == s.wall_friction);
+    CHECK(back.gravity == s.gravity);
+    CHECK(back.species.size() == s.species.size());
+    for (std::size_t k = 0; k < s.species.size(); ++k) {
+      CHECK(back.species[k].name == s.species[k].name);  // the same index for every species
+      CHECK(back.species[k].spread == s.species[k].spread);
+    }
+    for (const char* key : {"skin", "wall_youngs_modulus", "wall_restitution", "characteristic_velocity", "fill_packing",
+                            "spread", "duration", "series_every", "max_overlap_fraction", "balance_every"}) {
+      INFO(key);
+      CHECK_THAT(resolved, Catch::Contains(std::string("\n") + key + " = "));
+    }
+  }
+  // keys that do not apply are left out, so the resolved scene stays valid
+  const std::string hertz = resolved_scene_toml(scenes.back());
+  CHECK_THAT(hertz, !Catch::Contains("kt_ratio"));
+  CHECK_THAT(hertz, Catch::Contains("rolling_friction = "));
+  CHECK_THAT(resolved_scene_toml(scenes[1]), !Catch::Contains("rolling_friction"));
+}

@@ -19,12 +19,12 @@ See README.md in this folder for the choices and caveats.
 import argparse
 import math
 import os
+import subprocess
 import sys
 import tomllib
 
 import numpy as np
 
-SKIN_FACTOR = 0.25         # no [neighbor] skin: 0.25 x smallest diameter, as tumbler
 FACET_TOL = 0.005          # default facet count: radial error <= this x r_min
 TWO_SEVENTHS = 2.0 / 7.0
 
@@ -37,68 +37,77 @@ class SceneError(Exception):
 # scene and initial state
 # --------------------------------------------------------------------------
 
-def load_scene(path, species_order="sorted"):
-    """Scene values LIGGGHTS needs, with tumbler's defaults (src/scene/scene.cpp).
+def tumbler_binary():
+    """$TUMBLER, else this tree's build/tumbler."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    return os.environ.get("TUMBLER") or os.path.join(here, "..", "..", "build", "tumbler")
 
-    species_order: "sorted" = species index i is the i-th species name in
-    sorted order, which is what tumbler does (it walks the toml++ table, a
-    sorted map); "file" = the order of the [species.*] tables in the file.
+
+def resolved_scene(path, tumbler=None, overrides=()):
+    """The scene as tumbler itself resolves it (`tumbler check --resolved`):
+    every key at the value a run uses, defaults filled in, so no default is
+    restated here. Raises SceneError with tumbler's own message if refused."""
+    exe = tumbler or tumbler_binary()
+    if not os.access(exe, os.X_OK):
+        raise SceneError(f"no tumbler binary at {exe}: build it (bash scripts/build) or set TUMBLER=/path/to/tumbler")
+    cmd = [exe, "check", path, "--resolved"]
+    for o in overrides:
+        cmd += ["--set", o]
+    run = subprocess.run(cmd, capture_output=True, text=True)
+    if run.returncode != 0:
+        raise SceneError(run.stderr.strip() or f"{' '.join(cmd)} exited {run.returncode}")
+    return tomllib.loads(run.stdout)
+
+
+def load_scene(path, species_order="sorted", tumbler=None, overrides=()):
+    """Scene values LIGGGHTS needs, from tumbler's resolved scene.
+
+    species_order: "sorted" = species index i is the i-th species of the
+    resolved scene, which is tumbler's own numbering (sorted names); "file" =
+    the order of the [species.*] tables in the file (a deliberately other
+    reading, for checking the mapping).
     """
-    with open(path, "rb") as f:
-        try:
-            sc = tomllib.load(f)
-        except tomllib.TOMLDecodeError as e:
-            raise SceneError(f"scene {path}: {e}")
-    try:
-        tb = sc["tumbler"]
-        mat = sc["material"]
-        species = sc["species"]          # tomllib keeps file order
-        dt = float(sc["time"]["dt"])
-    except KeyError as e:
-        raise SceneError(f"scene {path}: missing required table/key {e}")
-    if not species:
-        raise SceneError(f"scene {path}: no [species.*] tables")
+    sc = resolved_scene(path, tumbler, overrides)
+    tb, mat, species = sc["tumbler"], sc["material"], sc["species"]
     names = list(species.keys())
-    if species_order == "sorted":
-        names = sorted(names)
-    elif species_order != "file":
+    if species_order == "file":
+        with open(path, "rb") as f:
+            names = list(tomllib.load(f)["species"].keys())   # tomllib keeps file order
+    elif species_order != "sorted":
         raise SceneError(f"species order {species_order!r}: expected 'sorted' or 'file'")
-    spread = [float(species[n].get("spread", 0.05)) for n in names]
-    d_min = min(float(species[n]["diameter"]) * (1 - sp) for n, sp in zip(names, spread))
+    n = len(names)
     out = {
         "path": os.path.abspath(path),
-        "diameter": float(tb["diameter"]),
-        "length": float(tb["length"]),
-        "ends": tb.get("ends", "periodic"),
-        "rpm": float(tb.get("rpm", 0.0)),
+        "diameter": tb["diameter"],
+        "length": tb["length"],
+        "ends": tb["ends"],
+        "rpm": tb["rpm"],
         "species_names": names,
         "species_order": species_order,
-        "species_diameter": [float(species[n]["diameter"]) for n in names],
-        "species_spread": spread,
-        "density": [float(species[n]["density"]) for n in names],
-        # optional per-species elastic constants, else the global ones
-        "youngs": [float(species[n].get("youngs_modulus", mat["youngs_modulus"])) for n in names],
-        "poisson": [float(species[n].get("poisson_ratio", mat["poisson_ratio"])) for n in names],
-        "wall_youngs": float(mat.get("wall_youngs_modulus", mat["youngs_modulus"])),
-        "wall_poisson": float(mat.get("wall_poisson_ratio", mat["poisson_ratio"])),
-        "restitution": float(mat["restitution"]),
-        "friction": float(mat["friction"]),
-        "wall_restitution": float(mat.get("wall_restitution", mat["restitution"])),
-        "wall_friction": float(mat.get("wall_friction", mat["friction"])),
-        "char_vel": float(mat.get("characteristic_velocity", 1.0)),
-        "law": mat.get("law", "hooke"),
-        "rolling": mat.get("rolling", "none"),
-        "rolling_friction": float(mat.get("rolling_friction", 0.0)),
-        "wall_rolling_friction": float(mat.get("wall_rolling_friction", mat.get("rolling_friction", 0.0))),
-        "tangential": mat.get("tangential", "history"),
-        "kt_ratio": float(mat.get("kt_ratio", 1.0)),
-        "tangential_damping": mat.get("tangential_damping", None),
-        "g": float(sc.get("gravity", {}).get("g", 9.81)),
-        "dt": dt,
-        "skin": float(sc.get("neighbor", {}).get("skin", SKIN_FACTOR * d_min)),
+        "species_diameter": [species[s]["diameter"] for s in names],
+        "species_spread": [species[s]["spread"] for s in names],
+        "density": [species[s]["density"] for s in names],
+        # one elastic material for every species (the scene has no per-species E, nu)
+        "youngs": [mat["youngs_modulus"]] * n,
+        "poisson": [mat["poisson_ratio"]] * n,
+        "wall_youngs": mat["wall_youngs_modulus"],
+        "wall_poisson": mat["wall_poisson_ratio"],
+        "restitution": mat["restitution"],
+        "friction": mat["friction"],
+        "wall_restitution": mat["wall_restitution"],
+        "wall_friction": mat["wall_friction"],
+        "char_vel": mat["characteristic_velocity"],
+        "law": mat["law"],
+        "rolling": mat["rolling"],
+        "rolling_friction": mat.get("rolling_friction", 0.0),
+        "wall_rolling_friction": mat.get("wall_rolling_friction", 0.0),
+        "tangential": mat["tangential"],
+        "kt_ratio": mat.get("kt_ratio"),               # None under Hertz, whose kt comes from E and nu
+        "tangential_damping": mat["tangential_damping"],
+        "g": sc["gravity"]["g"],
+        "dt": sc["time"]["dt"],
+        "skin": sc["neighbor"]["skin"],
     }
-    if out["ends"] not in ("periodic", "walls"):
-        raise SceneError(f"tumbler.ends = {out['ends']!r}: expected 'periodic' or 'walls'")
     return out
 
 

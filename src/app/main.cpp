@@ -102,6 +102,9 @@ int main(int argc, char** argv) {
     auto* check_cmd = app.add_subcommand("check", "validate scenes and print their derived constants");
     check_cmd->add_option("scene", check_scenes, "scene files (TOML); with several, one verdict line each")->required();
     check_cmd->add_option("--set", check_overrides, "override a scene key");
+    bool check_resolved = false;
+    check_cmd->add_flag("--resolved", check_resolved,
+                        "print the scene as TOML with every key at the value a run uses (defaults filled in)");
     tumbler::ExtendOptions extend;
     auto* extend_cmd = app.add_subcommand("extend", "make a K times longer periodic bed of K copies of a saved one");
     extend_cmd->add_option("from", extend.from, "checkpoint file or run directory (its newest valid checkpoint)")
@@ -119,7 +122,8 @@ int main(int argc, char** argv) {
           throw CLI::ValidationError("--from", "--restart continues a run, --from starts a new one: give one of them");
         rc = tumbler::run_command(run);
       } else if (check_cmd->parsed()) {
-        rc = tumbler::check_command(check_scenes, check_overrides);
+        rc = check_resolved ? tumbler::print_resolved_scene(check_scenes, check_overrides)
+                            : tumbler::check_command(check_scenes, check_overrides);
       } else if (extend_cmd->parsed()) {
         rc = tumbler::extend_command(extend);
       } else if (info_cmd->parsed()) {

@@ -29,6 +29,7 @@
 #include "../comm/slabs.hpp"
 #include "../sim/contact_model.hpp"
 #include "../sim/memory_estimate.hpp"
+#include "../sim/simulation.hpp"
 #include "progress.hpp"
 
 #include <mpi.h>
@@ -242,12 +243,12 @@ int run_loop(const Scene& scene, const RunOptions& opt, const std::string& out_d
     std::map<std::string, std::string> units = {
         {"time", "s"}, {"step", "1"}, {"kinetic_energy", "J"}, {"max_overlap", "overlap / smaller radius"},
         {"contacts", "1"}, {"wall_torque", "N m"}, {"wall_angle", "rad"}, {"particle_steps_per_second", "1/s"}};
-    const SurfaceFrame surface = diag.append(sim, row, units);
+    const SurfaceFrame surface = diag.append(sim.particles(), sim.slabs(), row, units);
     out.append_series(row, units);
     out.flush();
     headline = diag.headline(row);
     if (fields.in_window(sim.time())) {
-      fields.sample(sim, surface);
+      fields.sample(sim.particles(), surface);
       if (!fields.in_window(sim.time() + scene.series_every)) {  // the window's last sample
         write_fields();
         if (root) std::printf("fields: %ld samples averaged over t = %.4g to %.4g s written to %s/fields\n",
@@ -385,6 +386,14 @@ int check_command(const std::string& scene_path, const std::vector<std::string>&
   check_resources(scene, expected_particle_count(scene));
   check_time_step(scene, c);
   std::printf("scene OK\n");
+  return 0;
+}
+
+int print_resolved_scene(const std::vector<std::string>& scene_paths, const std::vector<std::string>& overrides) {
+  if (scene_paths.size() != 1)
+    throw SceneError("check --resolved prints one scene: give one scene file, not " +
+                     std::to_string(scene_paths.size()));
+  std::fputs(resolved_scene_toml(load_scene(scene_paths[0], overrides)).c_str(), stdout);
   return 0;
 }
 

@@ -22,6 +22,9 @@ int check_command(const std::string& scene_path, const std::vector<std::string>&
 // Several scenes: each checked alone, then one line "check: PATH: OK" or
 // "check: PATH: refused: MESSAGE" on stdout; exit 2 if any was refused.
 int check_command(const std::vector<std::string>& scene_paths, const std::vector<std::string>& overrides);
+// `tumbler check --resolved SCENE`: the validated scene as TOML, every key at
+// the value a run uses, on stdout (one scene); exit 2 if it is refused.
+int print_resolved_scene(const std::vector<std::string>& scene_paths, const std::vector<std::string>& overrides);
 
 // Shared with `tumbler extend`: each throws SceneError naming the key or flag.
 struct Scene;

@@ -12,6 +12,7 @@
 #pragma once
 #include <mpi.h>
 
+#include "../../kernels/capacity.hpp"
 #include "../../kernels/halo.hpp"
 #include "slabs.hpp"
 
@@ -65,11 +66,10 @@ class HaloExchange {
     return recv;
   }
 
-  void grow(Kokkos::View<double*, Mem>& dev, typename Kokkos::View<double*, Mem>::HostMirror& host, std::size_t n) {
-    if (dev.extent(0) >= n) return;
-    const std::size_t cap = n + n / 2 + 64;
-    dev = Kokkos::View<double*, Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::halo::buffer"), cap);
-    host = Kokkos::create_mirror_view(dev);
+  // a message buffer and its host mirror, grown together (capacity.hpp)
+  static void grow_buffer(Kokkos::View<double*, Mem>& dev, typename Kokkos::View<double*, Mem>::HostMirror& host,
+                          const char* label, std::size_t n) {
+    if (grow(dev, label, n)) host = Kokkos::create_mirror_view(dev);
   }
 
   void move(const Slabs& s, const HaloPlan<Space>& plan, int to, int n_recv, int from, int first, int w,
@@ -80,8 +80,8 @@ class HaloExchange {
       return;
     }
     if (to < 0 && from < 0) return;
-    grow(send_, send_host_, std::size_t(plan.n) * w);
-    grow(recv_, recv_host_, std::size_t(n_recv) * w);
+    grow_buffer(send_, send_host_, "tumbler::halo::send", std::size_t(plan.n) * w);
+    grow_buffer(recv_, recv_host_, "tumbler::halo::recv", std::size_t(n_recv) * w);
     if (plan.n > 0) {
       pack_ghosts(space, plan, p, send_, with_static);
       if (!gpu_aware_)

@@ -14,7 +14,9 @@
 #include <stdexcept>
 #include <vector>
 
+#include "../../kernels/capacity.hpp"
 #include "../../kernels/neighbor.hpp"
+#include "../../kernels/pair_histories.hpp"
 #include "../../kernels/reorder.hpp"
 #include "slabs.hpp"
 
@@ -73,8 +75,8 @@ class DeviceMigration {
       s_rdispl[r] = sr; s_recv[r] = slot_width * recv[2 * r + 1]; sr += s_recv[r];
     }
     if (n_send > 0) pack(space, slabs, p, list, rows, end_walls, send, int(n_send), int(slots_send));
-    grow(recv_p_, std::size_t(pr));
-    grow(recv_s_, std::size_t(sr));
+    grow(recv_p_, "tumbler::migrate::recv_records", std::size_t(pr));
+    grow(recv_s_, "tumbler::migrate::recv_slots", std::size_t(sr));
     exchange(slabs, send_p_, p_send, p_sdispl, recv_p_, p_recv, p_rdispl, gpu_aware);
     exchange(slabs, send_s_, s_send, s_sdispl, recv_s_, s_recv, s_rdispl, gpu_aware);
     if (n_send == 0 && n_recv == 0) return 0;
@@ -95,13 +97,6 @@ class DeviceMigration {
     return width;
   }
 
-  template <class V>
-  static void grow(V& v, std::size_t n) {
-    if (v.extent(0) >= n && v.extent(0) > 0) return;
-    v = V(Kokkos::view_alloc(Kokkos::WithoutInitializing, v.label().empty() ? "tumbler::migrate::buffer" : v.label()),
-          n + n / 2 + 64);
-  }
-
   // dest(i): the rank whose slab holds particle i (Slabs::owner on the device)
   void find_owners(const Space& space, const Slabs& slabs, const Particles<Real, Space>& p) {
     const int n = p.n_local, ranks = slabs.size;
@@ -109,7 +104,7 @@ class DeviceMigration {
     const auto hb = Kokkos::create_mirror_view(bounds_);
     for (int r = 0; r <= ranks; ++r) hb(r) = slabs.bounds[r];
     Kokkos::deep_copy(bounds_, hb);
-    grow(dest_, std::size_t(n));
+    grow(dest_, "tumbler::migrate::dest", std::size_t(n));
     const auto bounds = bounds_;
     const auto dest = dest_;
     const auto x = p.x;
@@ -147,8 +142,8 @@ class DeviceMigration {
             const PairHistories<Real, Space>& list, bool rows, bool end_walls, const std::vector<int>& send, int n_send,
             int slots_send) {
     const int n = p.n_local, me = slabs.rank;
-    grow(leaver_, std::size_t(n_send));
-    grow(stayer_, std::size_t(n - n_send));
+    grow(leaver_, "tumbler::migrate::leaver", std::size_t(n_send));
+    grow(stayer_, "tumbler::migrate::stayer", std::size_t(n - n_send));
     const auto dest = dest_;
     const auto leaver = leaver_;
     int base = 0;
@@ -171,9 +166,9 @@ class DeviceMigration {
                             ++k;
                           });
     const int width = record_width(p, end_walls), slot_width = 1 + p.history_width;
-    grow(send_p_, std::size_t(n_send) * width);
-    grow(send_s_, std::size_t(slots_send) * slot_width);
-    grow(slot_at_, std::size_t(n_send) + 1);
+    grow(send_p_, "tumbler::migrate::send_records", std::size_t(n_send) * width);
+    grow(send_s_, "tumbler::migrate::send_slots", std::size_t(slots_send) * slot_width);
+    grow(slot_at_, "tumbler::migrate::slot_at", std::size_t(n_send) + 1);
     const auto offsets = list.offsets;
     const auto slot_at = slot_at_;
     Kokkos::parallel_scan("tumbler::migrate::slot_offsets", Kokkos::RangePolicy<Space>(space, 0, n_send),
@@ -212,7 +207,7 @@ class DeviceMigration {
     std::size_t n_send = 0, n_recv = 0;
     for (int c : send_counts) n_send += std::size_t(c);
     for (int c : recv_counts) n_recv += std::size_t(c);
-    grow(send_buf, n_send);
+    grow(send_buf, send_buf.label(), n_send);
     double* send_ptr = send_buf.data();
     double* recv_ptr = recv_buf.data();
     typename View<double*>::HostMirror send_host, recv_host;
@@ -308,7 +303,7 @@ class DeviceMigration {
   }
 
   void identity(const Space& space, int n) {
-    grow(stayer_, std::size_t(n));
+    grow(stayer_, "tumbler::migrate::stayer", std::size_t(n));
     const auto stayer = stayer_;
     Kokkos::parallel_for("tumbler::migrate::identity", Kokkos::RangePolicy<Space>(space, 0, n),
                          KOKKOS_LAMBDA(int i) { stayer(i) = i; });

@@ -2,20 +2,13 @@
 // the state's precision.
 #include "diagnostics.hpp"
 
-#include <mpi.h>
+#include "../comm/reduce.hpp"
 
 #include <cmath>
 #include <complex>
 #include <cstdio>
 
 namespace tumbler {
-namespace {
-// Sum host values over the ranks of a distributed run (no-op on one rank).
-void sum_over_ranks(const Slabs& slabs, double* values, int n) {
-  if (slabs.distributed()) MPI_Allreduce(MPI_IN_PLACE, values, n, MPI_DOUBLE, MPI_SUM, slabs.comm);
-}
-}  // namespace
-
 double segregation_index(const std::vector<double>& f_large) {
   double sum = 0;
   int n = 0;
@@ -59,12 +52,11 @@ Diagnostics::Diagnostics(const Scene& scene) : scene_(scene) {
   n_slices_ = scene.axial_slices > 0 ? scene.axial_slices : std::max(1, int(scene.length / d_min));
 }
 
-template <class Sim>
-SurfaceFrame Diagnostics::append(const Sim& sim, std::map<std::string, std::vector<double>>& row,
-                         std::map<std::string, std::string>& units) const {
-  using Space = typename Sim::Space;
+template <class Real, class Space>
+SurfaceFrame Diagnostics::append(const Particles<Real, Space>& p, const Slabs& slabs,
+                                 std::map<std::string, std::vector<double>>& row,
+                                 std::map<std::string, std::string>& units) const {
   using Mem = typename Space::memory_space;
-  const auto& p = sim.particles();
   const int n = p.n_local;
   const double length = scene_.length;
   const int n_slices = n_slices_;
@@ -78,7 +70,7 @@ SurfaceFrame Diagnostics::append(const Sim& sim, std::map<std::string, std::vect
                          [&](int slot, double v) { Kokkos::atomic_add(&vol(slot, col), v); });
   });
   auto hv = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), vol);
-  sum_over_ranks(sim.slabs(), hv.data(), 2 * n_slices);
+  sum_over_ranks(slabs, hv.data(), 2 * n_slices);
   std::vector<double> f_large(n_slices);
   for (int s = 0; s < n_slices; ++s) {
     const double tot = hv(s, 0) + hv(s, 1);
@@ -104,7 +96,7 @@ SurfaceFrame Diagnostics::append(const Sim& sim, std::map<std::string, std::vect
       },
       sm, smy, smz);
   double centroid[3] = {sm, smy, smz};
-  sum_over_ranks(sim.slabs(), centroid, 3);
+  sum_over_ranks(slabs, centroid, 3);
   sm = centroid[0]; smy = centroid[1]; smz = centroid[2];
   const double cy = sm > 0 ? smy / sm : 0, cz = sm > 0 ? smz / sm : -1;
   const double norm = std::sqrt(cy * cy + cz * cz);
@@ -129,7 +121,7 @@ SurfaceFrame Diagnostics::append(const Sim& sim, std::map<std::string, std::vect
     }
   });
   auto hs = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), slab);
-  sum_over_ranks(sim.slabs(), hs.data(), n_slabs);
+  sum_over_ranks(slabs, hs.data(), n_slabs);
   double surface = -big_r;
   for (int s = n_slabs - 1; s >= 0; --s) {
     const double mid = (s + 0.5) * dz - big_r;
@@ -155,7 +147,7 @@ SurfaceFrame Diagnostics::append(const Sim& sim, std::map<std::string, std::vect
       },
       n_surf, v_surf, n_deep, v_deep);
   double speeds[4] = {n_surf, v_surf, n_deep, v_deep};
-  sum_over_ranks(sim.slabs(), speeds, 4);
+  sum_over_ranks(slabs, speeds, 4);
   n_surf = speeds[0]; v_surf = speeds[1]; n_deep = speeds[2]; v_deep = speeds[3];
   // radial segregation: volume-weighted mean distance from the axis per
   // species class, and the large fraction within 2 large diameters of the surface
@@ -173,7 +165,7 @@ SurfaceFrame Diagnostics::append(const Sim& sim, std::map<std::string, std::vect
         if (h <= surface && h > surface - top_band) { sa += vol; if (is_large) sl += vol; }
       },
       radial[0], radial[1], radial[2], radial[3], radial[4], radial[5]);
-  sum_over_ranks(sim.slabs(), radial, 6);
+  sum_over_ranks(slabs, radial, 6);
   row["radial_large"] = {radial[0] > 0 ? radial[1] / radial[0] : 0.0};
   row["radial_small"] = {radial[2] > 0 ? radial[3] / radial[2] : 0.0};
   row["surface_f_large"] = {radial[5] > 0 ? radial[4] / radial[5] : 0.0};
@@ -207,7 +199,7 @@ SurfaceFrame Diagnostics::append(const Sim& sim, std::map<std::string, std::vect
     });
   });
   auto hl = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), layer);
-  sum_over_ranks(sim.slabs(), hl.data(), int(2 * n_slices * n_depth));
+  sum_over_ranks(slabs, hl.data(), int(2 * n_slices * n_depth));
   std::vector<double> mixed_depth(n_slices, std::nan(""));
   for (int sl = 0; sl < n_slices; ++sl) {
     double prev = std::nan("");
@@ -255,9 +247,12 @@ std::string Diagnostics::headline(const std::map<std::string, std::vector<double
   return buf;
 }
 
-template SurfaceFrame Diagnostics::append(const Simulation<double>&, std::map<std::string, std::vector<double>>&,
-                                  std::map<std::string, std::string>&) const;
-template SurfaceFrame Diagnostics::append(const Simulation<float>&, std::map<std::string, std::vector<double>>&,
-                                  std::map<std::string, std::string>&) const;
+using DefaultSpace = Kokkos::DefaultExecutionSpace;
+template SurfaceFrame Diagnostics::append(const Particles<double, DefaultSpace>&, const Slabs&,
+                                          std::map<std::string, std::vector<double>>&,
+                                          std::map<std::string, std::string>&) const;
+template SurfaceFrame Diagnostics::append(const Particles<float, DefaultSpace>&, const Slabs&,
+                                          std::map<std::string, std::vector<double>>&,
+                                          std::map<std::string, std::string>&) const;
 
 }  // namespace tumbler

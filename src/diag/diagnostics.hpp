@@ -32,7 +32,10 @@
 #include <string>
 #include <vector>
 
-#include "../sim/simulation.hpp"
+#include "../../kernels/math.hpp"
+#include "../../kernels/particles.hpp"
+#include "../comm/slabs.hpp"
+#include "../scene/scene.hpp"
 #include "surface_frame.hpp"
 
 namespace tumbler {
@@ -41,9 +44,11 @@ class Diagnostics {
  public:
   explicit Diagnostics(const Scene& scene);
   // Returns the free surface it measured (repose_angle_deg, surface_height).
-  template <class Sim>
-  SurfaceFrame append(const Sim& sim, std::map<std::string, std::vector<double>>& row,
-              std::map<std::string, std::string>& units) const;
+  // From this rank's particles; the sums run over the slabs' ranks.
+  template <class Real, class Space>
+  SurfaceFrame append(const Particles<Real, Space>& p, const Slabs& slabs,
+                      std::map<std::string, std::vector<double>>& row,
+                      std::map<std::string, std::string>& units) const;
   std::string headline(const std::map<std::string, std::vector<double>>& row) const;
   int n_slices() const { return n_slices_; }
   int large_species() const { return large_species_; }

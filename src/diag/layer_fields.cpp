@@ -40,11 +40,9 @@ bool LayerFields::in_window(double t) const {
   return scene_.fields && t >= scene_.fields_start - eps && t <= scene_.fields_end + eps;
 }
 
-template <class Sim>
-void LayerFields::sample(const Sim& sim, const SurfaceFrame& surface) {
-  using Space = typename Sim::Space;
+template <class Real, class Space>
+void LayerFields::sample(const Particles<Real, Space>& p, const SurfaceFrame& surface) {
   using Mem = typename Space::memory_space;
-  const auto& p = sim.particles();
   const int n = p.n_local;
   const double theta = surface.repose_angle_deg * M_PI / 180.0;
   const double uy = -std::sin(theta), uz = std::cos(theta);  // surface normal, out of the bed
@@ -298,7 +296,7 @@ FieldsResult LayerFields::result(const std::vector<double>& s, long n_samples) c
   return out;
 }
 
-template void LayerFields::sample(const Simulation<double>&, const SurfaceFrame&);
-template void LayerFields::sample(const Simulation<float>&, const SurfaceFrame&);
+template void LayerFields::sample(const Particles<double, Kokkos::DefaultExecutionSpace>&, const SurfaceFrame&);
+template void LayerFields::sample(const Particles<float, Kokkos::DefaultExecutionSpace>&, const SurfaceFrame&);
 
 }  // namespace tumbler

@@ -33,21 +33,12 @@
 #include <string>
 #include <vector>
 
-#include "../sim/simulation.hpp"
+#include "../../kernels/particles.hpp"
+#include "../scene/scene.hpp"
+#include "fields_result.hpp"
 #include "surface_frame.hpp"
 
 namespace tumbler {
-
-struct FieldArray {
-  std::vector<double> data;
-  std::vector<unsigned long long> dims;
-  std::string units;
-};
-
-struct FieldsResult {
-  std::map<std::string, FieldArray> arrays;
-  std::map<std::string, double> attrs;
-};
 
 class LayerFields {
  public:
@@ -59,10 +50,10 @@ class LayerFields {
   explicit LayerFields(const Scene& scene);
   bool enabled() const { return scene_.fields; }
   bool in_window(double t) const;
-  // Add one sample of the current state, in the frame of the free surface
-  // the same series row measured.
-  template <class Sim>
-  void sample(const Sim& sim, const SurfaceFrame& surface);
+  // Add one sample of this rank's particles, in the frame of the free
+  // surface the same series row measured.
+  template <class Real, class Space>
+  void sample(const Particles<Real, Space>& p, const SurfaceFrame& surface);
   long n_samples() const { return n_samples_; }
   // This rank's sums (host copy); the global field is their sum over ranks.
   const std::vector<double>& local_sums() const { return sums_; }

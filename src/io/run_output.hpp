@@ -16,7 +16,7 @@
 
 #include "../scene/scene.hpp"
 #include "../state/insertion.hpp"
-#include "../diag/layer_fields.hpp"
+#include "../diag/fields_result.hpp"
 #include "h5.hpp"
 
 namespace tumbler {

@@ -508,6 +508,78 @@ Scene build(toml::table& root, const std::string& file) {
 
 }  // namespace
 
+// Every key the scene uses, with the value it uses (defaults filled in,
+// derived ones such as the skin and the run's duration resolved), as TOML
+// that load_scene reads back into the same scene. Keys that do not apply
+// are left out: kt_ratio under Hertz, rolling friction without a rolling
+// model, the [fields] window when off, the vestigial neighbor.row_sort.
+std::string resolved_scene_toml(const Scene& s) {
+  const auto word = [](bool c, const char* yes, const char* no) { return std::string(c ? yes : no); };
+  toml::table root;
+  root.insert("seed", std::int64_t(s.seed));
+  root.insert("precision", s.precision);
+  root.insert("tumbler", toml::table{{"diameter", s.diameter}, {"length", s.length},
+                                     {"ends", word(s.periodic, "periodic", "walls")}, {"rpm", s.rpm},
+                                     {"rotation_start", s.rotation_start}, {"fill", s.fill},
+                                     {"fill_packing", s.fill_packing}});
+  toml::table species;
+  for (const auto& sp : s.species)
+    species.insert(sp.name, toml::table{{"diameter", sp.diameter}, {"spread", sp.spread}, {"density", sp.density},
+                                        {"volume_fraction", sp.volume_fraction}});
+  root.insert("species", std::move(species));
+  toml::table material{{"youngs_modulus", s.youngs_modulus},
+                       {"poisson_ratio", s.poisson_ratio},
+                       {"restitution", s.restitution},
+                       {"friction", s.friction},
+                       {"wall_youngs_modulus", s.wall_youngs_modulus},
+                       {"wall_poisson_ratio", s.wall_poisson_ratio},
+                       {"wall_restitution", s.wall_restitution},
+                       {"wall_friction", s.wall_friction},
+                       {"law", word(s.law == ContactLaw::hertz, "hertz", "hooke")},
+                       {"characteristic_velocity", s.characteristic_velocity},
+                       {"tangential", word(s.tangential, "history", "none")},
+                       {"tangential_damping", s.tangential_damping},
+                       {"rolling", std::string(s.rolling == RollingModel::cdt     ? "cdt"
+                                               : s.rolling == RollingModel::epsd2 ? "epsd2"
+                                                                                  : "none")}};
+  if (s.law == ContactLaw::hooke) material.insert("kt_ratio", s.kt_ratio);
+  if (s.rolling != RollingModel::none) {
+    material.insert("rolling_friction", s.rolling_friction);
+    material.insert("wall_rolling_friction", s.wall_rolling_friction);
+  }
+  root.insert("material", std::move(material));
+  root.insert("gravity", toml::table{{"g", s.gravity}, {"start", s.gravity_start}});
+  root.insert("time", toml::table{{"dt", s.dt}, {"start", s.time_start}, {"duration", s.duration}});
+  const char* pairs = s.pair_evaluation == PairEvaluation::once   ? "once"
+                      : s.pair_evaluation == PairEvaluation::both ? "both"
+                                                                  : "auto";
+  const char* search = s.neighbor_grids == NeighborGrids::single  ? "single"
+                       : s.neighbor_grids == NeighborGrids::multi ? "multi"
+                                                                  : "auto";
+  root.insert("neighbor", toml::table{{"skin", s.skin}, {"reorder", s.reorder}, {"evaluate_pairs", std::string(pairs)},
+                                      {"search", std::string(search)}});
+  toml::table output{{"series_every", s.series_every},
+                     {"snapshot_every", s.snapshot_every},
+                     {"checkpoint_every", s.checkpoint_every},
+                     {"checkpoint_wall_seconds", s.checkpoint_wall_seconds},
+                     {"axial_slices", std::int64_t(s.axial_slices)}};
+  if (!s.out_dir.empty()) output.insert("dir", s.out_dir);
+  root.insert("output", std::move(output));
+  if (s.fields) {
+    toml::table fields{{"start", s.fields_start}, {"dx", s.fields_dx}, {"dy", s.fields_dy}, {"dz", s.fields_dz},
+                       {"dr", s.fields_dr}, {"dtheta", s.fields_dtheta}};
+    if (s.fields_end > s.fields_start) fields.insert("end", s.fields_end);  // else: a window the run never reaches
+    root.insert("fields", std::move(fields));
+  }
+  root.insert("guards", toml::table{{"max_overlap_fraction", s.max_overlap_fraction}});
+  root.insert("parallel", toml::table{{"balance_every", std::int64_t(s.balance_every)},
+                                      {"balance_tolerance", s.balance_tolerance},
+                                      {"gpu_aware_mpi", s.gpu_aware_mpi}});
+  std::ostringstream o;
+  o << root << "\n";
+  return o.str();
+}
+
 double Scene::omega() const { return rpm * 2.0 * M_PI / 60.0; }
 double Scene::max_radius() const {
   double r = 0;

@@ -106,5 +106,9 @@ struct Scene {
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
 Scene load_scene_from_string(const std::string& text, const std::string& name,
                              const std::vector<std::string>& overrides = {});
+// The scene as TOML with every key it uses at the value it uses (defaults
+// and derived values filled in); load_scene reads it back into the same
+// scene (`tumbler check --resolved`, the peers' input generators).
+std::string resolved_scene_toml(const Scene& scene);
 
 }  // namespace tumbler

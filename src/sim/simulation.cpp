@@ -3,6 +3,7 @@
 
 #include "../comm/migrate.hpp"
 #include "contact_model.hpp"
+#include "host_tuning.hpp"
 
 #include <Kokkos_Timer.hpp>
 #include <algorithm>
@@ -74,6 +75,14 @@ class ProfileRegion {
   bool on_;
 };
 
+// The scene's pair strategy, with this host's tuning.
+template <class Real, class Space>
+PairStrategy<Real, Space> tuned_pair_strategy(const Scene& scene) {
+  PairStrategy<Real, Space> s = make_pair_strategy<Real, Space>(evaluates_pairs_once<Space>(scene.pair_evaluation));
+  if (auto* once = std::get_if<PairsOnce<Real, Space>>(&s)) once->set_tuning(host_once_tuning());
+  return s;
+}
+
 }  // namespace
 
 template <class Real, class ExecSpace>
@@ -90,7 +99,7 @@ void Simulation<Real, ExecSpace>::timed(const char* stage, F&& f) {
 template <class Real, class ExecSpace>
 Simulation<Real, ExecSpace>::Simulation(const Scene& scene, const HostParticles& initial, const Slabs& slabs)
     : scene_(scene), slabs_(slabs),
-      pairs_(make_pair_strategy<Real, Space>(evaluates_pairs_once<Space>(scene.pair_evaluation))) {
+      pairs_(tuned_pair_strategy<Real, Space>(scene)) {
   if (slabs_.distributed()) {
     StateSnapshot global;
     global.particles = initial;
@@ -105,7 +114,7 @@ Simulation<Real, ExecSpace>::Simulation(const Scene& scene, const HostParticles&
 template <class Real, class ExecSpace>
 Simulation<Real, ExecSpace>::Simulation(const Scene& scene, const StateSnapshot& s, const Slabs& slabs)
     : scene_(scene), slabs_(slabs),
-      pairs_(make_pair_strategy<Real, Space>(evaluates_pairs_once<Space>(scene.pair_evaluation))) {
+      pairs_(tuned_pair_strategy<Real, Space>(scene)) {
   PairHistories<Real, Space> saved = load_snapshot(slabs_.distributed() ? select_slab(slabs_, s) : s);
   rebuild(RebuildOptions::after_restart(scene_.skin), std::move(saved));
 }
@@ -149,7 +158,7 @@ void Simulation<Real, ExecSpace>::load_fields(const StateSnapshot& s) {
   p_.n_local = int(n);
   p_.n_ghost = 0;
   p_.history_width = history_width(scene_);
-  p_.reserve(int(n + n / 4 + 64), !scene_.periodic);
+  p_.reserve(capacity_for(int(n)), !scene_.periodic);  // and room for the first ghosts
   Particles<Real, Space>::for_each_field(p_, !scene_.periodic, [&](auto& view, const char* name, FieldRole role, int width) {
     if (role == FieldRole::Image) Kokkos::deep_copy(view, 0);
     if (!carried(role)) return;
@@ -179,7 +188,7 @@ void Simulation<Real, ExecSpace>::rebuild(const RebuildOptions& how, PairHistori
   const bool migrating = how.wrap && slabs_.distributed();
   // the pair histories by gid, before rows move (a restart's first build: the checkpoint's)
   if (scene_.tangential && histories.n_rows == 0) histories = pair_histories();
-  timed("rebuild::wrap_reorder", [&] {
+  timed("rebuild::wrap", [&] {
     if (how.wrap && scene_.periodic) wrap_axial(space, length, p_);
   });
   if (migrating) {  // regular rebuild: particles move to their slab's rank
@@ -204,9 +213,8 @@ void Simulation<Real, ExecSpace>::rebuild(const RebuildOptions& how, PairHistori
 
   using Mem = typename Space::memory_space;
   const int n = p_.n_local;
-  if (int(old_row_.extent(0)) < n)
-    old_row_ = Kokkos::View<int*, Mem>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "tumbler::old_row"), n + n / 4 + 16);
-  timed("rebuild::wrap_reorder", [&] {
+  grow(old_row_, "tumbler::old_row", std::size_t(n));
+  timed("rebuild::reorder", [&] {
     if (scene_.reorder) {
       p_.n_ghost = 0;
       bin_particles(space, z_ordered(grid), length, p_, n, order_bins_);
