@@ -76,10 +76,10 @@ const std::map<std::string, std::vector<KeySpec>>& schema() {
         {"turns", Kind::real, false, 0, kInf, nullptr, "run until this many turns after rotation_start"}}},
       {"neighbor",
        {{"skin", Kind::real, false, 0, 1, nullptr, "Verlet skin (m), default 0.25 x smallest diameter"},
-        {"reorder", Kind::boolean, false, 0, 0, nullptr, "sort particles by cell at rebuilds"},
-        {"evaluate_pairs", Kind::text, false, 0, 0, "auto|once|both", "contact evaluation strategy (same results)"},
-        {"search", Kind::text, false, 0, 0, "auto|single|multi", "cell grids of the neighbor search: one, or one per species (same list)"},
-        {"row_sort", Kind::text, false, 0, 0, "auto|fused|kokkos-kernels", "kept for old scenes: rows are always sorted by the fused sort"}}},
+        {"reorder", Kind::boolean, false, 0, 0, nullptr, "tuning: sort particles by cell at rebuilds (bitwise the same results)"},
+        {"evaluate_pairs", Kind::text, false, 0, 0, "auto|once|both", "tuning: contact evaluation strategy (bitwise the same results)"},
+        {"search", Kind::text, false, 0, 0, "auto|single|multi", "tuning: cell grids of the neighbor search, one or one per species (the same list)"},
+        {"row_sort", Kind::text, false, 0, 0, "auto|fused|kokkos-kernels", "tuning, vestigial: kept for old scenes; rows are always sorted by the fused sort"}}},
       {"output",
        {{"dir", Kind::text, false, 0, 0, nullptr, "output directory"},
         {"series_every", Kind::real, false, 0, kInf, nullptr, "time-series interval (s)"},
@@ -98,9 +98,9 @@ const std::map<std::string, std::vector<KeySpec>>& schema() {
       {"guards",
        {{"max_overlap_fraction", Kind::real, false, 1e-6, 1, nullptr, "stop above this overlap / smaller radius"}}},
       {"parallel",
-       {{"balance_every", Kind::integer, false, 0, 1e9, nullptr, "MPI load check every this many neighbor rebuilds (0: never)"},
-        {"balance_tolerance", Kind::real, false, 0, 10, nullptr, "rebalance above (1 + tol) x the mean particle count"},
-        {"gpu_aware_mpi", Kind::boolean, false, 0, 0, nullptr, "pass device buffers to MPI (needs a GPU-aware MPI)"}}},
+       {{"balance_every", Kind::integer, false, 0, 1e9, nullptr, "tuning: MPI load check every this many neighbor rebuilds (0: never)"},
+        {"balance_tolerance", Kind::real, false, 0, 10, nullptr, "tuning: rebalance above (1 + tol) x the mean particle count"},
+        {"gpu_aware_mpi", Kind::boolean, false, 0, 0, nullptr, "tuning: pass device buffers to MPI (needs a GPU-aware MPI; bitwise the same results)"}}},
   };
   return s;
 }

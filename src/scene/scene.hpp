@@ -70,6 +70,7 @@ struct Scene {
   double time_at(long step) const { return time_start + double(step) * dt; }  // simulated time after `step` steps
 
   double skin = 0;
+  // tuning, not physics: how the work is done (bitwise the same results)
   bool reorder = true;
   PairEvaluation pair_evaluation = PairEvaluation::automatic;  // neighbor.evaluate_pairs (same forces bitwise)
   NeighborGrids neighbor_grids = NeighborGrids::automatic;     // neighbor.search (the same list)
@@ -87,6 +88,7 @@ struct Scene {
 
   double max_overlap_fraction = 0.2;  // stop above this overlap / smaller radius
 
+  // tuning, not physics: MPI (bitwise the same results on any rank count)
   int balance_every = 10;         // MPI: check the load every this many neighbor rebuilds (0: never)
   double balance_tolerance = 0.1; // rebalance when the largest rank holds more than (1 + tol) x the mean
   bool gpu_aware_mpi = false;     // hand device buffers to MPI directly (no host staging)

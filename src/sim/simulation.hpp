@@ -27,6 +27,7 @@
 #include "../state/insertion.hpp"
 #include "../state/state_snapshot.hpp"
 #include "backends.hpp"
+#include "step_settings.hpp"
 
 namespace tumbler {
 
@@ -79,7 +80,7 @@ class Simulation {
   void run_steps(long n);
 
   long step_count() const { return step_; }
-  double time() const { return scene_.time_at(step_); }
+  double time() const { return settings_.time_at(step_); }
   double wall_angle() const { return wall_angle_; }
   long n_rebuilds() const { return n_rebuilds_; }
   int n_particles() const { return p_.n_local; }   // on this rank
@@ -109,11 +110,11 @@ class Simulation {
   const ForceParams<Real>& force_params() const { return params_; }  // as of the last force evaluation
   const Scene& scene() const { return scene_; }
   // Rebuild now (tests: forced rebuild must not change the trajectory).
-  void force_rebuild() { rebuild(RebuildOptions::regular(scene_.skin)); }
+  void force_rebuild() { rebuild(RebuildOptions::regular(settings_.skin)); }
 
  private:
   void upload(const HostParticles& hp);
-  void load_fields(const StateSnapshot& s);  // every carried particle field
+  void load_state(const StateSnapshot& s);  // the particles (src/state/device_state.hpp) and force parameters
   PairHistories<Real, Space> load_snapshot(const StateSnapshot& s);  // the state; returns its pair histories
   bool needs_rebalance() const;                 // collective
   // `histories`: a checkpoint's pair histories for a restart's first build
@@ -126,10 +127,10 @@ class Simulation {
   void update_neighbors(bool rebuild_now);  // rebuild the list, or refresh the ghosts
   void compute_forces_now();
   void second_half_kick();
-  double omega_at(double t) const { return t >= scene_.rotation_start ? scene_.omega() : 0.0; }
   template <class F> void timed(const char* stage, F&& f);
 
   Scene scene_;
+  StepSettings<Real> settings_;  // what the step and rebuild read, from scene_
   ForceParams<Real> params_;
   Particles<Real, Space> p_;
   Slabs slabs_;

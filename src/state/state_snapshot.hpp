@@ -41,6 +41,22 @@ struct StateSnapshot {
   }
 };
 
+// The particles in global-id order (whatever order a run keeps them in).
+inline HostParticles sorted_by_gid(const HostParticles& in) {
+  std::vector<std::size_t> order(in.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return in.gid[a] < in.gid[b]; });
+  HostParticles out;
+  for (const std::size_t i : order) {
+    for (int d = 0; d < 3; ++d) {
+      out.x.push_back(in.x[3 * i + d]); out.v.push_back(in.v[3 * i + d]); out.w.push_back(in.w[3 * i + d]);
+    }
+    out.radius.push_back(in.radius[i]); out.mass.push_back(in.mass[i]);
+    out.species.push_back(in.species[i]); out.gid.push_back(in.gid[i]);
+  }
+  return out;
+}
+
 // The state with `width` history values per contact, for a scene whose law
 // keeps another number than the one saved (a bed settled under Hooke run on
 // with epsd2 rolling, say): each contact keeps its first values (the
