@@ -1,12 +1,13 @@
 #!/usr/bin/python3
 """The paper's Fig. 4: phi(z') halfway down the flowing layer, one curve per size ratio.
 
-    /usr/bin/python3 analysis/fig4.py [RUN ...] [--window T0 T1] [--dz M]
+    /usr/bin/python3 analysis/fig4.py [RUN[@T0:T1] ...] [--window T0 T1] [--dz M]
                                       [--half-width M] [--csv FILE] [--summary FILE]
                                       [--figure FILE] [--keep PROFILES SUMMARY]
 
-RUN: a run directory (tumbler.h5 with snapshots). For each run the snapshots in
-the window (default: the scene's [fields] window) are put in their own
+RUN: a run directory (tumbler.h5 with snapshots), or RUN@T0:T1 for that run's
+own window. For each run the snapshots in the window (default: --window, else
+the scene's [fields] window) are put in their own
 flowing-layer frame (z' = 0 where phi first reaches 0.3 from above, y' = 0 at
 the middle of the free-surface chord) and binned in depth in the slab
 |y'| < half-width (default 5 mm: the paper's 1 cm slice) over the whole
@@ -361,6 +362,18 @@ def load_kept(profiles_csv, summary_csv, half_width):
     return out
 
 
+def run_and_window(spec, window):
+    """RUN or RUN@T0:T1 (that run's own window, e.g. from scripts/fig4), else `window`."""
+    path, at, span = spec.rpartition("@") if "@" in spec else (spec, "", "")
+    if not at:
+        return spec, window
+    try:
+        t0, t1 = (float(v) for v in span.split(":"))
+    except ValueError:
+        raise SystemExit(f"{spec}: a run's own window is RUN@T0:T1 (seconds), e.g. runs/fig4/d25/run@20:36")
+    return path, (t0, t1)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("runs", nargs="*")
@@ -376,8 +389,9 @@ def main(argv=None) -> int:
     if not a.runs and not a.keep:
         ap.error("give at least one RUN (or --keep PROFILES SUMMARY)")
     results = []
-    for path in a.runs:
-        r = analyse(path, a.window, a.dz, a.half_width)
+    for spec in a.runs:
+        path, window = run_and_window(spec, a.window)
+        r = analyse(path, window, a.dz, a.half_width)
         r["half_width"] = a.half_width
         results.append(r)
     if a.keep:

@@ -14,6 +14,11 @@ value at the end of the record (so the answer can only move later as the run
 goes on: rerun this on the finished run). Prints that time and writes the
 figure (r_S/R, surface_f_large and the repose angle against t, with the
 scene's [fields] window shaded) and a CSV of the smoothed series.
+
+The quasi-stationary criterion of the Fig. 4 sweep (quasi_stationary,
+--per-rotation TOL): r_S/R averaged over each whole rotation changes by less
+than TOL per rotation, 2 rotations in a row; the first rotation end from
+which that holds is when the z'-segregation counts as quasi-stationary.
 """
 from __future__ import annotations
 
@@ -49,11 +54,42 @@ def established(t, smooth, tol):
     return float(t[last + 1]) if last + 1 < len(t) else None
 
 
+def rotation_means(t, y, period, t0=0.0):
+    """Means of y over whole rotations [t0 + k period, t0 + (k + 1) period),
+    with each rotation's end time; a rotation the record does not finish is left out."""
+    ends, means = [], []
+    k = 0
+    while t0 + (k + 1) * period <= t[-1] + 1e-9:
+        sel = (t >= t0 + k * period) & (t < t0 + (k + 1) * period)
+        if sel.any():
+            ends.append(t0 + (k + 1) * period)
+            means.append(float(np.mean(y[sel])))
+        k += 1
+    return np.array(ends), np.array(means)
+
+
+def quasi_stationary(t, y, period, tol, checks=2, t0=0.0):
+    """The z'-segregation's quasi-stationary criterion: the first rotation end
+    from which the rotation means of y change by less than tol per rotation
+    for `checks` rotations in a row (each of the next `checks` rotations' mean
+    within tol of the one before). Returns (time, rotation ends, means); time
+    is None while the record does not show it yet."""
+    ends, means = rotation_means(t, y, period, t0)
+    steps = np.abs(np.diff(means))  # steps[k]: rotation k + 1 against k
+    for k in range(len(steps) - checks + 1):
+        if (steps[k:k + checks] < tol).all():
+            return float(ends[k]), ends, means
+    return None, ends, means
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("run")
     ap.add_argument("--tolerance", type=float, default=0.01)
     ap.add_argument("--average", type=float, default=1.0)
+    ap.add_argument("--per-rotation", type=float, default=0.005, metavar="TOL",
+                    help="quasi-stationary once the rotation means of r_S/R change by less than TOL "
+                         "for 2 rotations in a row (default 0.005)")
     ap.add_argument("--figure")
     ap.add_argument("--csv")
     a = ap.parse_args()
@@ -74,6 +110,16 @@ def main():
     else:
         print(f"radial segregation established at t = {t_est:.2f} s "
               f"(r_S/R within {a.tolerance:g} of its final {rs_m[-1]:.3f} from then on)")
+    rpm = abs(run.scene["tumbler"]["rpm"])
+    rotation_start = run.scene["tumbler"].get("rotation_start", 0.0)
+    if rpm > 0:
+        t_qs, ends, means = quasi_stationary(t, rs, 60.0 / rpm, a.per_rotation, t0=rotation_start)
+        if t_qs is None:
+            print(f"not yet quasi-stationary: r_S/R per rotation {', '.join(f'{m:.4f}' for m in means[-4:])} "
+                  f"(criterion: changes < {a.per_rotation:g} per rotation, 2 rotations in a row)")
+        else:
+            print(f"quasi-stationary from t = {t_qs:.2f} s (r_S/R rotation means change by less than "
+                  f"{a.per_rotation:g} per rotation from then on, 2 rotations in a row)")
     if t_fields is not None:
         ok = t_est is not None and t_fields >= t_est
         print(f"[fields] window opens at {t_fields:g} s: {'after' if ok else 'BEFORE'} that")
