@@ -20,7 +20,8 @@ add_executable(tumbler_tests
   test_diagnostics.cpp
   test_fields.cpp
   test_mpi.cpp
-  test_simd.cpp)
+  test_simd.cpp
+  test_capacity.cpp)
 target_link_libraries(tumbler_tests PRIVATE tumbler_core Catch2::Catch2)
 target_compile_options(tumbler_tests PRIVATE ${TUMBLER_WARNINGS})
 # GCC bug 105593 again (_mm512_undefined_pd inside _mm512_sqrt_pd), here as -Wuninitialized
@@ -36,7 +37,9 @@ if(TUMBLER_GPU_BUILD)
   add_test(NAME tumbler_tests_gpu COMMAND tumbler_tests)
   set_tests_properties(tumbler_tests_gpu PROPERTIES ENVIRONMENT "${TUMBLER_TEST_ENV}")
 else()
-  catch_discover_tests(tumbler_tests PROPERTIES ENVIRONMENT "${TUMBLER_TEST_ENV}")
+  # --warn NoTests: a CTest name that selects no test case (a name Catch2 and
+  # CTest split differently) fails instead of passing with nothing run
+  catch_discover_tests(tumbler_tests EXTRA_ARGS --warn NoTests PROPERTIES ENVIRONMENT "${TUMBLER_TEST_ENV}")
 endif()
 
 # MPI: the same binary's [mpi] tests at 2 ranks
@@ -55,7 +58,7 @@ endforeach()
 set(TUMBLER_PY /usr/bin/python3)
 string(REPLACE ";" " " TUMBLER_MPIRUN "${TUMBLER_MPIEXEC};${TUMBLER_MPI_FLAGS}")
 foreach(t threads_bitwise restart_bitwise start_from bad_input series_rewind figures_short kill_loop mpi_signal openmp_defaults extend fields_restart sigterm_restart corrupt_checkpoint cli_errors float_build hdf5_xdmf mpi_ranks
-          kernel_timer gpu_check_dry memory_estimate lammps_input launch_budget)
+          kernel_timer gpu_check_dry memory_estimate lammps_input launch_budget fig4_sweep)
   add_test(NAME cli_${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/${t}.sh $<TARGET_FILE:tumbler>
                                  ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_${t})
   set_tests_properties(cli_${t} PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false;TUMBLER_PY=${TUMBLER_PY};MPIRUN=${TUMBLER_MPIRUN}")

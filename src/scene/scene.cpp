@@ -76,10 +76,10 @@ const std::map<std::string, std::vector<KeySpec>>& schema() {
         {"turns", Kind::real, false, 0, kInf, nullptr, "run until this many turns after rotation_start"}}},
       {"neighbor",
        {{"skin", Kind::real, false, 0, 1, nullptr, "Verlet skin (m), default 0.25 x smallest diameter"},
-        {"reorder", Kind::boolean, false, 0, 0, nullptr, "sort particles by cell at rebuilds"},
-        {"evaluate_pairs", Kind::text, false, 0, 0, "auto|once|both", "contact evaluation strategy (same results)"},
-        {"search", Kind::text, false, 0, 0, "auto|single|multi", "cell grids of the neighbor search: one, or one per species (same list)"},
-        {"row_sort", Kind::text, false, 0, 0, "auto|fused|kokkos-kernels", "kept for old scenes: rows are always sorted by the fused sort"}}},
+        {"reorder", Kind::boolean, false, 0, 0, nullptr, "tuning: sort particles by cell at rebuilds (bitwise the same results)"},
+        {"evaluate_pairs", Kind::text, false, 0, 0, "auto|once|both", "tuning: contact evaluation strategy (bitwise the same results)"},
+        {"search", Kind::text, false, 0, 0, "auto|single|multi", "tuning: cell grids of the neighbor search, one or one per species (the same list)"},
+        {"row_sort", Kind::text, false, 0, 0, "auto|fused|kokkos-kernels", "tuning, vestigial: kept for old scenes; rows are always sorted by the fused sort"}}},
       {"output",
        {{"dir", Kind::text, false, 0, 0, nullptr, "output directory"},
         {"series_every", Kind::real, false, 0, kInf, nullptr, "time-series interval (s)"},
@@ -98,9 +98,9 @@ const std::map<std::string, std::vector<KeySpec>>& schema() {
       {"guards",
        {{"max_overlap_fraction", Kind::real, false, 1e-6, 1, nullptr, "stop above this overlap / smaller radius"}}},
       {"parallel",
-       {{"balance_every", Kind::integer, false, 0, 1e9, nullptr, "MPI load check every this many neighbor rebuilds (0: never)"},
-        {"balance_tolerance", Kind::real, false, 0, 10, nullptr, "rebalance above (1 + tol) x the mean particle count"},
-        {"gpu_aware_mpi", Kind::boolean, false, 0, 0, nullptr, "pass device buffers to MPI (needs a GPU-aware MPI)"}}},
+       {{"balance_every", Kind::integer, false, 0, 1e9, nullptr, "tuning: MPI load check every this many neighbor rebuilds (0: never)"},
+        {"balance_tolerance", Kind::real, false, 0, 10, nullptr, "tuning: rebalance above (1 + tol) x the mean particle count"},
+        {"gpu_aware_mpi", Kind::boolean, false, 0, 0, nullptr, "tuning: pass device buffers to MPI (needs a GPU-aware MPI; bitwise the same results)"}}},
   };
   return s;
 }
@@ -507,6 +507,78 @@ Scene build(toml::table& root, const std::string& file) {
 }
 
 }  // namespace
+
+// Every key the scene uses, with the value it uses (defaults filled in,
+// derived ones such as the skin and the run's duration resolved), as TOML
+// that load_scene reads back into the same scene. Keys that do not apply
+// are left out: kt_ratio under Hertz, rolling friction without a rolling
+// model, the [fields] window when off, the vestigial neighbor.row_sort.
+std::string resolved_scene_toml(const Scene& s) {
+  const auto word = [](bool c, const char* yes, const char* no) { return std::string(c ? yes : no); };
+  toml::table root;
+  root.insert("seed", std::int64_t(s.seed));
+  root.insert("precision", s.precision);
+  root.insert("tumbler", toml::table{{"diameter", s.diameter}, {"length", s.length},
+                                     {"ends", word(s.periodic, "periodic", "walls")}, {"rpm", s.rpm},
+                                     {"rotation_start", s.rotation_start}, {"fill", s.fill},
+                                     {"fill_packing", s.fill_packing}});
+  toml::table species;
+  for (const auto& sp : s.species)
+    species.insert(sp.name, toml::table{{"diameter", sp.diameter}, {"spread", sp.spread}, {"density", sp.density},
+                                        {"volume_fraction", sp.volume_fraction}});
+  root.insert("species", std::move(species));
+  toml::table material{{"youngs_modulus", s.youngs_modulus},
+                       {"poisson_ratio", s.poisson_ratio},
+                       {"restitution", s.restitution},
+                       {"friction", s.friction},
+                       {"wall_youngs_modulus", s.wall_youngs_modulus},
+                       {"wall_poisson_ratio", s.wall_poisson_ratio},
+                       {"wall_restitution", s.wall_restitution},
+                       {"wall_friction", s.wall_friction},
+                       {"law", word(s.law == ContactLaw::hertz, "hertz", "hooke")},
+                       {"characteristic_velocity", s.characteristic_velocity},
+                       {"tangential", word(s.tangential, "history", "none")},
+                       {"tangential_damping", s.tangential_damping},
+                       {"rolling", std::string(s.rolling == RollingModel::cdt     ? "cdt"
+                                               : s.rolling == RollingModel::epsd2 ? "epsd2"
+                                                                                  : "none")}};
+  if (s.law == ContactLaw::hooke) material.insert("kt_ratio", s.kt_ratio);
+  if (s.rolling != RollingModel::none) {
+    material.insert("rolling_friction", s.rolling_friction);
+    material.insert("wall_rolling_friction", s.wall_rolling_friction);
+  }
+  root.insert("material", std::move(material));
+  root.insert("gravity", toml::table{{"g", s.gravity}, {"start", s.gravity_start}});
+  root.insert("time", toml::table{{"dt", s.dt}, {"start", s.time_start}, {"duration", s.duration}});
+  const char* pairs = s.pair_evaluation == PairEvaluation::once   ? "once"
+                      : s.pair_evaluation == PairEvaluation::both ? "both"
+                                                                  : "auto";
+  const char* search = s.neighbor_grids == NeighborGrids::single  ? "single"
+                       : s.neighbor_grids == NeighborGrids::multi ? "multi"
+                                                                  : "auto";
+  root.insert("neighbor", toml::table{{"skin", s.skin}, {"reorder", s.reorder}, {"evaluate_pairs", std::string(pairs)},
+                                      {"search", std::string(search)}});
+  toml::table output{{"series_every", s.series_every},
+                     {"snapshot_every", s.snapshot_every},
+                     {"checkpoint_every", s.checkpoint_every},
+                     {"checkpoint_wall_seconds", s.checkpoint_wall_seconds},
+                     {"axial_slices", std::int64_t(s.axial_slices)}};
+  if (!s.out_dir.empty()) output.insert("dir", s.out_dir);
+  root.insert("output", std::move(output));
+  if (s.fields) {
+    toml::table fields{{"start", s.fields_start}, {"dx", s.fields_dx}, {"dy", s.fields_dy}, {"dz", s.fields_dz},
+                       {"dr", s.fields_dr}, {"dtheta", s.fields_dtheta}};
+    if (s.fields_end > s.fields_start) fields.insert("end", s.fields_end);  // else: a window the run never reaches
+    root.insert("fields", std::move(fields));
+  }
+  root.insert("guards", toml::table{{"max_overlap_fraction", s.max_overlap_fraction}});
+  root.insert("parallel", toml::table{{"balance_every", std::int64_t(s.balance_every)},
+                                      {"balance_tolerance", s.balance_tolerance},
+                                      {"gpu_aware_mpi", s.gpu_aware_mpi}});
+  std::ostringstream o;
+  o << root << "\n";
+  return o.str();
+}
 
 double Scene::omega() const { return rpm * 2.0 * M_PI / 60.0; }
 double Scene::max_radius() const {

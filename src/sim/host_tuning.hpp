@@ -1,11 +1,15 @@
-// What the host's caches hold, for choices that pay only once a step's data
-// leave them (PairsOnce's prefetch of the partners' shares).
+// Tuning of the host pair kernel that depends on the machine, decided here
+// on the host and handed to the kernels (kernels/pairs_once.hpp,
+// OnceTuning): prefetching the partners' shares pays only once a step's
+// pair data leave the last-level cache.
 #pragma once
 #include <unistd.h>
 
 #include <cstddef>
 #include <fstream>
 #include <string>
+
+#include "../../kernels/pairs_once.hpp"
 
 namespace tumbler {
 
@@ -31,6 +35,16 @@ inline std::size_t host_last_level_cache() {
     if (bytes > 0) return std::size_t(bytes);
   }
   return std::size_t(32) << 20;
+}
+
+// The once strategy's tuning on this host: 256 rows ahead (256, 2048 and
+// 8192 measured alike; 256 rows: 65 KB of shares) past the cache's size.
+inline OnceTuning host_once_tuning() {
+  static const std::size_t cache = host_last_level_cache();  // sysfs read once per process
+  OnceTuning t;
+  t.cache_bytes = cache;
+  t.prefetch_rows = 256;
+  return t;
 }
 
 }  // namespace tumbler
