@@ -87,6 +87,7 @@ add_library(tumbler_core
   src/io/h5.cpp
   src/io/checkpoint.cpp
   src/io/run_output.cpp
+  src/io/run_dir_lock.cpp
   src/app/info.cpp
   src/app/openmp_defaults.cpp
   src/app/extend_command.cpp

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "../io/checkpoint.hpp"
+#include "../io/run_dir_lock.hpp"
 #include "../scene/scene.hpp"
 #include "../state/extend.hpp"
 #include "run_command.hpp"
@@ -50,7 +51,12 @@ int extend_command(const ExtendOptions& opt) {
   // the time-averaged fields of the short bed do not fit the longer one's grid: they start again
   out.field_sums.clear();
   out.field_samples = 0;
-  fs::create_directories(opt.out_dir);
+  // own --out, then look again: another extend may have filled it meanwhile
+  const RunDirLock lock(opt.out_dir, true, MPI_COMM_SELF);
+  if (out_dir_occupied(opt.out_dir, opt.force)) {
+    report_occupied_out_dir(opt.out_dir, "or another --out");
+    return 2;
+  }
   remove_tumbler_output(opt.out_dir);
   const std::string written = write_checkpoint(opt.out_dir, out, 2, MPI_COMM_SELF);
   std::printf("extended %s: %zu particles x %d copies = %zu particles, L = %.6g m -> %.6g m, t = %.6g s\n",

@@ -14,6 +14,7 @@
 
 #include "../io/checkpoint.hpp"
 #include "../io/h5.hpp"
+#include "../io/run_dir_lock.hpp"
 #include "../scene/scene.hpp"
 #include "extend_command.hpp"
 #include "info.hpp"
@@ -130,6 +131,9 @@ int main(int argc, char** argv) {
       if (rc != 0) rc = 2;  // a bad flag or value is bad input, like a bad scene key (README, exit codes)
     } catch (const tumbler::SceneError& e) {  // the same on every rank: say it once
       if (rank == 0) std::fprintf(stderr, "tumbler: scene error: %s\n", e.what());
+      rc = 2;
+    } catch (const tumbler::RunDirInUse& e) {
+      if (rank == 0) std::fprintf(stderr, "tumbler: run directory %s\n", e.what());
       rc = 2;
     } catch (const tumbler::CheckpointError& e) {
       if (rank == 0) std::fprintf(stderr, "tumbler: checkpoint error: %s\n", e.what());

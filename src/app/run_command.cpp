@@ -24,6 +24,7 @@
 #include "../diag/layer_fields.hpp"
 #include "../io/checkpoint.hpp"
 #include "../io/h5.hpp"
+#include "../io/run_dir_lock.hpp"
 #include "../io/run_output.hpp"
 #include "../scene/contact_params.hpp"
 #include "../comm/slabs.hpp"
@@ -140,8 +141,12 @@ bool is_tumbler_output(const fs::path& p) {
   return false;
 }
 
+// (the lock file is the one that owns the directory now, not an earlier run's)
 bool out_dir_occupied(const std::string& dir, bool force) {
-  return !force && fs::exists(dir) && !fs::is_empty(dir);
+  if (force || !fs::is_directory(dir)) return !force && fs::exists(dir);
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().filename() != kLockFileName) return true;
+  return false;
 }
 
 void report_occupied_out_dir(const std::string& dir, const std::string& instead) {
@@ -471,6 +476,8 @@ int run_command(const RunOptions& opt) {
   StateSnapshot from_state;
   bool restarting = !opt.restart.empty();
   std::string out_dir = opt.out_dir;
+  RunDirLock lock;  // held until the run ends
+  bool continued_in_place = false;
   if (restarting) {
     if (!opt.scene_path.empty())
       throw SceneError("run " + opt.scene_path + " --restart " + opt.restart +
@@ -481,7 +488,12 @@ int run_command(const RunOptions& opt) {
     std::vector<std::string> warnings;
     // A checkpoint must belong to the run it continues: the run directory's
     // tumbler.h5 names the bed (scene and particle count) its checkpoints hold.
-    const fs::path run_dir = fs::is_directory(opt.restart) ? fs::path(opt.restart) : fs::path(opt.restart).parent_path();
+    fs::path run_dir = fs::is_directory(opt.restart) ? fs::path(opt.restart) : fs::path(opt.restart).parent_path();
+    if (run_dir.empty()) run_dir = ".";
+    continued_in_place = opt.out_dir.empty() || same_directory(opt.out_dir, run_dir);
+    // continued in place: own the directory before reading it (a live run is
+    // still writing its files)
+    if (continued_in_place && fs::is_directory(run_dir)) lock = RunDirLock(run_dir.string(), false);
     const fs::path run_h5 = run_dir / "tumbler.h5";
     std::function<void(const Checkpoint&, const std::string&)> same_run;
     if (fs::exists(run_h5)) {
@@ -528,14 +540,6 @@ int run_command(const RunOptions& opt) {
     }
     if (out_dir.empty()) out_dir = run_dir.string();
     check_output_path(out_dir);
-    if (!out_dir.empty() && !same_directory(out_dir, run_dir)) {  // continued into another directory
-      if (out_dir_occupied(out_dir, opt.force)) {
-        if (is_root()) report_occupied_out_dir(out_dir, "or another --out");
-        return 2;
-      }
-      if (is_root()) remove_tumbler_output(out_dir);
-      MPI_Barrier(MPI_COMM_WORLD);
-    }
   } else {
     if (!opt.from.empty()) {
       if (opt.scene_path.empty()) throw SceneError("--from " + opt.from + ": give the scene to run from that state");
@@ -546,14 +550,6 @@ int run_command(const RunOptions& opt) {
     if (out_dir.empty()) out_dir = scene.out_dir;
     if (out_dir.empty()) out_dir = (fs::path("runs") / fs::path(opt.scene_path).stem()).string();
     check_output_path(out_dir);
-    int refuse = out_dir_occupied(out_dir, opt.force);
-    MPI_Bcast(&refuse, 1, MPI_INT, 0, MPI_COMM_WORLD);  // the printing rank's view decides for all
-    if (refuse) {
-      if (is_root()) report_occupied_out_dir(out_dir, "--out DIR for another, or --restart " + out_dir + " to continue it");
-      return 2;
-    }
-    if (is_root()) remove_tumbler_output(out_dir);
-    MPI_Barrier(MPI_COMM_WORLD);
   }
   const DerivedConstants c = derive_constants(scene);
   const double n_expected = restarting ? double(restart.state.particles.size())
@@ -581,6 +577,21 @@ int run_command(const RunOptions& opt) {
       throw SceneError("--out " + shown + ": cannot create or write this directory (" +
                        (why.empty() ? std::string("see rank 0") : why) + "); choose another --out");
     }
+  }
+  // One owner per run directory, taken before anything in it is replaced
+  // (the lock file alone does not make it occupied)
+  if (!lock.held()) lock = RunDirLock(out_dir, true);
+  if (!restarting || !continued_in_place) {
+    int refuse = out_dir_occupied(out_dir, opt.force);
+    MPI_Bcast(&refuse, 1, MPI_INT, 0, MPI_COMM_WORLD);  // the printing rank's view decides for all
+    if (refuse) {
+      if (is_root())
+        report_occupied_out_dir(out_dir, restarting ? "or another --out"
+                                                    : "--out DIR for another, or --restart " + out_dir + " to continue it");
+      return 2;
+    }
+    if (is_root()) remove_tumbler_output(out_dir);
+    MPI_Barrier(MPI_COMM_WORLD);
   }
   if (is_root()) std::printf("output directory: %s\n", out_dir.c_str());
   const Checkpoint* rp = restarting ? &restart : nullptr;
