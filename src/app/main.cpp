@@ -6,10 +6,15 @@
 #include <mpi.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstdlib>
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <new>
 #include <string>
+#include <thread>
+#include <typeinfo>
 #include <vector>
 
 #include "../io/checkpoint.hpp"
@@ -24,6 +29,25 @@
 int main(int argc, char** argv) {
   tumbler::apply_openmp_defaults(argv);  // may start the program again, before anything else happens
   MPI_Init(&argc, &argv);
+  // A thread count Kokkos cannot use is bad input (Kokkos itself crashes on
+  // 100000 threads): checked here, with the flag named
+  const long max_threads = 8L * std::max(1u, std::thread::hardware_concurrency());
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    for (const std::string flag : {"--kokkos-threads=", "--kokkos-num-threads="}) {
+      if (a.rfind(flag, 0) != 0) continue;
+      const std::string v = a.substr(flag.size());
+      char* end = nullptr;
+      errno = 0;
+      const long n = std::strtol(v.c_str(), &end, 10);
+      if (v.empty() || *end != '\0' || errno != 0 || n < 1 || n > max_threads) {
+        std::fprintf(stderr, "tumbler: %s: give a whole number of threads from 1 to %ld (8 per core of this machine)\n",
+                     a.substr(0, 80).c_str(), max_threads);
+        MPI_Finalize();
+        return 2;
+      }
+    }
+  }
   // Kokkos prints its own options for --help: keep --help for tumbler's usage
   // (Kokkos' options are behind --kokkos-help, which Kokkos consumes itself).
   // Kokkos 4 spells --kokkos-threads=N as --kokkos-num-threads=N: take either, give Kokkos its own
@@ -50,6 +74,11 @@ int main(int argc, char** argv) {
   try {
     Kokkos::initialize(kokkos_argc, kokkos_args.data());
   } catch (const std::exception& e) {  // e.g. a GPU build on a machine without its GPU
+    if (std::strstr(e.what(), "command line argument")) {  // a Kokkos flag Kokkos refused: bad input
+      std::fprintf(stderr, "tumbler: a Kokkos flag was refused: %s\n(Kokkos' options: tumbler --kokkos-help)\n", e.what());
+      MPI_Finalize();
+      return 2;
+    }
     bool asks_info = false;
     for (int i = 1; i < argc; ++i)
       asks_info = asks_info || std::strcmp(argv[i], "info") == 0 || std::strcmp(argv[i], "--version") == 0;
@@ -138,11 +167,24 @@ int main(int argc, char** argv) {
     } catch (const tumbler::CheckpointError& e) {
       if (rank == 0) std::fprintf(stderr, "tumbler: checkpoint error: %s\n", e.what());
       rc = 2;
+    } catch (const std::bad_alloc&) {
+      std::fprintf(stderr, "tumbler: error%s: out of memory: the system (or a limit such as ulimit -v) refused an "
+                   "allocation; the run's estimate is in its header ('device memory about'): make the scene smaller "
+                   "or give the run more memory\n", size > 1 ? (" on rank " + std::to_string(rank)).c_str() : "");
+      rc = 1;
+      if (size > 1) MPI_Abort(MPI_COMM_WORLD, rc);
     } catch (const std::exception& e) {
+      const std::string what = e.what();
       std::fprintf(stderr, "tumbler: error%s: %s\n", size > 1 ? (" on rank " + std::to_string(rank)).c_str() : "",
-                   e.what());
+                   what.empty() ? ("an exception of type " + std::string(typeid(e).name()) + " without a message").c_str()
+                                : what.c_str());
       rc = 1;
       if (size > 1) MPI_Abort(MPI_COMM_WORLD, rc);  // the other ranks may be waiting in a collective
+    } catch (...) {  // not a std::exception: still say so, and exit 1 rather than abort
+      std::fprintf(stderr, "tumbler: error%s: an unexpected exception that is not a std::exception\n",
+                   size > 1 ? (" on rank " + std::to_string(rank)).c_str() : "");
+      rc = 1;
+      if (size > 1) MPI_Abort(MPI_COMM_WORLD, rc);
     }
   }
   Kokkos::finalize();

@@ -488,6 +488,8 @@ int run_command(const RunOptions& opt) {
     std::vector<std::string> warnings;
     // A checkpoint must belong to the run it continues: the run directory's
     // tumbler.h5 names the bed (scene and particle count) its checkpoints hold.
+    check_checkpoint_path(opt.restart);
+    if (!opt.out_dir.empty()) check_output_path(opt.out_dir);
     fs::path run_dir = fs::is_directory(opt.restart) ? fs::path(opt.restart) : fs::path(opt.restart).parent_path();
     if (run_dir.empty()) run_dir = ".";
     continued_in_place = opt.out_dir.empty() || same_directory(opt.out_dir, run_dir);

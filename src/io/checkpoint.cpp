@@ -59,7 +59,7 @@ std::vector<fs::path> checkpoints_newest_first(const std::string& dir) {
   std::vector<fs::path> out;
   if (!fs::is_directory(dir)) return out;
   for (const auto& e : fs::directory_iterator(dir))
-    if (step_of(e.path()) >= 0) out.push_back(e.path());
+    if (step_of(e.path()) >= 0 && e.is_regular_file()) out.push_back(e.path());
   std::sort(out.begin(), out.end(), [](const fs::path& a, const fs::path& b) { return step_of(a) > step_of(b); });
   return out;
 }
@@ -224,10 +224,24 @@ Checkpoint read_checkpoint(const std::string& path) {
   return c;
 }
 
+void check_checkpoint_path(const std::string& path) {
+  std::error_code ec;
+  (void)fs::status(path, ec);
+  if (ec && ec != std::errc::no_such_file_or_directory) {
+    const std::string shown = path.size() > 120 ? path.substr(0, 120) + "..." : path;
+    throw CheckpointError(shown + ": cannot be read as a checkpoint file or run directory (" + ec.message() + ")");
+  }
+}
+
 Checkpoint load_latest_checkpoint(const std::string& path, std::string& used, std::vector<std::string>& warnings,
                                   const std::function<void(const Checkpoint&, const std::string&)>& accept) {
+  check_checkpoint_path(path);
   if (!fs::is_directory(path)) {
     if (!fs::exists(path)) throw CheckpointError(path + ": no such checkpoint file or run directory");
+    // a FIFO would block the open, a device would be read for ever
+    if (!fs::is_regular_file(path))
+      throw CheckpointError(path + ": is not a regular file (a device, FIFO or socket); give a checkpoint file or a "
+                                   "run directory");
     used = path;
     Checkpoint c = read_checkpoint(path);
     if (accept) accept(c, path);

@@ -41,6 +41,10 @@ std::string write_checkpoint(const std::string& dir, const Checkpoint& c, int ke
 // Read and verify one file; throws CheckpointError naming the file and the problem.
 Checkpoint read_checkpoint(const std::string& path);
 
+// A path the file system refuses to look at (too long, under a regular file):
+// CheckpointError naming it. Not existing is left to the caller.
+void check_checkpoint_path(const std::string& path);
+
 // `path` is a checkpoint file or a run directory. For a directory, the newest
 // valid checkpoint is used; corrupt ones, and those `accept` refuses (it throws
 // CheckpointError: a checkpoint of another run), are reported in `warnings`

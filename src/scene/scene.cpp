@@ -2,7 +2,11 @@
 // specifications; anything not in it is an error with a "did you mean".
 #include "scene.hpp"
 
+#include <sys/stat.h>
 #include <toml++/toml.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <algorithm>
 #include <cctype>
@@ -548,12 +552,34 @@ Scene load_scene_from_string(const std::string& text, const std::string& name,
   return build(root, name);
 }
 
+// A scene is a small regular file: a directory, a device (/dev/zero), a FIFO
+// or a huge file is refused before it is opened or read, since reading one
+// would hang or fill the memory. (stat() neither opens nor blocks.)
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
-  std::ifstream in(path);
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) {
+    const int err = errno;
+    if (err == ENOENT || err == ENOTDIR) throw SceneError(path + ": cannot open the scene file (check the path)");
+    throw SceneError(path + ": cannot open the scene file (" + std::strerror(err) + ")");
+  }
+  if (S_ISDIR(st.st_mode)) throw SceneError(path + ": is a directory, not a scene file (give a .toml file)");
+  if (!S_ISREG(st.st_mode))
+    throw SceneError(path + ": is not a regular file (a device, FIFO or socket); give a scene file (.toml)");
+  if (st.st_size > kMaxSceneBytes)
+    throw SceneError(path + ": is " + std::to_string(st.st_size) + " bytes, more than a scene file may have (" +
+                     std::to_string(kMaxSceneBytes / (1 << 20)) + " MB); give a scene file (.toml)");
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw SceneError(path + ": cannot open the scene file (check the path)");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return load_scene_from_string(ss.str(), path, overrides);
+  // at most one byte past the limit: a file that grows while it is read is refused too
+  std::string text;
+  char chunk[1 << 16];
+  while (text.size() <= std::size_t(kMaxSceneBytes) && in.read(chunk, sizeof chunk).gcount() > 0)
+    text.append(chunk, std::size_t(in.gcount()));
+  if (in.bad()) throw SceneError(path + ": cannot read the scene file");
+  if (text.size() > std::size_t(kMaxSceneBytes))
+    throw SceneError(path + ": holds more than a scene file may have (" + std::to_string(kMaxSceneBytes / (1 << 20)) +
+                     " MB); give a scene file (.toml)");
+  return load_scene_from_string(text, path, overrides);
 }
 
 }  // namespace tumbler

@@ -101,6 +101,10 @@ struct Scene {
   double min_radius() const;
 };
 
+// The largest scene file read (bytes): a scene is a few kB; anything near this
+// is not one (inputs/README.md).
+inline constexpr long kMaxSceneBytes = 16L << 20;
+
 // Parse and validate. `overrides` are "key.path=value" strings (value in TOML
 // syntax, bare words taken as strings), applied before validation.
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
