@@ -81,3 +81,12 @@ add_test(NAME fuzz_inputs COMMAND ${TUMBLER_PY} ${CMAKE_SOURCE_DIR}/tests/fuzz/f
                                   --scenes 150 --checkpoints 30 --seed 1 --time-limit 100
                                   --work ${CMAKE_CURRENT_BINARY_DIR}/fuzz_inputs)
 set_tests_properties(fuzz_inputs PROPERTIES TIMEOUT 300)
+
+# A full disk (tests/cli/full_disk.sh): a preloaded shim fails the run's
+# writes with ENOSPC after a set number of bytes
+add_library(tumbler_enospc_shim SHARED fault/enospc_shim.c)
+target_link_libraries(tumbler_enospc_shim PRIVATE ${CMAKE_DL_LIBS})
+add_test(NAME cli_full_disk COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/full_disk.sh $<TARGET_FILE:tumbler>
+                                    ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_full_disk)
+set_tests_properties(cli_full_disk PROPERTIES ENVIRONMENT
+                     "OMP_PROC_BIND=false;TUMBLER_PY=${TUMBLER_PY};TUMBLER_ENOSPC_SHIM=$<TARGET_FILE:tumbler_enospc_shim>")

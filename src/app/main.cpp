@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <Kokkos_Core.hpp>
 #include <mpi.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -19,6 +20,7 @@
 
 #include "../io/checkpoint.hpp"
 #include "../io/h5.hpp"
+#include "../io/output_error.hpp"
 #include "../io/run_dir_lock.hpp"
 #include "../scene/scene.hpp"
 #include "extend_command.hpp"
@@ -167,6 +169,14 @@ int main(int argc, char** argv) {
     } catch (const tumbler::CheckpointError& e) {
       if (rank == 0) std::fprintf(stderr, "tumbler: checkpoint error: %s\n", e.what());
       rc = 2;
+    } catch (const tumbler::OutputWriteError& e) {  // a full disk, a quota, an I/O error (README, exit codes)
+      if (isatty(fileno(stdout))) std::printf("\n");  // after a progress line
+      std::fflush(stdout);
+      std::fprintf(stderr, "tumbler: cannot write %s%s: %s\n%s", e.file.c_str(),
+                   size > 1 ? (" (rank " + std::to_string(rank) + ")").c_str() : "", e.reason.c_str(),
+                   e.context.empty() ? "" : ("tumbler: " + e.context + "\n").c_str());
+      rc = 4;
+      if (size > 1) MPI_Abort(MPI_COMM_WORLD, rc);  // the other ranks may be waiting in a collective
     } catch (const std::bad_alloc&) {
       std::fprintf(stderr, "tumbler: error%s: out of memory: the system (or a limit such as ulimit -v) refused an "
                    "allocation; the run's estimate is in its header ('device memory about'): make the scene smaller "
@@ -188,6 +198,7 @@ int main(int argc, char** argv) {
     }
   }
   Kokkos::finalize();
+  tumbler::h5::finish();  // HDF5's own clean-up, unless a close failed (h5.hpp)
   MPI_Finalize();
   return rc;
 }

@@ -24,6 +24,7 @@
 #include "../diag/layer_fields.hpp"
 #include "../io/checkpoint.hpp"
 #include "../io/h5.hpp"
+#include "../io/output_error.hpp"
 #include "../io/run_dir_lock.hpp"
 #include "../io/run_output.hpp"
 #include "../scene/contact_params.hpp"
@@ -167,18 +168,57 @@ void remove_tumbler_output(const std::string& dir) {
 
 namespace {
 
+// What a run whose write failed tells the user: where it stood, the last
+// valid checkpoint, and the command that continues from it.
+std::string write_failure_context(const std::string& out_dir, long step, double time, const std::string& last_checkpoint) {
+  std::ostringstream o;
+  o << "the run stopped at step " << step << " (t = " << time << " s); ";
+  if (last_checkpoint.empty()) {
+    o << "no checkpoint was written yet: free space on the disk, then start the run again with --force";
+  } else {
+    o << "its last valid checkpoint is " << last_checkpoint << ": free space on the disk, then continue with: tumbler run --restart ";
+    if (same_directory(fs::path(last_checkpoint).parent_path(), out_dir)) o << out_dir;
+    else o << last_checkpoint << " --out " << out_dir << " --force";
+  }
+  return o.str();
+}
+
+template <class Real>
+int run_loop_body(const Scene& scene, const RunOptions& opt, const std::string& out_dir, Simulation<Real>& sim,
+                  const Checkpoint* restart, std::string& last_checkpoint);
+
+// The run loop; a failed write leaves it with the run's position and its last
+// valid checkpoint added to the error.
 template <class Real>
 int run_loop(const Scene& scene, const RunOptions& opt, const std::string& out_dir, Simulation<Real>& sim,
-             const Checkpoint* restart) {
+             const Checkpoint* restart, const std::string& restart_file) {
+  std::string last_checkpoint = restart_file;
+  try {
+    return run_loop_body(scene, opt, out_dir, sim, restart, last_checkpoint);
+  } catch (OutputWriteError& e) {
+    e.context = write_failure_context(out_dir, sim.step_count(), sim.time(), last_checkpoint);
+    throw;
+  }
+}
+
+template <class Real>
+int run_loop_body(const Scene& scene, const RunOptions& opt, const std::string& out_dir, Simulation<Real>& sim,
+                  const Checkpoint* restart, std::string& last_checkpoint) {
   const bool appending = restart != nullptr;
   const bool root = is_root();
   const bool distributed = sim.slabs().distributed();
   const long n_total = sim.n_particles_total();
   const MPI_Comm comm = distributed ? sim.slabs().comm : MPI_COMM_SELF;
   RunOutput out(out_dir, !appending, scene, n_total, comm);  // one file, parallel HDF5 across ranks
-  // a run killed after its last checkpoint wrote rows and snapshots past it:
-  // they are written again from the restored step, so drop them
-  if (appending) out.rewind_to(sim.step_count());
+  // a run killed (or stopped by a failed write) after its last checkpoint
+  // wrote rows and snapshots past it: they are written again from the
+  // restored step, so drop them
+  if (appending) {
+    const RunOutput::Rewound dropped = out.rewind_to(sim.step_count());
+    if (root && (dropped.series_rows > 0 || dropped.snapshots > 0))
+      std::printf("dropped %ld series rows and %ld snapshots of %s written after step %ld (the checkpoint): they "
+                  "are written again\n", dropped.series_rows, dropped.snapshots, out.h5_path().c_str(), sim.step_count());
+  }
   sim.set_profiling(opt.profile);
   const double dt = scene.dt;
   const long total_steps = std::lround(scene.duration / dt);
@@ -212,6 +252,7 @@ int run_loop(const Scene& scene, const RunOptions& opt, const std::string& out_d
       c.field_samples = fields.n_samples();
     }
     const std::string path = write_checkpoint(out_dir, c, 2, comm);
+    last_checkpoint = path;
     if (root) std::printf("checkpoint (%s): %s\n", why, path.c_str());
   };
   auto snapshot = [&](long step) {  // collective: every rank writes its particles
@@ -345,7 +386,7 @@ int run_loop(const Scene& scene, const RunOptions& opt, const std::string& out_d
 
 template <class Real>
 int run_with(const Scene& scene, const RunOptions& opt, const std::string& out_dir, const Checkpoint* restart,
-             const StateSnapshot* from) {
+             const std::string& restart_file, const StateSnapshot* from) {
   // From here on a signal is only recorded: the step loop acts on it at its
   // first poll (a checkpoint, then exit 128 + signal), so one that arrives
   // while the bed is inserted or the first list is built loses nothing either.
@@ -366,19 +407,19 @@ int run_with(const Scene& scene, const RunOptions& opt, const std::string& out_d
   if (restart) {
     Simulation<Real> sim(scene, restart->state, slabs);
     if (is_root()) std::printf("restarted at step %ld (t = %.6g s)\n", sim.step_count(), sim.time());
-    return run_loop(scene, opt, out_dir, sim, restart);
+    return run_loop(scene, opt, out_dir, sim, restart, restart_file);
   }
   if (from) {  // a new run whose first state is a saved one (step 0 at time.start)
     Simulation<Real> sim(scene, *from, slabs);
     const long n = sim.n_particles_total();  // collective: every rank, not only the one that prints
     if (is_root()) std::printf("started from a saved state of %ld particles at t = %.6g s\n", n, sim.time());
-    return run_loop(scene, opt, out_dir, sim, nullptr);
+    return run_loop(scene, opt, out_dir, sim, nullptr, std::string());
   }
   Kokkos::Timer t;
   const HostParticles initial = insert_particles(scene);  // every rank draws the same particles
   if (is_root()) std::printf("inserted %zu particles in %.2f s\n", initial.size(), t.seconds());
   Simulation<Real> sim(scene, initial, slabs);
-  return run_loop(scene, opt, out_dir, sim, nullptr);
+  return run_loop(scene, opt, out_dir, sim, nullptr, std::string());
 }
 
 }  // namespace
@@ -476,6 +517,7 @@ int run_command(const RunOptions& opt) {
   StateSnapshot from_state;
   bool restarting = !opt.restart.empty();
   std::string out_dir = opt.out_dir;
+  std::string restart_file;  // the checkpoint continued from
   RunDirLock lock;  // held until the run ends
   bool continued_in_place = false;
   if (restarting) {
@@ -525,6 +567,7 @@ int run_command(const RunOptions& opt) {
       };
     }
     restart = load_latest_checkpoint(opt.restart, used, warnings, same_run);
+    restart_file = used;
     if (is_root()) {
       for (const auto& w : warnings) std::fprintf(stderr, "tumbler: warning: %s\n", w.c_str());
       std::printf("restart from %s\n", used.c_str());
@@ -598,8 +641,8 @@ int run_command(const RunOptions& opt) {
   if (is_root()) std::printf("output directory: %s\n", out_dir.c_str());
   const Checkpoint* rp = restarting ? &restart : nullptr;
   const StateSnapshot* fp = opt.from.empty() ? nullptr : &from_state;
-  if (scene.precision == "float") return run_with<float>(scene, opt, out_dir, rp, fp);
-  return run_with<double>(scene, opt, out_dir, rp, fp);
+  if (scene.precision == "float") return run_with<float>(scene, opt, out_dir, rp, restart_file, fp);
+  return run_with<double>(scene, opt, out_dir, rp, restart_file, fp);
 }
 
 }  // namespace tumbler

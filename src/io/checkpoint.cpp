@@ -6,11 +6,14 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <type_traits>
 
 #include "h5.hpp"
+#include "output_error.hpp"
 
 namespace tumbler {
 namespace fs = std::filesystem;
@@ -44,9 +47,17 @@ std::int64_t scene_checksum(const Checkpoint& c) {
   return std::int64_t(f.h);
 }
 
+// The data on the disk before the rename makes the file the newest
+// checkpoint; a file system that cannot store it says so here (ENOSPC, EIO).
 void fsync_path(const std::string& path) {
   const int fd = ::open(path.c_str(), O_RDONLY);
-  if (fd >= 0) { ::fsync(fd); ::close(fd); }
+  if (fd < 0) throw OutputWriteError(path, std::string(std::strerror(errno)) + " (open for fsync)");
+  if (::fsync(fd) != 0 && errno != EINVAL) {  // EINVAL: a directory on a file system without fsync for it
+    const int err = errno;
+    ::close(fd);
+    throw OutputWriteError(path, std::string(std::strerror(err)) + " (fsync)");
+  }
+  ::close(fd);
 }
 
 long step_of(const fs::path& p) {
@@ -64,18 +75,61 @@ std::vector<fs::path> checkpoints_newest_first(const std::string& dir) {
   return out;
 }
 
+void write_checkpoint_file(const std::string& tmp, const Checkpoint& c, MPI_Comm comm);
+
 }  // namespace
 
 std::string write_checkpoint(const std::string& dir, const Checkpoint& c, int keep, MPI_Comm comm) {
   int rank = 0;
   MPI_Comm_rank(comm, &rank);
-  if (rank == 0) fs::create_directories(dir);
+  if (rank == 0) writing(dir, [&] { fs::create_directories(dir); });
   MPI_Barrier(comm);
   char name[64];
   std::snprintf(name, sizeof name, "checkpoint-%012ld.h5", c.state.step);
   const std::string final_path = (fs::path(dir) / name).string();
   const std::string tmp = final_path + ".tmp";
-  {
+  // a write that fails (a full disk) leaves no temporary file behind and the
+  // newest complete checkpoint in place
+  int failed = 0;
+  std::string why;
+  try {
+    write_checkpoint_file(tmp, c, comm);
+  } catch (const OutputWriteError& e) {
+    failed = 1;
+    why = e.reason;
+  }
+  MPI_Allreduce(MPI_IN_PLACE, &failed, 1, MPI_INT, MPI_MAX, comm);
+  if (failed) {
+    std::error_code ec;
+    if (rank == 0) fs::remove(tmp, ec);
+    throw OutputWriteError(tmp, why.empty() ? std::string("the write failed on another rank") : why);
+  }
+  MPI_Barrier(comm);
+  if (rank == 0) {
+    try {
+      writing(final_path, [&] {
+        fsync_path(tmp);
+        fs::rename(tmp, final_path);
+        fsync_path(dir);
+      });
+    } catch (const OutputWriteError&) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw;
+    }
+    const auto all = checkpoints_newest_first(dir);
+    for (std::size_t k = std::size_t(std::max(keep, 1)); k < all.size(); ++k) fs::remove(all[k]);
+  }
+  MPI_Barrier(comm);
+  return final_path;
+}
+
+namespace {
+
+void write_checkpoint_file(const std::string& tmp, const Checkpoint& c, MPI_Comm comm) {
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  writing(tmp, [&] {
     h5::Handle file = h5::create_file(tmp, comm);
     const hid_t f = file.id();
     const auto& s = c.state;
@@ -115,19 +169,12 @@ std::string write_checkpoint(const std::string& dir, const Checkpoint& c, int ke
     h5::set_attr(f, "end_walls", std::int64_t(s.hist_end_lo.empty() ? 0 : 1));
     h5::set_attr(f, "history_width", std::int64_t(s.history_width));
     h5::set_attr(f, "complete", std::int64_t(1));
-    H5Fflush(f, H5F_SCOPE_GLOBAL);
-  }
-  MPI_Barrier(comm);
-  if (rank == 0) {
-    fsync_path(tmp);
-    fs::rename(tmp, final_path);
-    fsync_path(dir);
-    const auto all = checkpoints_newest_first(dir);
-    for (std::size_t k = std::size_t(std::max(keep, 1)); k < all.size(); ++k) fs::remove(all[k]);
-  }
-  MPI_Barrier(comm);
-  return final_path;
+    h5::flush_file(file, tmp);
+    h5::close_file(file, tmp);  // its last metadata may reach the disk only here
+  });
 }
+
+}  // namespace
 
 Checkpoint read_checkpoint(const std::string& path) {
   Checkpoint c;

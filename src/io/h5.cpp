@@ -13,15 +13,37 @@ std::string object_name(hid_t obj) {
   return std::string(fbuf) + ":" + buf;
 }
 
+// The system's error text in HDF5's error stack: its file drivers record a
+// failed open, read or write as "... errno = 28, error message = 'No space
+// left on device' ...". Empty when the failure was not the system's.
+herr_t find_system_error(unsigned, const H5E_error2_t* e, void* out) {
+  const std::string desc = e->desc ? e->desc : "";
+  const std::string mark = "error message = '";
+  const auto k = desc.find(mark);
+  if (k == std::string::npos) return 0;
+  const auto end = desc.find('\'', k + mark.size());
+  *static_cast<std::string*>(out) = desc.substr(k + mark.size(), end == std::string::npos ? end : end - k - mark.size());
+  return 1;  // the innermost is enough
+}
+std::string system_error() {
+  std::string reason;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, find_system_error, &reason);
+  return reason;
+}
+
 hid_t check(hid_t id, const std::string& what) {
-  if (id < 0) throw H5Error("HDF5: " + what + " failed");
+  if (id < 0) throw H5Error("HDF5: " + what + " failed", system_error());
   return id;
 }
 
 struct Silence {
-  Silence() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+  Silence() {
+    H5dont_atexit();  // before any other HDF5 call: see finish()
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
 };
 const Silence silence;
+bool g_close_failed = false;
 
 template <class T>
 hid_t mem_type();
@@ -40,11 +62,11 @@ void write_any(hid_t parent, const std::string& name, const std::vector<T>& data
   if (!writer) {  // a parallel file: the dataset is created by all, written by one
     H5Sselect_none(space.id());
     if (H5Dwrite(ds.id(), mem_type<T>(), space.id(), space.id(), H5P_DEFAULT, nullptr) < 0)
-      throw H5Error("HDF5: write " + name + " failed");
+      throw H5Error("HDF5: write " + name + " failed", system_error());
     return;
   }
   if (!data.empty() && H5Dwrite(ds.id(), mem_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0)
-    throw H5Error("HDF5: write " + name + " failed");
+    throw H5Error("HDF5: write " + name + " failed", system_error());
 }
 
 template <class T>
@@ -66,6 +88,24 @@ std::vector<T> read_any(hid_t parent, const std::string& name) {
 }
 
 }  // namespace
+
+void note_close(herr_t result) {
+  if (result < 0) g_close_failed = true;
+}
+void finish() {
+  if (!g_close_failed) H5close();
+}
+
+void close_file(Handle& file, const std::string& path) {
+  const hid_t id = file.release();  // whatever happens: HDF5 is never asked to close it twice
+  if (id < 0) return;
+  const herr_t r = H5Fclose(id);
+  note_close(r);
+  if (r < 0) throw H5Error("HDF5: close " + path + " failed", system_error());
+}
+void flush_file(const Handle& file, const std::string& path) {
+  if (H5Fflush(file.id(), H5F_SCOPE_GLOBAL) < 0) throw H5Error("HDF5: flush " + path + " failed", system_error());
+}
 
 Handle create_file(const std::string& path) {
   return Handle(check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "create " + path), H5Fclose);
@@ -126,7 +166,7 @@ hsize_t write_distributed(hid_t parent, const std::string& name, const std::vect
   if (total == 0) return 0;
   const T dummy{};  // a rank with no rows still joins the collective write; HDF5 wants a buffer
   if (H5Dwrite(ds.id(), mem_type<T>(), mspace.id(), fspace.id(), xfer.id(), local.empty() ? &dummy : local.data()) < 0)
-    throw H5Error("HDF5: collective write of " + name + " failed");
+    throw H5Error("HDF5: collective write of " + name + " failed", system_error());
   return hsize_t(before);
 }
 template hsize_t write_distributed<double>(hid_t, const std::string&, const std::vector<double>&, hsize_t, MPI_Comm);
@@ -178,7 +218,7 @@ void append_row(hid_t parent, const std::string& name, const std::vector<double>
   Handle mspace(check(H5Screate_simple(is_1d ? 1 : 2, count, nullptr), "mspace"), H5Sclose);
   if (!writer) { H5Sselect_none(fspace.id()); H5Sselect_none(mspace.id()); }
   if (H5Dwrite(ds.id(), H5T_NATIVE_DOUBLE, mspace.id(), fspace.id(), H5P_DEFAULT, row.data()) < 0)
-    throw H5Error("HDF5: append to " + name + " failed");
+    throw H5Error("HDF5: append to " + name + " failed", system_error());
 }
 
 void set_attr(hid_t obj, const std::string& name, const std::string& value) {
@@ -190,14 +230,14 @@ void set_attr(hid_t obj, const std::string& name, const std::string& value) {
   if (H5Aexists(obj, name.c_str()) > 0) H5Adelete(obj, name.c_str());
   Handle a(check(H5Acreate2(obj, name.c_str(), type.id(), space.id(), H5P_DEFAULT, H5P_DEFAULT), "attribute " + name), H5Aclose);
   const char* ptr = value.c_str();
-  if (H5Awrite(a.id(), type.id(), &ptr) < 0) throw H5Error("HDF5: write attribute " + name + " failed");
+  if (H5Awrite(a.id(), type.id(), &ptr) < 0) throw H5Error("HDF5: write attribute " + name + " failed", system_error());
 }
 template <class T>
 void set_num_attr(hid_t obj, const std::string& name, T value, hid_t type) {
   Handle space(check(H5Screate(H5S_SCALAR), "scalar"), H5Sclose);
   if (H5Aexists(obj, name.c_str()) > 0) H5Adelete(obj, name.c_str());
   Handle a(check(H5Acreate2(obj, name.c_str(), type, space.id(), H5P_DEFAULT, H5P_DEFAULT), "attribute " + name), H5Aclose);
-  H5Awrite(a.id(), type, &value);
+  if (H5Awrite(a.id(), type, &value) < 0) throw H5Error("HDF5: write attribute " + name + " failed", system_error());
 }
 void set_attr(hid_t obj, const std::string& name, double value) { set_num_attr(obj, name, value, H5T_NATIVE_DOUBLE); }
 void set_attr(hid_t obj, const std::string& name, std::int64_t value) { set_num_attr(obj, name, value, H5T_NATIVE_INT64); }

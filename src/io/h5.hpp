@@ -8,13 +8,26 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace tumbler::h5 {
 
 struct H5Error : std::runtime_error {
-  using std::runtime_error::runtime_error;
+  // `reason`: the system's error text behind the failure when HDF5 reports
+  // one (a full disk: "No space left on device"), else empty
+  explicit H5Error(const std::string& what, std::string reason = "")
+      : std::runtime_error(reason.empty() ? what : what + " (" + reason + ")"), operation(what),
+        reason(std::move(reason)) {}
+  std::string operation, reason;
 };
+
+// A close that failed (a file whose last flush hit a full disk) leaves HDF5
+// holding an object it can no longer close: HDF5's own clean-up at exit would
+// crash on it, so the library is shut down by finish() and only when no close
+// failed (the kernel releases the rest at exit).
+void note_close(herr_t result);
+void finish();
 
 class Handle {
  public:
@@ -25,7 +38,11 @@ class Handle {
   Handle(const Handle&) = delete;
   Handle& operator=(const Handle&) = delete;
   ~Handle() { reset(); }
-  void reset() { if (id_ >= 0 && close_) close_(id_); id_ = -1; }
+  void reset() {
+    if (id_ >= 0 && close_) note_close(close_(id_));
+    id_ = -1;
+  }
+  hid_t release() { const hid_t id = id_; id_ = -1; return id; }  // the caller closes it
   hid_t id() const { return id_; }
   bool valid() const { return id_ >= 0; }
 
@@ -35,6 +52,10 @@ class Handle {
 };
 
 Handle create_file(const std::string& path);              // truncates
+// Close now and say whether that worked (a flush at close may hit a full disk).
+void close_file(Handle& file, const std::string& path);
+// Flush a file's cached data and metadata to the operating system.
+void flush_file(const Handle& file, const std::string& path);
 Handle open_file(const std::string& path, bool writable);
 // Parallel HDF5 (MPI-IO) when comm has several ranks; collective calls.
 Handle create_file(const std::string& path, MPI_Comm comm);

@@ -27,10 +27,12 @@ class RunOutput {
   // Collective over `comm` (parallel HDF5 when it has several ranks).
   RunOutput(const std::string& dir, bool create, const Scene& scene, long n_particles, MPI_Comm comm = MPI_COMM_SELF);
 
+  // Every write throws OutputWriteError (output_error.hpp) when it fails.
+  // Drop the series rows and snapshots after `step`, and those whose write
+  // was cut short (a restart from an earlier checkpoint writes them again).
+  struct Rewound { long series_rows = 0, snapshots = 0; };
+  Rewound rewind_to(long step);
   // One time-series row: name -> value (or row for profiles); units by name.
-  // Drop the series rows and snapshots after `step` (a restart from an earlier
-  // checkpoint writes them again).
-  void rewind_to(long step);
   void append_series(const std::map<std::string, std::vector<double>>& values,
                      const std::map<std::string, std::string>& units);
   // Each rank passes its own particles (collective); one rank: all of them.
@@ -41,12 +43,19 @@ class RunOutput {
   const std::string& h5_path() const { return h5_path_; }
 
  private:
-  void write_xdmf();
+  void open(bool create, const Scene& scene, long n_particles);
+  void append_series_row(const std::map<std::string, std::vector<double>>& values,
+                         const std::map<std::string, std::string>& units);
+  void write_snapshot_group(const HostParticles& p, double time, long step, double wall_angle);
+  void write_fields_group(const FieldsResult& fields);
+  void flush_now();
+  void write_xdmf_file();  // collective
+  void write_xdmf();       // rank 0
   std::string dir_, h5_path_, xdmf_path_;
   MPI_Comm comm_ = MPI_COMM_SELF;
   int rank_ = 0;
   h5::Handle file_;
-  struct SnapInfo { std::string group; double time; long n; };
+  struct SnapInfo { std::string group; double time; long n; long step; };  // n < 0: incomplete
   std::vector<SnapInfo> snaps_;
 };
 
