@@ -55,7 +55,7 @@ endforeach()
 set(TUMBLER_PY /usr/bin/python3)
 string(REPLACE ";" " " TUMBLER_MPIRUN "${TUMBLER_MPIEXEC};${TUMBLER_MPI_FLAGS}")
 foreach(t threads_bitwise restart_bitwise start_from bad_input series_rewind figures_short kill_loop mpi_signal openmp_defaults extend fields_restart sigterm_restart corrupt_checkpoint cli_errors float_build hdf5_xdmf mpi_ranks
-          kernel_timer gpu_check_dry memory_estimate lammps_input launch_budget run_lock exit_reasons)
+          kernel_timer gpu_check_dry memory_estimate lammps_input launch_budget run_lock exit_reasons format_version)
   add_test(NAME cli_${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/${t}.sh $<TARGET_FILE:tumbler>
                                  ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_${t})
   set_tests_properties(cli_${t} PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false;TUMBLER_PY=${TUMBLER_PY};MPIRUN=${TUMBLER_MPIRUN}")

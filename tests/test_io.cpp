@@ -2,11 +2,13 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <unistd.h>
 
 #include "helpers.hpp"
 #include "io/checkpoint.hpp"
+#include "io/format_version.hpp"
 #include "io/h5.hpp"
 #include "io/run_output.hpp"
 
@@ -160,4 +162,50 @@ TEST_CASE("a saved state takes another history width: the first values kept, the
   CHECK(none.hist_cyl.empty());
   CHECK(none.list_gid.empty());
   CHECK(none.list_offsets == std::vector<int>{0, 0, 0});
+}
+
+// Checkpoints carry their layout's version: the one kept in tests/data (format
+// version 1) must read in every later tumbler, or be refused by name.
+TEST_CASE("the kept checkpoint of format version 1 reads; a newer version is refused naming both", "[io][checkpoint][format]") {
+  const std::string kept = std::string(TUMBLER_SOURCE_DIR) + "/tests/data/format_v1/checkpoint-000000010000.h5";
+  const Checkpoint c = read_checkpoint(kept);
+  CHECK(c.state.step == 10000);
+  CHECK(c.state.list_gid.size() == 10);
+  CHECK(c.state.particles.size() == 300);
+  CHECK(c.state.history_width == 3);
+  const Scene s = load_scene_from_string(c.scene_toml, c.scene_source, {});
+  CHECK(s.fill == 0.1);
+  {
+    h5::Handle f = h5::open_file(kept, false);
+    CHECK(h5::get_attr_int(f.id(), "format_version") == 1);
+    CHECK(h5::get_attr_string(f.id(), "tumbler_version") == "0.1.0");
+  }
+  const fs::path dir = fresh_dir("format");
+  auto copy_with = [&](const std::string& name, const std::function<void(hid_t)>& edit) {
+    const fs::path p = dir / name / "checkpoint-000000010000.h5";
+    fs::create_directories(p.parent_path());
+    fs::copy_file(kept, p);
+    h5::Handle f = h5::open_file(p.string(), true);
+    edit(f.id());
+    return p.string();
+  };
+  // written before the version was stored: version 1
+  const std::string unversioned = copy_with("none", [](hid_t f) {
+    H5Adelete(f, "format_version");
+    H5Adelete(f, "tumbler_version");
+  });
+  CHECK(read_checkpoint(unversioned).state.particles.x == c.state.particles.x);
+  // a newer layout: refused, not skipped for an older checkpoint beside it
+  const std::string newer = copy_with("newer", [](hid_t f) {
+    h5::set_attr(f, "format_version", std::int64_t(kCheckpointFormat + 1));
+    h5::set_attr(f, "tumbler_version", std::string("9.9.9"));
+  });
+  CHECK_THROWS_AS(read_checkpoint(newer), FormatVersionError);
+  CHECK_THROWS_WITH(read_checkpoint(newer), Catch::Contains("checkpoint format version 2, written by tumbler 9.9.9") &&
+                                                Catch::Contains("reads checkpoint format versions up to 1"));
+  fs::copy_file(unversioned, dir / "newer" / "checkpoint-000000000100.h5");
+  std::string used;
+  std::vector<std::string> warnings;
+  CHECK_THROWS_AS(load_latest_checkpoint((dir / "newer").string(), used, warnings), FormatVersionError);
+  fs::remove_all(dir);
 }

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "../io/checkpoint.hpp"
+#include "../io/format_version.hpp"
 #include "../io/h5.hpp"
 #include "../io/output_error.hpp"
 #include "../io/run_dir_lock.hpp"
@@ -165,6 +166,9 @@ int main(int argc, char** argv) {
       rc = 2;
     } catch (const tumbler::RunDirInUse& e) {
       if (rank == 0) std::fprintf(stderr, "tumbler: run directory %s\n", e.what());
+      rc = 2;
+    } catch (const tumbler::FormatVersionError& e) {
+      if (rank == 0) std::fprintf(stderr, "tumbler: file format: %s\n", e.what());
       rc = 2;
     } catch (const tumbler::CheckpointError& e) {
       if (rank == 0) std::fprintf(stderr, "tumbler: checkpoint error: %s\n", e.what());

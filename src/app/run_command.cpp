@@ -23,6 +23,7 @@
 #include "../diag/diagnostics.hpp"
 #include "../diag/layer_fields.hpp"
 #include "../io/checkpoint.hpp"
+#include "../io/format_version.hpp"
 #include "../io/h5.hpp"
 #include "../io/output_error.hpp"
 #include "../io/run_dir_lock.hpp"
@@ -545,6 +546,7 @@ int run_command(const RunOptions& opt) {
       long run_particles = -1;
       try {
         h5::Handle f = h5::open_file(run_h5.string(), false);
+        check_format_version(f.id(), run_h5.string(), "output file", kRunOutputFormat);
         run_scene = h5::get_attr_string(f.id(), "scene_toml");
         run_particles = long(h5::get_attr_int(f.id(), "n_particles"));
       } catch (const h5::H5Error& e) {

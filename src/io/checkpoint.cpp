@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <type_traits>
 
+#include "format_version.hpp"
 #include "h5.hpp"
 #include "output_error.hpp"
 
@@ -168,6 +169,7 @@ void write_checkpoint_file(const std::string& tmp, const Checkpoint& c, MPI_Comm
     h5::set_attr(f, "wall_angle", s.wall_angle);
     h5::set_attr(f, "end_walls", std::int64_t(s.hist_end_lo.empty() ? 0 : 1));
     h5::set_attr(f, "history_width", std::int64_t(s.history_width));
+    set_format_version(f, kCheckpointFormat);
     h5::set_attr(f, "complete", std::int64_t(1));
     h5::flush_file(file, tmp);
     h5::close_file(file, tmp);  // its last metadata may reach the disk only here
@@ -182,6 +184,7 @@ Checkpoint read_checkpoint(const std::string& path) {
     h5::Handle file = h5::open_file(path, false);
     const hid_t f = file.id();
     if (H5Aexists(f, "complete") <= 0) throw CheckpointError(path + ": incomplete checkpoint (no 'complete' mark)");
+    check_format_version(f, path, "checkpoint", kCheckpointFormat);  // version 1 is all there is so far
     auto& s = c.state;
     auto& p = s.particles;
     // files written before the width was stored hold 3 (the tangential history)
@@ -263,6 +266,8 @@ Checkpoint read_checkpoint(const std::string& path) {
     if (i0 != n) throw CheckpointError(path + ": parts do not cover all particles (corrupt)");
   } catch (const h5::H5Error& e) {
     throw CheckpointError(path + ": not a readable checkpoint (" + e.what() + "); it may be truncated");
+  } catch (const FormatVersionError&) {
+    throw;
   } catch (const CheckpointError&) {
     throw;
   } catch (const std::exception& e) {  // e.g. a corrupt dataset shape asking for an impossible allocation
@@ -302,6 +307,8 @@ Checkpoint load_latest_checkpoint(const std::string& path, std::string& used, st
       if (accept) accept(c, p.string());
       used = p.string();
       return c;
+    } catch (const FormatVersionError&) {  // not damage: an older checkpoint beside it would be the wrong run's past
+      throw;
     } catch (const CheckpointError& e) {
       warnings.push_back(std::string(e.what()) + "; trying the previous checkpoint");
     }

@@ -1,6 +1,7 @@
 // Run output file and XDMF index (see run_output.hpp).
 #include "run_output.hpp"
 
+#include "format_version.hpp"
 #include "output_error.hpp"
 
 #include <cerrno>
@@ -42,7 +43,7 @@ void RunOutput::open(bool create, const Scene& scene, long n_particles) {
     h5::set_attr(file_.id(), "large_species", std::int64_t(large));
     h5::set_attr(file_.id(), "axis", std::string("x (cylinder axis through y = z = 0, rotation about +x)"));
     h5::set_attr(file_.id(), "gravity_direction", std::string("-z"));
-    h5::set_attr(file_.id(), "tumbler_version", std::string(TUMBLER_VERSION));
+    set_format_version(file_.id(), kRunOutputFormat);
     h5::set_attr(file_.id(), "n_particles", std::int64_t(n_particles));
     h5::create_group(file_.id(), "series");
     h5::create_group(file_.id(), "snapshots");

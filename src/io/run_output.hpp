@@ -1,7 +1,8 @@
 // The run's HDF5 file (DIR/tumbler.h5) and its XDMF companion
 // (DIR/tumbler.xdmf, so ParaView opens the snapshots as a time series).
 // Layout:
-//   /                 attrs: scene_toml, scene_source, tumbler_version, n_particles,
+//   /                 attrs: format_version (format_version.hpp), tumbler_version,
+//                     scene_toml, scene_source, n_particles,
 //                     species_names (by index, ","-joined), large_species, axis, gravity_direction
 //   /series/<name>    one value (or row) per series time, attr "units"
 //   /fields           time-averaged fields in the flowing-layer frame
