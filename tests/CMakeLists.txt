@@ -58,7 +58,7 @@ endforeach()
 set(TUMBLER_PY /usr/bin/python3)
 string(REPLACE ";" " " TUMBLER_MPIRUN "${TUMBLER_MPIEXEC};${TUMBLER_MPI_FLAGS}")
 foreach(t threads_bitwise restart_bitwise start_from bad_input series_rewind figures_short kill_loop mpi_signal openmp_defaults extend fields_restart sigterm_restart corrupt_checkpoint cli_errors float_build hdf5_xdmf mpi_ranks
-          kernel_timer gpu_check_dry memory_estimate lammps_input launch_budget fig4_sweep)
+          kernel_timer gpu_check_dry memory_estimate lammps_input launch_budget fig4_sweep run_lock exit_reasons format_version)
   add_test(NAME cli_${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/${t}.sh $<TARGET_FILE:tumbler>
                                  ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_${t})
   set_tests_properties(cli_${t} PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false;TUMBLER_PY=${TUMBLER_PY};MPIRUN=${TUMBLER_MPIRUN}")
@@ -84,3 +84,12 @@ add_test(NAME fuzz_inputs COMMAND ${TUMBLER_PY} ${CMAKE_SOURCE_DIR}/tests/fuzz/f
                                   --scenes 150 --checkpoints 30 --seed 1 --time-limit 100
                                   --work ${CMAKE_CURRENT_BINARY_DIR}/fuzz_inputs)
 set_tests_properties(fuzz_inputs PROPERTIES TIMEOUT 300)
+
+# A full disk (tests/cli/full_disk.sh): a preloaded shim fails the run's
+# writes with ENOSPC after a set number of bytes
+add_library(tumbler_enospc_shim SHARED fault/enospc_shim.c)
+target_link_libraries(tumbler_enospc_shim PRIVATE ${CMAKE_DL_LIBS})
+add_test(NAME cli_full_disk COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/full_disk.sh $<TARGET_FILE:tumbler>
+                                    ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_full_disk)
+set_tests_properties(cli_full_disk PROPERTIES ENVIRONMENT
+                     "OMP_PROC_BIND=false;TUMBLER_PY=${TUMBLER_PY};TUMBLER_ENOSPC_SHIM=$<TARGET_FILE:tumbler_enospc_shim>")

@@ -6,11 +6,15 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <type_traits>
 
+#include "format_version.hpp"
 #include "h5.hpp"
+#include "output_error.hpp"
 
 namespace tumbler {
 namespace fs = std::filesystem;
@@ -44,9 +48,17 @@ std::int64_t scene_checksum(const Checkpoint& c) {
   return std::int64_t(f.h);
 }
 
+// The data on the disk before the rename makes the file the newest
+// checkpoint; a file system that cannot store it says so here (ENOSPC, EIO).
 void fsync_path(const std::string& path) {
   const int fd = ::open(path.c_str(), O_RDONLY);
-  if (fd >= 0) { ::fsync(fd); ::close(fd); }
+  if (fd < 0) throw OutputWriteError(path, std::string(std::strerror(errno)) + " (open for fsync)");
+  if (::fsync(fd) != 0 && errno != EINVAL) {  // EINVAL: a directory on a file system without fsync for it
+    const int err = errno;
+    ::close(fd);
+    throw OutputWriteError(path, std::string(std::strerror(err)) + " (fsync)");
+  }
+  ::close(fd);
 }
 
 long step_of(const fs::path& p) {
@@ -59,23 +71,66 @@ std::vector<fs::path> checkpoints_newest_first(const std::string& dir) {
   std::vector<fs::path> out;
   if (!fs::is_directory(dir)) return out;
   for (const auto& e : fs::directory_iterator(dir))
-    if (step_of(e.path()) >= 0) out.push_back(e.path());
+    if (step_of(e.path()) >= 0 && e.is_regular_file()) out.push_back(e.path());
   std::sort(out.begin(), out.end(), [](const fs::path& a, const fs::path& b) { return step_of(a) > step_of(b); });
   return out;
 }
+
+void write_checkpoint_file(const std::string& tmp, const Checkpoint& c, MPI_Comm comm);
 
 }  // namespace
 
 std::string write_checkpoint(const std::string& dir, const Checkpoint& c, int keep, MPI_Comm comm) {
   int rank = 0;
   MPI_Comm_rank(comm, &rank);
-  if (rank == 0) fs::create_directories(dir);
+  if (rank == 0) writing(dir, [&] { fs::create_directories(dir); });
   MPI_Barrier(comm);
   char name[64];
   std::snprintf(name, sizeof name, "checkpoint-%012ld.h5", c.state.step);
   const std::string final_path = (fs::path(dir) / name).string();
   const std::string tmp = final_path + ".tmp";
-  {
+  // a write that fails (a full disk) leaves no temporary file behind and the
+  // newest complete checkpoint in place
+  int failed = 0;
+  std::string why;
+  try {
+    write_checkpoint_file(tmp, c, comm);
+  } catch (const OutputWriteError& e) {
+    failed = 1;
+    why = e.reason;
+  }
+  MPI_Allreduce(MPI_IN_PLACE, &failed, 1, MPI_INT, MPI_MAX, comm);
+  if (failed) {
+    std::error_code ec;
+    if (rank == 0) fs::remove(tmp, ec);
+    throw OutputWriteError(tmp, why.empty() ? std::string("the write failed on another rank") : why);
+  }
+  MPI_Barrier(comm);
+  if (rank == 0) {
+    try {
+      writing(final_path, [&] {
+        fsync_path(tmp);
+        fs::rename(tmp, final_path);
+        fsync_path(dir);
+      });
+    } catch (const OutputWriteError&) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw;
+    }
+    const auto all = checkpoints_newest_first(dir);
+    for (std::size_t k = std::size_t(std::max(keep, 1)); k < all.size(); ++k) fs::remove(all[k]);
+  }
+  MPI_Barrier(comm);
+  return final_path;
+}
+
+namespace {
+
+void write_checkpoint_file(const std::string& tmp, const Checkpoint& c, MPI_Comm comm) {
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  writing(tmp, [&] {
     h5::Handle file = h5::create_file(tmp, comm);
     const hid_t f = file.id();
     const auto& s = c.state;
@@ -114,20 +169,14 @@ std::string write_checkpoint(const std::string& dir, const Checkpoint& c, int ke
     h5::set_attr(f, "wall_angle", s.wall_angle);
     h5::set_attr(f, "end_walls", std::int64_t(s.hist_end_lo.empty() ? 0 : 1));
     h5::set_attr(f, "history_width", std::int64_t(s.history_width));
+    set_format_version(f, kCheckpointFormat);
     h5::set_attr(f, "complete", std::int64_t(1));
-    H5Fflush(f, H5F_SCOPE_GLOBAL);
-  }
-  MPI_Barrier(comm);
-  if (rank == 0) {
-    fsync_path(tmp);
-    fs::rename(tmp, final_path);
-    fsync_path(dir);
-    const auto all = checkpoints_newest_first(dir);
-    for (std::size_t k = std::size_t(std::max(keep, 1)); k < all.size(); ++k) fs::remove(all[k]);
-  }
-  MPI_Barrier(comm);
-  return final_path;
+    h5::flush_file(file, tmp);
+    h5::close_file(file, tmp);  // its last metadata may reach the disk only here
+  });
 }
+
+}  // namespace
 
 Checkpoint read_checkpoint(const std::string& path) {
   Checkpoint c;
@@ -135,6 +184,7 @@ Checkpoint read_checkpoint(const std::string& path) {
     h5::Handle file = h5::open_file(path, false);
     const hid_t f = file.id();
     if (H5Aexists(f, "complete") <= 0) throw CheckpointError(path + ": incomplete checkpoint (no 'complete' mark)");
+    check_format_version(f, path, "checkpoint", kCheckpointFormat);  // version 1 is all there is so far
     auto& s = c.state;
     auto& p = s.particles;
     // files written before the width was stored hold 3 (the tangential history)
@@ -216,6 +266,8 @@ Checkpoint read_checkpoint(const std::string& path) {
     if (i0 != n) throw CheckpointError(path + ": parts do not cover all particles (corrupt)");
   } catch (const h5::H5Error& e) {
     throw CheckpointError(path + ": not a readable checkpoint (" + e.what() + "); it may be truncated");
+  } catch (const FormatVersionError&) {
+    throw;
   } catch (const CheckpointError&) {
     throw;
   } catch (const std::exception& e) {  // e.g. a corrupt dataset shape asking for an impossible allocation
@@ -224,10 +276,24 @@ Checkpoint read_checkpoint(const std::string& path) {
   return c;
 }
 
+void check_checkpoint_path(const std::string& path) {
+  std::error_code ec;
+  (void)fs::status(path, ec);
+  if (ec && ec != std::errc::no_such_file_or_directory) {
+    const std::string shown = path.size() > 120 ? path.substr(0, 120) + "..." : path;
+    throw CheckpointError(shown + ": cannot be read as a checkpoint file or run directory (" + ec.message() + ")");
+  }
+}
+
 Checkpoint load_latest_checkpoint(const std::string& path, std::string& used, std::vector<std::string>& warnings,
                                   const std::function<void(const Checkpoint&, const std::string&)>& accept) {
+  check_checkpoint_path(path);
   if (!fs::is_directory(path)) {
     if (!fs::exists(path)) throw CheckpointError(path + ": no such checkpoint file or run directory");
+    // a FIFO would block the open, a device would be read for ever
+    if (!fs::is_regular_file(path))
+      throw CheckpointError(path + ": is not a regular file (a device, FIFO or socket); give a checkpoint file or a "
+                                   "run directory");
     used = path;
     Checkpoint c = read_checkpoint(path);
     if (accept) accept(c, path);
@@ -241,6 +307,8 @@ Checkpoint load_latest_checkpoint(const std::string& path, std::string& used, st
       if (accept) accept(c, p.string());
       used = p.string();
       return c;
+    } catch (const FormatVersionError&) {  // not damage: an older checkpoint beside it would be the wrong run's past
+      throw;
     } catch (const CheckpointError& e) {
       warnings.push_back(std::string(e.what()) + "; trying the previous checkpoint");
     }
