@@ -35,7 +35,7 @@ KOKKOS_FORCEINLINE_FUNCTION bool carries_wall_history(const View& h, int i) {
 }
 
 // Walls and gravity for owned particle i, added to its pair sums; stores
-// f, t, the largest wall overlap ratio and the wall torque.
+// f, t, the largest wall overlap ratio and the axial torques on the walls.
 template <class Model, class Space, class Real>
 KOKKOS_FORCEINLINE_FUNCTION void finish_particle(const ForceParams<Real>& prm, const Particles<Real, Space>& p, int i,
                                                  Vec3<Real> f, Vec3<Real> t) {
@@ -58,15 +58,17 @@ KOKKOS_FORCEINLINE_FUNCTION void finish_particle(const ForceParams<Real>& prm, c
   if (cyl.overlap_ratio > max_ratio) max_ratio = cyl.overlap_ratio;
   p.wall_torque_x(i) = cyl.axial_torque_on_wall;
   if constexpr (Model::has_end_walls) {
+    constexpr bool turning = Model::plates_turn;
     Vec3<Real> s_lo{0, 0, 0}, s_hi{0, 0, 0}, r_lo{0, 0, 0}, r_hi{0, 0, 0};
     if constexpr (tangential) {
       load_wall_history<Model>(p.hist_end_lo, i, s_lo, r_lo);
       load_wall_history<Model>(p.hist_end_hi, i, s_hi, r_hi);
     }
-    const WallContact<Real> lo = plate_contact<Real, tangential, Normal, Rolling>(
-        prm.table.wall[si], wall_const, Vec3<Real>{1, 0, 0}, xi.x, prm.dt, vi, wi, ri, mi, s_lo, r_lo);
-    const WallContact<Real> hi = plate_contact<Real, tangential, Normal, Rolling>(
-        prm.table.wall[si], wall_const, Vec3<Real>{-1, 0, 0}, prm.length - xi.x, prm.dt, vi, wi, ri, mi, s_hi, r_hi);
+    const WallContact<Real> lo = plate_contact<Real, tangential, Normal, Rolling, turning>(
+        prm.table.plate[si], wall_const, Vec3<Real>{1, 0, 0}, xi.x, prm.omega, prm.dt, xi, vi, wi, ri, mi, s_lo, r_lo);
+    const WallContact<Real> hi = plate_contact<Real, tangential, Normal, Rolling, turning>(
+        prm.table.plate[si], wall_const, Vec3<Real>{-1, 0, 0}, prm.length - xi.x, prm.omega, prm.dt, xi, vi, wi, ri,
+        mi, s_hi, r_hi);
     if constexpr (tangential) {
       store_wall_history<Model>(p.hist_end_lo, i, s_lo, r_lo);
       store_wall_history<Model>(p.hist_end_hi, i, s_hi, r_hi);
@@ -75,6 +77,8 @@ KOKKOS_FORCEINLINE_FUNCTION void finish_particle(const ForceParams<Real>& prm, c
     t = t + lo.torque + hi.torque;
     if (lo.overlap_ratio > max_ratio) max_ratio = lo.overlap_ratio;
     if (hi.overlap_ratio > max_ratio) max_ratio = hi.overlap_ratio;
+    p.plate_torque_x(i, 0) = lo.axial_torque_on_wall;
+    p.plate_torque_x(i, 1) = hi.axial_torque_on_wall;
   }
   store3(p.f, i, f);
   store3(p.t, i, t);

@@ -1,7 +1,8 @@
 // Cheap whole-state checks and global measures, run at rebuilds and output
 // steps: the first particle (lowest index) that is non-finite or outside the
-// tumbler, the largest overlap ratio, kinetic energy, axial wall torque,
-// number of touching pairs. Reductions over owned particles.
+// tumbler, the largest overlap ratio, kinetic energy, the axial torques on
+// the cylinder and the end plates, number of touching pairs. Reductions over
+// owned particles.
 #pragma once
 #include "math.hpp"
 #include "neighbor.hpp"
@@ -49,12 +50,13 @@ struct StateMeasures {
   double max_overlap_ratio = 0; // largest delta / smaller radius
   int max_overlap_index = -1;
   double wall_torque = 0;       // axial torque of the particles on the cylinder (N m)
+  double plate_torque[2] = {0, 0};  // ... on the end plates at x = 0 and x = L (end walls only)
   long n_contacts = 0;          // touching particle pairs (each counted once)
 };
 
 template <class Space, class Real>
 StateMeasures<Real> measure_state(const Space& space, const Particles<Real, Space>& p,
-                                  const NeighborList<Real, Space>& list, Real length) {
+                                  const NeighborList<Real, Space>& list, Real length, bool end_walls) {
   StateMeasures<Real> m;
   double ke = 0, torque = 0;
   Kokkos::parallel_reduce(
@@ -67,6 +69,18 @@ StateMeasures<Real> measure_state(const Space& space, const Particles<Real, Spac
         tq += p.wall_torque_x(i);
       },
       ke, torque);
+  if (end_walls) {
+    double lo = 0, hi = 0;
+    Kokkos::parallel_reduce(
+        "tumbler::checks::plate_torque", Kokkos::RangePolicy<Space>(space, 0, p.n_local),
+        KOKKOS_LAMBDA(int i, double& a, double& b) {
+          a += p.plate_torque_x(i, 0);
+          b += p.plate_torque_x(i, 1);
+        },
+        lo, hi);
+    m.plate_torque[0] = lo;
+    m.plate_torque[1] = hi;
+  }
   // Each particle's largest overlap: its walls' (stored by the force kernel)
   // and its pairs', measured here from the positions of the last force
   // evaluation with the same operations in the same (canonical) orientation,

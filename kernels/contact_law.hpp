@@ -50,12 +50,15 @@ KOKKOS_INLINE_FUNCTION void for_each_coeff(F&& f) {
   f(&ContactCoeffs<A>::mu_roll, &ContactCoeffs<B>::mu_roll);
 }
 
-// Contact constants for every species pair and species-wall pair, passed to
-// kernels by value.
+// Contact constants for every species pair, species-cylinder pair and
+// species-plate pair, passed to kernels by value. A plate differs from the
+// cylinder in friction and restitution only (mu, and the damping from e), so
+// the wall's normal-model constant (set_wall_stiffness) holds for both.
 template <class Real>
 struct ContactTable {
   ContactCoeffs<Real> pair[kMaxSpecies][kMaxSpecies];
-  ContactCoeffs<Real> wall[kMaxSpecies];
+  ContactCoeffs<Real> wall[kMaxSpecies];   // the cylinder
+  ContactCoeffs<Real> plate[kMaxSpecies];  // the end plates (walled scenes)
   // Every pair entry equals pair[0][0] (one material for the scene): the
   // pair kernels then read no species. Set by make_contact_table after
   // comparing the entries; a table filled by hand keeps the lookups.

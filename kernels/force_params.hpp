@@ -7,17 +7,23 @@
 
 namespace tumbler {
 
+// The axial boundary (tumbler.ends, tumbler.end_plates): periodic, or flat
+// end plates at x = 0 and x = L that stand still or turn with the cylinder.
+enum class Ends { periodic, static_plates, rotating_plates };
+
 // What a scene switches on; each combination is its own kernel. Normal: the
 // normal model (HookeNormal, HertzNormal), Rolling: the rolling resistance
 // (NoRolling, RollingCdt, RollingEpsd2; contact_law.hpp). A contact's history
 // (per pair slot, and per particle for each wall) is history_width values:
 // the tangential model's 3, then the rolling model's.
-template <bool Tangential, bool EndWalls, class Normal = HookeNormal, class Rolling = NoRolling>
+template <bool Tangential, Ends AxialEnds, class Normal = HookeNormal, class Rolling = NoRolling>
 struct ContactModel {
   using normal = Normal;
   using rolling = Rolling;
   static constexpr bool has_tangential = Tangential;
-  static constexpr bool has_end_walls = EndWalls;
+  static constexpr Ends ends = AxialEnds;
+  static constexpr bool has_end_walls = AxialEnds != Ends::periodic;
+  static constexpr bool plates_turn = AxialEnds == Ends::rotating_plates;  // plate velocity omega x p
   static constexpr int tangential_width = Tangential ? 3 : 0;
   static constexpr int rolling_offset = tangential_width;  // where the rolling history starts
   static constexpr int history_width = tangential_width + Rolling::history_width;

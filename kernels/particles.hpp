@@ -68,6 +68,7 @@ struct Particles {
   // with end walls, none without a history)
   View<Real**> hist_cyl, hist_end_lo, hist_end_hi;
   View<Real*> wall_torque_x;     // axial torque the particle exerts on the cylinder
+  View<Real* [2]> plate_torque_x;  // ... on the end plates at x = 0 and x = L (end walls only)
   View<Real*> overlap_ratio;     // largest wall overlap / radius this step (pairs: measure_state)
   View<Real*> wall_const;        // the normal model's constant against a wall (set_wall_stiffness, at every rebuild)
 
@@ -79,8 +80,8 @@ struct Particles {
   int capacity() const { return int(x.extent(0)); }
 
   // Every field, declared once: visit(view, name, role, width) for each that
-  // the scene has (the end-plate histories only with end walls, the wall
-  // histories only with a history). Allocation, growth, the memory estimate,
+  // the scene has (the end-plate histories and torques only with end walls,
+  // the wall histories only with a history). Allocation, growth, the memory estimate,
   // reordering, the halo records, both migrations, the snapshot, the
   // checkpoint and extend follow this list (the host copy of a state names
   // the same carried fields: StateSnapshot::for_each_field).
@@ -100,6 +101,7 @@ struct Particles {
       }
     }
     visit(p.wall_torque_x, "wall_torque_x", R::Scratch, 1); visit(p.overlap_ratio, "overlap_ratio", R::Scratch, 1);
+    if (end_walls) visit(p.plate_torque_x, "plate_torque_x", R::Scratch, 2);
     visit(p.wall_const, "wall_const", R::Scratch, 1);
   }
 
@@ -120,8 +122,9 @@ struct Particles {
 
   // Grow (never shrink) to hold n entries, keeping the contents.
   void reserve(int n, bool end_walls) {
-    const bool missing = history_width > 0 && (hist_cyl.extent(0) < x.extent(0) ||
-                                               (end_walls && hist_end_lo.extent(0) < x.extent(0)));
+    const bool missing = (history_width > 0 && (hist_cyl.extent(0) < x.extent(0) ||
+                                                (end_walls && hist_end_lo.extent(0) < x.extent(0)))) ||
+                         (end_walls && plate_torque_x.extent(0) < x.extent(0));
     if (n <= capacity() && !missing) return;
     int cap = capacity();
     if (n > cap) cap = n + n / 4 + 16;

@@ -1,35 +1,66 @@
 // Contact history through the pipeline: it survives forced rebuilds and
-// reordering (bitwise the same trajectory), and the two copies of a pair's
+// reordering (bitwise the same trajectory; the end plates' histories, static
+// or turning, stay with their particles), and the two copies of a pair's
 // history (one in each particle's row) agree.
 #include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <map>
+#include <vector>
 
 #include "helpers.hpp"
 
 using namespace tumbler;
 using namespace tumbler::test;
 
+namespace {
+// Every particle's histories against the two end plates, by gid; and how many are not zero.
+std::map<GlobalId, std::vector<double>> plate_histories(const StateSnapshot& s, int* touching = nullptr) {
+  std::map<GlobalId, std::vector<double>> out;
+  const std::size_t w = std::size_t(s.history_width);
+  int n = 0;
+  for (std::size_t i = 0; i < s.particles.size(); ++i) {
+    std::vector<double> h(s.hist_end_lo.begin() + i * w, s.hist_end_lo.begin() + (i + 1) * w);
+    h.insert(h.end(), s.hist_end_hi.begin() + i * w, s.hist_end_hi.begin() + (i + 1) * w);
+    n += std::any_of(h.begin(), h.end(), [](double v) { return v != 0; });
+    out[s.particles.gid[i]] = h;
+  }
+  if (touching) *touching = n;
+  return out;
+}
+}  // namespace
+
 TEMPLATE_LIST_TEST_CASE("contact history survives a forced rebuild and a reordering", "[pipeline][history]",
                         EnabledBackends) {
-  // end walls: no periodic wrap, so a rebuild is the only thing that differs
-  const Scene s = walled_bed();
-  const HostParticles initial = insert_particles(s);
-  Simulation<double, TestType> a(s, initial), b(s, initial);
-  a.run_steps(4000);
-  b.run_steps(4000);
-  const auto before = histories(b.snapshot());
-  b.force_rebuild();  // reorders by cell and rebuilds: histories must follow their pairs
-  const auto after = histories(b.snapshot());
-  REQUIRE(before.size() > 50);
-  CHECK(before == after);
-  for (int k = 0; k < 10; ++k) {
-    a.run_steps(100);
-    b.run_steps(97);
-    b.force_rebuild();
-    b.run_steps(3);
+  // end walls: no periodic wrap, so a rebuild is the only thing that differs;
+  // the plates' histories follow their particles too, turning or not
+  for (const char* plates : {"rotating", "static"}) {
+    INFO("end plates " << plates);
+    const Scene s = walled_bed({std::string("tumbler.end_plates=") + plates});
+    const HostParticles initial = insert_particles(s);
+    Simulation<double, TestType> a(s, initial), b(s, initial);
+    a.run_steps(4000);
+    b.run_steps(4000);
+    const auto before = histories(b.snapshot());
+    int at_plates = 0;
+    const auto plates_before = plate_histories(b.snapshot(), &at_plates);
+    b.force_rebuild();  // reorders by cell and rebuilds: histories must follow their pairs
+    const auto after = histories(b.snapshot());
+    REQUIRE(before.size() > 50);
+    CHECK(before == after);
+    CHECK(at_plates > 10);
+    CHECK(plates_before == plate_histories(b.snapshot()));
+    for (int k = 0; k < 10; ++k) {
+      a.run_steps(100);
+      b.run_steps(97);
+      b.force_rebuild();
+      b.run_steps(3);
+    }
+    const HostParticles pa = a.particles_by_gid(), pb = b.particles_by_gid();
+    CHECK(pa.x == pb.x);  // bitwise: sums run in global-id order whatever the layout
+    CHECK(pa.w == pb.w);
+    CHECK(plate_histories(a.snapshot()) == plate_histories(b.snapshot()));
   }
-  const HostParticles pa = a.particles_by_gid(), pb = b.particles_by_gid();
-  CHECK(pa.x == pb.x);  // bitwise: sums run in global-id order whatever the layout
-  CHECK(pa.w == pb.w);
 }
 
 // ("both" computes the two copies from the two sides; "once" keeps one per

@@ -109,9 +109,14 @@ TEST_CASE("load balance evens an uneven bed and leaves the results unchanged", "
 }
 
 TEST_CASE("particles change slab on the device; a rebuild where none leaves moves nothing", "[mpi]") {
-  for (const char* ends : {"periodic", "walls"}) {  // with end walls their plate histories travel too
-    INFO(ends);
-    const Scene s = mpi_scene({"gravity.g=100.0", std::string("tumbler.ends=") + ends});
+  // with end walls their plate histories travel too, of turning plates and of static ones
+  const std::vector<std::vector<std::string>> variants = {
+      {"tumbler.ends=periodic"}, {"tumbler.ends=walls"}, {"tumbler.ends=walls", "tumbler.end_plates=static"}};
+  for (const auto& ends : variants) {
+    INFO(ends.back());
+    std::vector<std::string> keys = {"gravity.g=100.0"};
+    keys.insert(keys.end(), ends.begin(), ends.end());
+    const Scene s = mpi_scene(keys);
     HostParticles drifting = insert_particles(s);
     for (std::size_t i = 0; i < drifting.size(); ++i) drifting.v[3 * i] = 0.3;  // the whole bed drifts along the axis
     Simulation<double> one(s, drifting, Slabs::single(s.length, s.periodic));

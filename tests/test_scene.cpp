@@ -148,3 +148,60 @@ TEST_CASE("neighbor.row_sort still loads as auto or fused, and its removed choic
   CHECK_NOTHROW(make_scene({"neighbor.row_sort=auto"}));
   CHECK_THAT(error_of({"neighbor.row_sort=kokkos-kernels"}), Catch::Contains("was removed"));
 }
+
+TEST_CASE("end plates: rotating by default with walls, their friction and restitution default to the cylinder's",
+          "[scene][errors][plates]") {
+  const Scene walled = make_scene({"tumbler.ends=walls", "material.wall_friction=0.4", "material.wall_restitution=0.6"});
+  CHECK(walled.plates_turn);
+  CHECK(walled.plate_friction == 0.4);
+  CHECK(walled.plate_restitution == 0.6);
+  const Scene fixed = make_scene({"tumbler.ends=walls", "tumbler.end_plates=static", "material.plate_friction=0.0",
+                                  "material.plate_restitution=0.5"});
+  CHECK_FALSE(fixed.plates_turn);
+  CHECK(fixed.plate_friction == 0.0);
+  CHECK(fixed.plate_restitution == 0.5);
+  CHECK(fixed.wall_friction == fixed.friction);  // the cylinder keeps its own
+  // the table: the plates' entries are the cylinder's but for mu and the damping from e
+  const ContactTable<double> t = make_contact_table<double>(fixed);
+  CHECK(t.plate[0].mu == 0.0);
+  CHECK(t.plate[0].y_eff == t.wall[0].y_eff);
+  CHECK(t.plate[0].v_char_sq == t.wall[0].v_char_sq);
+  CHECK(t.plate[0].damp_factor != t.wall[0].damp_factor);
+  const ContactTable<double> same = make_contact_table<double>(walled);
+  for_each_coeff<double, double>([&](auto field, auto) { CHECK(same.plate[1].*field == same.wall[1].*field); });
+  // check's table has a line per species against the plates
+  const DerivedConstants c = derive_constants(fixed);
+  int plate_lines = 0;
+  for (const auto& timing : c.timings) plate_lines += timing.label.find("-plate") != std::string::npos;
+  CHECK(plate_lines == 2);
+  CHECK_THAT(describe_constants(fixed, c), Catch::Contains("end plates static"));
+  CHECK_THAT(describe_constants(walled, derive_constants(walled)), Catch::Contains("end plates rotating"));
+  CHECK(derive_constants(make_scene()).timings.size() == 5);  // periodic: no plate lines (2 pairs + 1, 2 walls)
+
+  CHECK_THAT(error_of({"tumbler.ends=walls", "tumbler.end_plates=turning"}),
+             Catch::Contains("tumbler.end_plates") && Catch::Contains("'rotating'") && Catch::Contains("'static'"));
+  CHECK_THAT(error_of({"tumbler.ends=walls", "tumbler.end_plates=1"}),
+             Catch::Contains("tumbler.end_plates") && Catch::Contains("string"));
+  CHECK_THAT(error_of({"tumbler.end_plates=static"}),
+             Catch::Contains("bad.toml") && Catch::Contains("tumbler.end_plates") && Catch::Contains("ends = \"walls\""));
+  for (const char* key : {"material.plate_friction=0.3", "material.plate_restitution=0.5"})
+    CHECK_THAT(error_of({key}), Catch::Contains(std::string(key).substr(0, std::string(key).find('='))) &&
+                                    Catch::Contains("ends = \"walls\""));
+  CHECK_THAT(error_of({"tumbler.ends=walls", "material.plate_friction=-0.1"}),
+             Catch::Contains("material.plate_friction") && Catch::Contains("allowed range"));
+  CHECK_THAT(error_of({"tumbler.ends=walls", "material.plate_restitution=0.0"}),
+             Catch::Contains("material.plate_restitution") && Catch::Contains("allowed range"));
+  CHECK_THAT(error_of({"tumbler.ends=walls", "material.plate_friction=\"rough\""}),
+             Catch::Contains("material.plate_friction") && Catch::Contains("number"));
+
+  // a resolved walled scene names the plates' motion, so one that does not predates the key
+  CHECK_THAT(walled.resolved_toml, Catch::Contains("end_plates = 'rotating'") || Catch::Contains("end_plates = \"rotating\""));
+  CHECK_FALSE(predates_end_plates(walled.resolved_toml));
+  CHECK_FALSE(predates_end_plates(fixed.resolved_toml));
+  std::string old_walled = base_scene_toml();
+  old_walled.replace(old_walled.find("ends = \"periodic\""), 17, "ends = \"walls\"");
+  CHECK(predates_end_plates(old_walled));
+  CHECK_FALSE(predates_end_plates(base_scene_toml()));
+  CHECK_FALSE(predates_end_plates(make_scene().resolved_toml));  // periodic: no plates, nothing added
+  CHECK_THAT(make_scene().resolved_toml, !Catch::Contains("end_plates"));
+}

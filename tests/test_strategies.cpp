@@ -150,9 +150,9 @@ void check_lanes_on(const Scene& scene) {
 
 TEMPLATE_LIST_TEST_CASE("simd lanes give bitwise the forces of one pair at a time", "[pipeline][lanes]",
                         EnabledBackends) {
-  SECTION("end walls") { check_lanes_on<ContactModel<true, true>, TestType>(walled_bed()); }
+  SECTION("end walls") { check_lanes_on<ContactModel<true, Ends::rotating_plates>, TestType>(walled_bed()); }
   SECTION("periodic, with ghost pairs at the seam") {
-    check_lanes_on<ContactModel<true, false>, TestType>(
+    check_lanes_on<ContactModel<true, Ends::periodic>, TestType>(
         walled_bed({"tumbler.ends=periodic", "tumbler.length=0.024"}));
   }
 }

@@ -13,7 +13,9 @@ Writes into OUTDIR:
 The drum wall is a fix mesh/surface with `surface_ang_vel` (a static mesh whose
 surface velocity is that of a rigid rotation about +x), or with
 --wall-motion move_mesh a mesh that really turns (fix move/mesh rotate).
-End plates (ends = "walls") are static primitive xplane walls.
+End plates (ends = "walls") are static primitive xplane walls with the
+cylinder's coefficients: a scene must say tumbler.end_plates = "static" (and
+no plate_* coefficients of its own), else it is refused.
 See README.md in this folder for the choices and caveats.
 """
 import argparse
@@ -99,6 +101,18 @@ def load_scene(path, species_order="sorted"):
     }
     if out["ends"] not in ("periodic", "walls"):
         raise SceneError(f"tumbler.ends = {out['ends']!r}: expected 'periodic' or 'walls'")
+    # tumbler's walled default turns the plates with the drum; the input here
+    # has static primitive planes and the cylinder's coefficients at the plates
+    if out["ends"] == "walls":
+        plates = tb.get("end_plates", "rotating")
+        if plates != "static":
+            raise SceneError(f"scene {path}: tumbler.end_plates = {plates!r}: the LIGGGHTS input has static end "
+                             "plates only; set tumbler.end_plates = \"static\"")
+        for key in ("plate_friction", "plate_restitution"):
+            wall_key = key.replace("plate_", "wall_")
+            if key in mat and float(mat[key]) != out[wall_key]:
+                raise SceneError(f"scene {path}: material.{key} differs from {wall_key}: the LIGGGHTS input gives "
+                                 f"the end plates the cylinder's coefficients; remove material.{key}")
     return out
 
 

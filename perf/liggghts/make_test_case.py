@@ -25,7 +25,7 @@ seed = {seed}
 diameter = 0.06
 length = 0.18
 ends = "{ends}"
-rpm = 15.0
+{plates}rpm = 15.0
 rotation_start = 0.0
 fill = 0.5
 fill_packing = 0.6
@@ -143,7 +143,9 @@ def main():
     pos, radii, species = pos[order], radii[order], species[order]
     os.makedirs(a.outdir, exist_ok=True)
     with open(os.path.join(a.outdir, "scene.toml"), "w") as f:
-        f.write(SCENE.format(seed=a.seed, ends=a.ends))
+        # the LIGGGHTS input's end plates are static planes (make_input.py)
+        plates = 'end_plates = "static"\n' if a.ends == "walls" else ""
+        f.write(SCENE.format(seed=a.seed, ends=a.ends, plates=plates))
     with h5py.File(os.path.join(a.outdir, "initial.h5"), "w") as f:
         g = f.create_group("snapshots/000000")
         g["position"] = pos

@@ -242,6 +242,11 @@ int run_loop(const Scene& scene, const RunOptions& opt, const std::string& out_d
     std::map<std::string, std::string> units = {
         {"time", "s"}, {"step", "1"}, {"kinetic_energy", "J"}, {"max_overlap", "overlap / smaller radius"},
         {"contacts", "1"}, {"wall_torque", "N m"}, {"wall_angle", "rad"}, {"particle_steps_per_second", "1/s"}};
+    if (!scene.periodic) {  // the end plates' torques beside the cylinder's
+      row["plate_torque_lo"] = {m.plate_torque[0]};
+      row["plate_torque_hi"] = {m.plate_torque[1]};
+      units["plate_torque_lo"] = units["plate_torque_hi"] = "N m";
+    }
     const SurfaceFrame surface = diag.append(sim, row, units);
     out.append_series(row, units);
     out.flush();
@@ -515,7 +520,13 @@ int run_command(const RunOptions& opt) {
       for (const auto& w : warnings) std::fprintf(stderr, "tumbler: warning: %s\n", w.c_str());
       std::printf("restart from %s\n", used.c_str());
     }
-    scene = load_scene_from_string(restart.scene_toml, restart.scene_source, opt.overrides);
+    // a walled run saved before tumbler.end_plates existed continues with its static plates
+    std::vector<std::string> overrides = opt.overrides;
+    if (predates_end_plates(restart.scene_toml)) {
+      overrides.insert(overrides.begin(), "tumbler.end_plates=static");
+      if (is_root()) std::printf("restart: the checkpoint predates tumbler.end_plates; its plates stay static\n");
+    }
+    scene = load_scene_from_string(restart.scene_toml, restart.scene_source, overrides);
     // Time is counted in steps (t = step x dt): another dt would silently rescale the
     // simulated time, the rotation schedule and every output interval.
     const Scene saved = load_scene_from_string(restart.scene_toml, restart.scene_source, {});

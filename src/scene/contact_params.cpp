@@ -59,6 +59,17 @@ ContactCoeffs<double> wall_coeffs(const Scene& s) {
   return c;
 }
 
+// The end plates: the cylinder's material with their own friction and
+// restitution (their defaults), so the normal-model constant is the wall's.
+ContactCoeffs<double> plate_coeffs(const Scene& s) {
+  ContactCoeffs<double> c = wall_coeffs(s);
+  c.damp_factor = damp_factor(s.plate_restitution);
+  c.mu = s.plate_friction;
+  c.hertz_damp = hertz_damp(s.plate_restitution);
+  c.hertz_damp_t = s.tangential_damping ? c.hertz_damp : 0.0;
+  return c;
+}
+
 ContactTiming timing(const std::string& label, const ContactCoeffs<double>& c, double r_eff, double m_eff,
                      double r_eff_min, double m_eff_min) {
   ContactTiming t;
@@ -125,6 +136,7 @@ ContactTable<Real> make_contact_table(const Scene& s) {
   for (int a = 0; a < kMaxSpecies; ++a) {
     for (int b = 0; b < kMaxSpecies; ++b) t.pair[a][b] = cast(pair_coeffs(s));
     t.wall[a] = cast(wall_coeffs(s));
+    t.plate[a] = cast(plate_coeffs(s));
   }
   const auto same = [](const ContactCoeffs<Real>& x, const ContactCoeffs<Real>& y) {
     bool equal = true;
@@ -144,7 +156,7 @@ DerivedConstants derive_constants(const Scene& s) {
   const bool hertz = s.law == ContactLaw::hertz;
   d.hertz = hertz;
   d.t_rayleigh_min = 1e300;
-  const auto pc = pair_coeffs(s), wc = wall_coeffs(s);
+  const auto pc = pair_coeffs(s), wc = wall_coeffs(s), plc = plate_coeffs(s);
   const std::size_t n = s.species.size();
   for (std::size_t a = 0; a < n; ++a) {
     const auto& A = s.species[a];
@@ -162,6 +174,9 @@ DerivedConstants derive_constants(const Scene& s) {
     }
     d.timings.push_back(hertz ? hertz_timing(A.name + "-wall", wc, s.characteristic_velocity, ra, ma, ra_min, ma_min)
                               : timing(A.name + "-wall", wc, ra, ma, ra_min, ma_min));
+    if (!s.periodic)  // the end plates: their restitution sets their damping
+      d.timings.push_back(hertz ? hertz_timing(A.name + "-plate", plc, s.characteristic_velocity, ra, ma, ra_min, ma_min)
+                                : timing(A.name + "-plate", plc, ra, ma, ra_min, ma_min));
     d.t_rayleigh_min = std::min(d.t_rayleigh_min, rayleigh_time(ra_min, A.density, s.youngs_modulus, s.poisson_ratio));
   }
   d.dt_stable = 1e300;
@@ -200,6 +215,12 @@ std::string describe_constants(const Scene& s, const DerivedConstants& c) {
                   "law hertz: Y* %.4g Pa, G* %.4g Pa (pairs), %.4g Pa, %.4g Pa (walls); -2 sqrt(5/6) beta %.4g; "
                   "kn, kt, gamma_n at delta_max of a %.4g m/s impact\n",
                   pc.y_eff, pc.g_eff, wc.y_eff, wc.g_eff, pc.hertz_damp, s.characteristic_velocity);
+    o << line;
+  }
+  if (!s.periodic) {
+    std::snprintf(line, sizeof line, "end plates %s: mu %.4g, e %.4g (cylinder: mu %.4g, e %.4g)\n",
+                  s.plates_turn ? "rotating with the cylinder (wall velocity omega x r)" : "static", s.plate_friction,
+                  s.plate_restitution, s.wall_friction, s.wall_restitution);
     o << line;
   }
   std::snprintf(line, sizeof line, "%-16s %10s %10s %10s %7s %11s %9s %11s\n", "contact", "kn N/m", "kt N/m",

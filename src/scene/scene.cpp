@@ -39,6 +39,7 @@ const std::map<std::string, std::vector<KeySpec>>& schema() {
        {{"diameter", Kind::real, true, 1e-3, 100, nullptr, "inner diameter D (m)"},
         {"length", Kind::real, true, 1e-3, 1000, nullptr, "axial length L (m)"},
         {"ends", Kind::text, false, 0, 0, "periodic|walls", "axial boundary"},
+        {"end_plates", Kind::text, false, 0, 0, "rotating|static", "end plates' motion (ends = \"walls\")"},
         {"rpm", Kind::real, true, -1e4, 1e4, nullptr, "rotation speed about +x (rev/min)"},
         {"rotation_start", Kind::real, false, 0, kInf, nullptr, "time the rotation starts (s)"},
         {"fill", Kind::real, false, 1e-6, 1, nullptr, "bed volume / tumbler volume"},
@@ -57,6 +58,10 @@ const std::map<std::string, std::vector<KeySpec>>& schema() {
         {"wall_poisson_ratio", Kind::real, false, -0.99, 0.4999, nullptr, "wall Poisson ratio, default: particles'"},
         {"wall_restitution", Kind::real, false, 1e-6, 1, nullptr, "particle-wall restitution, default: restitution"},
         {"wall_friction", Kind::real, false, 0, 1e3, nullptr, "particle-wall friction, default: friction"},
+        {"plate_restitution", Kind::real, false, 1e-6, 1, nullptr,
+         "particle-end plate restitution (ends = \"walls\"), default: wall_restitution"},
+        {"plate_friction", Kind::real, false, 0, 1e3, nullptr,
+         "particle-end plate friction (ends = \"walls\"), default: wall_friction"},
         {"law", Kind::text, false, 0, 0, "hooke|hertz", "normal contact law (LIGGGHTS model hooke or hertz)"},
         {"characteristic_velocity", Kind::real, false, 1e-6, 1e4, nullptr,
          "V in kn (m/s; required by law = \"hooke\"; with \"hertz\", the impact speed of check's contact time)"},
@@ -343,6 +348,10 @@ Scene build(toml::table& root, const std::string& file) {
   s.diameter = r.real("tumbler", "diameter", 0);
   s.length = r.real("tumbler", "length", 0);
   s.periodic = r.text("tumbler", "ends", "periodic") == "periodic";
+  if (s.periodic && r.has("tumbler.end_plates"))
+    r.fail("tumbler.end_plates", "applies to ends = \"walls\" only (a periodic tumbler has no end plates); remove the "
+                                 "key or set tumbler.ends = \"walls\"");
+  s.plates_turn = r.text("tumbler", "end_plates", "rotating") == "rotating";
   s.rpm = r.real("tumbler", "rpm", 0);
   s.rotation_start = r.real("tumbler", "rotation_start", 0);
   s.fill = r.real("tumbler", "fill", 0.5);
@@ -376,6 +385,12 @@ Scene build(toml::table& root, const std::string& file) {
   s.wall_poisson_ratio = r.real("material", "wall_poisson_ratio", s.poisson_ratio);
   s.wall_restitution = r.real("material", "wall_restitution", s.restitution);
   s.wall_friction = r.real("material", "wall_friction", s.friction);
+  for (const char* key : {"plate_restitution", "plate_friction"})
+    if (s.periodic && r.has(std::string("material.") + key))
+      r.fail(std::string("material.") + key, "applies to tumbler.ends = \"walls\" only (a periodic tumbler has no end "
+                                             "plates); remove the key or set tumbler.ends = \"walls\"");
+  s.plate_restitution = r.real("material", "plate_restitution", s.wall_restitution);
+  s.plate_friction = r.real("material", "plate_friction", s.wall_friction);
   s.law = r.text("material", "law", "hooke") == "hertz" ? ContactLaw::hertz : ContactLaw::hooke;
   if (s.law == ContactLaw::hooke && !r.has("material.characteristic_velocity"))
     r.fail("material.characteristic_velocity",
@@ -500,6 +515,9 @@ Scene build(toml::table& root, const std::string& file) {
                                " is more solid than random insertion into the whole tumbler can place (at most 0.35)");
   if (s.skin <= 0) r.fail("neighbor.skin", "must be > 0");
 
+  // the plates' motion is written out, since its default is new: a walled
+  // scene saved without it predates the key (predates_end_plates)
+  if (!s.periodic && !r.has("tumbler.end_plates")) root.get("tumbler")->as_table()->insert("end_plates", "rotating");
   std::ostringstream o;
   o << root;
   s.resolved_toml = o.str();
@@ -546,6 +564,17 @@ Scene load_scene_from_string(const std::string& text, const std::string& name,
   }
   for (const auto& ov : overrides) apply_override(root, ov, name);
   return build(root, name);
+}
+
+bool predates_end_plates(const std::string& resolved_toml) {
+  toml::table root;
+  try {
+    root = toml::parse(resolved_toml);
+  } catch (const toml::parse_error&) {
+    return false;  // load_scene_from_string reports it
+  }
+  const toml::table* tumbler = root["tumbler"].as_table();
+  return tumbler && tumbler->get("end_plates") == nullptr && (*tumbler)["ends"].value<std::string>() == "walls";
 }
 
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {

@@ -44,6 +44,7 @@ struct Scene {
   // tumbler: cylinder along x, centred on y = z = 0, x in [0, length)
   double diameter = 0, length = 0;
   bool periodic = true;        // ends = "periodic" | "walls"
+  bool plates_turn = true;     // end_plates = "rotating" | "static" (walls only)
   double rpm = 0, rotation_start = 0;
   double fill = 0.5;           // bed volume / tumbler volume
   double fill_packing = 0.6;   // solid fraction of that bed
@@ -53,6 +54,7 @@ struct Scene {
   // material (particle-particle and particle-wall)
   double youngs_modulus = 0, poisson_ratio = 0, restitution = 0, friction = 0;
   double wall_youngs_modulus = 0, wall_poisson_ratio = 0, wall_restitution = 0, wall_friction = 0;
+  double plate_restitution = 0, plate_friction = 0;  // the end plates' (walls only), default: the cylinder's
   ContactLaw law = ContactLaw::hooke;  // law = "hooke" | "hertz"
   double characteristic_velocity = 0;  // V: Hooke's kn; Hertz: the impact speed of the reported contact time
   bool tangential = true;      // tangential = "history" | "none"
@@ -106,5 +108,10 @@ struct Scene {
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
 Scene load_scene_from_string(const std::string& text, const std::string& name,
                              const std::vector<std::string>& overrides = {});
+
+// Whether a resolved scene (a checkpoint's) is walled and does not name
+// tumbler.end_plates: it was saved before the key existed, when the plates
+// stood still (every resolved walled scene names it since).
+bool predates_end_plates(const std::string& resolved_toml);
 
 }  // namespace tumbler

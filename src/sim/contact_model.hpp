@@ -1,7 +1,8 @@
 // The one place a scene's physics picks its compiled kernels: the normal
 // model (material.law), the tangential model (material.tangential), the
-// rolling resistance (material.rolling) and the ends (tumbler.ends) become a
-// ContactModel type (kernels/force_params.hpp),
+// rolling resistance (material.rolling) and the ends (tumbler.ends, and
+// tumbler.end_plates with walls) become a ContactModel type
+// (kernels/force_params.hpp),
 // chosen once per call and never tested inside a kernel.
 #pragma once
 #include <type_traits>
@@ -20,7 +21,7 @@ void with_normal_model(const Scene& s, F&& f) {
   }
 }
 
-// f(ContactModel<tangential, end walls, normal model, rolling>{}) for the
+// f(ContactModel<tangential, ends, normal model, rolling>{}) for the
 // scene. Rolling resistance comes only with the tangential history (the
 // scene refuses it otherwise), so no kernel is compiled for rolling without it.
 template <class F>
@@ -30,8 +31,9 @@ void with_contact_model(const Scene& s, F&& f) {
     const auto ends = [&](auto tangential, auto rolling) {
       constexpr bool T = decltype(tangential)::value;
       using Rolling = decltype(rolling);
-      if (s.periodic) f(ContactModel<T, false, Normal, Rolling>{});
-      else f(ContactModel<T, true, Normal, Rolling>{});
+      if (s.periodic) f(ContactModel<T, Ends::periodic, Normal, Rolling>{});
+      else if (s.plates_turn) f(ContactModel<T, Ends::rotating_plates, Normal, Rolling>{});
+      else f(ContactModel<T, Ends::static_plates, Normal, Rolling>{});
     };
     if (!s.tangential) ends(std::false_type{}, NoRolling{});
     else if (s.rolling == RollingModel::cdt) ends(std::true_type{}, RollingCdt{});

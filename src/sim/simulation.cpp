@@ -331,7 +331,7 @@ void Simulation<Real, ExecSpace>::check_state() {
   else if (fault.kind == Fault::outside)
     message = ("particle left the tumbler: " + describe(fault.index) +
                ". Likely cause: time.dt too large (contacts pass through the wall), or a wall speed too high.");
-  const auto m = measure_state(space, p_, list_, Real(scene_.length));
+  const auto m = measure_state(space, p_, list_, Real(scene_.length), !scene_.periodic);
   if (message.empty() && m.max_overlap_ratio > scene_.max_overlap_fraction) {
     std::ostringstream o;
     o << "overlap " << m.max_overlap_ratio << " of the smaller radius exceeds guards.max_overlap_fraction = "
@@ -348,12 +348,14 @@ void Simulation<Real, ExecSpace>::check_state() {
 
 template <class Real, class ExecSpace>
 StateMeasures<Real> Simulation<Real, ExecSpace>::measure() const {
-  StateMeasures<Real> m = measure_state(Space(), p_, list_, Real(scene_.length));
+  StateMeasures<Real> m = measure_state(Space(), p_, list_, Real(scene_.length), !scene_.periodic);
   if (slabs_.distributed()) {
-    double sums[2] = {m.kinetic_energy, m.wall_torque}, gsums[2];
-    MPI_Allreduce(sums, gsums, 2, MPI_DOUBLE, MPI_SUM, slabs_.comm);
+    double sums[4] = {m.kinetic_energy, m.wall_torque, m.plate_torque[0], m.plate_torque[1]}, gsums[4];
+    MPI_Allreduce(sums, gsums, 4, MPI_DOUBLE, MPI_SUM, slabs_.comm);
     m.kinetic_energy = gsums[0];
     m.wall_torque = gsums[1];
+    m.plate_torque[0] = gsums[2];
+    m.plate_torque[1] = gsums[3];
     double worst = m.max_overlap_ratio;
     MPI_Allreduce(&worst, &m.max_overlap_ratio, 1, MPI_DOUBLE, MPI_MAX, slabs_.comm);
     long contacts = m.n_contacts;

@@ -1,7 +1,8 @@
 # The same run on 1, 2 and 3 MPI ranks (slabs along the axis) ends in bitwise
-# the same state, with either contact strategy, so does a 2-rank run restarted from its checkpoint on 3
-# ranks, and every particle (by global id) is still there after many slab
-# crossings. $MPIRUN carries the launcher and its flags.
+# the same state, with either contact strategy and with turning end plates;
+# so does a 2-rank run restarted from its checkpoint on 3 ranks, and every
+# particle (by global id) is still there after many slab crossings. $MPIRUN
+# carries the launcher and its flags.
 source "$(dirname "$0")/common.sh"
 export OMP_NUM_THREADS=1
 "$TUMBLER" run "$SCENE" --out np1 > np1.log
@@ -25,6 +26,17 @@ same_final_state np1 split
 "$TUMBLER" run "$SCENE" --set material.law=hertz --set material.rolling=epsd2 --set material.rolling_friction=0.2 --out hertz1 > hertz1.log
 $MPIRUN -np 2 "$TUMBLER" run "$SCENE" --set material.law=hertz --set material.rolling=epsd2 --set material.rolling_friction=0.2 --out hertz2 > hertz2.log 2>&1 || { cat hertz2.log; fail "np 2 Hertz run"; }
 same_final_state hertz1 hertz2
+# end plates turning with the drum, on 1, 2 and 3 ranks (the plates' histories migrating with
+# their particles), and a 2-rank part restarted on 3
+plates=(--set tumbler.ends=walls --set tumbler.end_plates=rotating --set material.plate_friction=0.3)
+"$TUMBLER" run "$SCENE" "${plates[@]}" --out plates1 > plates1.log
+for np in 2 3; do
+  $MPIRUN -np $np "$TUMBLER" run "$SCENE" "${plates[@]}" --out plates$np > plates$np.log 2>&1 || { cat plates$np.log; fail "np $np plates run"; }
+  same_final_state plates1 plates$np
+done
+$MPIRUN -np 2 "$TUMBLER" run "$SCENE" "${plates[@]}" --out plates_split --max-steps 5000 > plates_split1.log 2>&1 || { cat plates_split1.log; fail "2-rank plates part"; }
+$MPIRUN -np 3 "$TUMBLER" run --restart plates_split > plates_split2.log 2>&1 || { cat plates_split2.log; fail "3-rank plates restart"; }
+same_final_state plates1 plates_split
 # more ranks than slabs wider than the interaction range: a clear error
 rc=0; $MPIRUN -np 6 "$TUMBLER" run "$SCENE" --out six > six.log 2>&1 || rc=$?
 [ "$rc" != 0 ] && grep -q "too many MPI ranks" six.log && grep -q "at most 5 ranks" six.log || fail "6 ranks: $(cat six.log)"

@@ -1,4 +1,5 @@
-# N steps + checkpoint + restart + N steps == 2N steps, bitwise (Hooke, and Hertz with epsd2 rolling).
+# N steps + checkpoint + restart + N steps == 2N steps, bitwise (Hooke, Hertz with epsd2 rolling, and
+# end plates turning with the drum).
 source "$(dirname "$0")/common.sh"
 "$TUMBLER" run "$SCENE" --out straight > straight.log
 "$TUMBLER" run "$SCENE" --out split --max-steps 5000 > first.log
@@ -13,3 +14,11 @@ same_final_state straight split
 "$TUMBLER" run --restart hertz_split > hertz_second.log
 grep -q "restarted at step 5000" hertz_second.log || fail "Hertz: did not restart at step 5000"
 same_final_state hertz_straight hertz_split
+# end plates that turn with the drum, with their own friction (each particle's two plate
+# histories carried through the checkpoint)
+plates=(--set tumbler.ends=walls --set tumbler.end_plates=rotating --set material.plate_friction=0.3)
+"$TUMBLER" run "$SCENE" "${plates[@]}" --out plates_straight > plates_straight.log
+"$TUMBLER" run "$SCENE" "${plates[@]}" --out plates_split --max-steps 5000 > plates_first.log
+"$TUMBLER" run --restart plates_split > plates_second.log
+grep -q "restarted at step 5000" plates_second.log || fail "plates: did not restart at step 5000"
+same_final_state plates_straight plates_split
