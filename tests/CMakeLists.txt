@@ -70,7 +70,7 @@ if(TUMBLER_BUILD_EXPERIMENTS)  # the experiments' own checks (CMakeLists.txt, TU
 endif()
 
 # Python analysis checks (analysis/test_*.py exit non-zero on failure)
-foreach(t profiles fields fig4 spinup)
+foreach(t profiles fields fig4 spinup end_walls)
   add_test(NAME analysis_${t} COMMAND ${TUMBLER_PY} ${CMAKE_SOURCE_DIR}/analysis/test_${t}.py)
   set_tests_properties(analysis_${t} PROPERTIES ENVIRONMENT "MPLBACKEND=Agg")
 endforeach()

@@ -32,7 +32,7 @@ TEST_CASE("the base scene and every shipped scene load", "[scene]") {
   const std::string root = moved ? moved : TUMBLER_SOURCE_DIR;
   for (const char* f : {"demo.toml", "ci.toml", "bench_20k.toml", "bench_50k.toml", "paper_1m.toml",
                         "paper_short.toml", "short_scaled.toml", "fig4_d10.toml", "fig4_d15.toml", "fig4_d20.toml", "fig4_d25.toml", "fig4_d30.toml",
-                        "fig4_d40.toml"}) {
+                        "fig4_d40.toml", "endwalls_mono.toml", "endwalls_d25.toml"}) {
     INFO(f);
     CHECK_NOTHROW(load_scene(root + "/inputs/" + f));
   }
