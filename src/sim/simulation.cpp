@@ -273,7 +273,7 @@ template <class Real, class ExecSpace>
 void Simulation<Real, ExecSpace>::check_state() {
   const Space space;
   const FaultReport fault = find_fault(space, p_, settings_.cyl_radius, settings_.length, !settings_.periodic);
-  const auto m = measure_state(space, p_, list_, settings_.length);
+  const auto m = measure_state(space, p_, list_, settings_.length, !settings_.periodic);
   const std::string message = guard_message(fault, m, settings_.max_overlap_fraction, p_, step_, time());
   const int bad = message.empty() ? 0 : 1;
   const int any_bad = max_over_ranks(slabs_, bad);  // every rank first, then the throw: none is left waiting
@@ -283,12 +283,14 @@ void Simulation<Real, ExecSpace>::check_state() {
 
 template <class Real, class ExecSpace>
 StateMeasures<Real> Simulation<Real, ExecSpace>::measure() const {
-  StateMeasures<Real> m = measure_state(Space(), p_, list_, settings_.length);
+  StateMeasures<Real> m = measure_state(Space(), p_, list_, settings_.length, !settings_.periodic);
   if (slabs_.distributed()) {
-    double sums[2] = {m.kinetic_energy, m.wall_torque};
-    sum_over_ranks(slabs_, sums, 2);
+    double sums[4] = {m.kinetic_energy, m.wall_torque, m.plate_torque[0], m.plate_torque[1]};
+    sum_over_ranks(slabs_, sums, 4);
     m.kinetic_energy = sums[0];
     m.wall_torque = sums[1];
+    m.plate_torque[0] = sums[2];
+    m.plate_torque[1] = sums[3];
     m.max_overlap_ratio = max_over_ranks(slabs_, m.max_overlap_ratio);
     m.n_contacts = sum_over_ranks(slabs_, m.n_contacts);
   }
