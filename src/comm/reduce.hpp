@@ -7,24 +7,32 @@
 
 namespace tumbler {
 
+namespace reduce_detail {
+template <class T> MPI_Datatype mpi_type();
+template <> inline MPI_Datatype mpi_type<double>() { return MPI_DOUBLE; }
+template <> inline MPI_Datatype mpi_type<long>() { return MPI_LONG; }
+template <> inline MPI_Datatype mpi_type<int>() { return MPI_INT; }
+
+// values[0..n) combined over the ranks by `op`, in place.
+template <class T>
+void over_ranks(const Slabs& slabs, T* values, int n, MPI_Op op) {
+  if (slabs.distributed()) MPI_Allreduce(MPI_IN_PLACE, values, n, mpi_type<T>(), op, slabs.comm);
+}
+}  // namespace reduce_detail
+
 // values[k] summed over the ranks, in place.
 inline void sum_over_ranks(const Slabs& slabs, double* values, int n) {
-  if (slabs.distributed()) MPI_Allreduce(MPI_IN_PLACE, values, n, MPI_DOUBLE, MPI_SUM, slabs.comm);
+  reduce_detail::over_ranks(slabs, values, n, MPI_SUM);
 }
-inline long sum_over_ranks(const Slabs& slabs, long value) {
-  if (slabs.distributed()) MPI_Allreduce(MPI_IN_PLACE, &value, 1, MPI_LONG, MPI_SUM, slabs.comm);
+// One value (double, long or int) summed, or its maximum, over the ranks.
+template <class T>
+T sum_over_ranks(const Slabs& slabs, T value) {
+  reduce_detail::over_ranks(slabs, &value, 1, MPI_SUM);
   return value;
 }
-inline double max_over_ranks(const Slabs& slabs, double value) {
-  if (slabs.distributed()) MPI_Allreduce(MPI_IN_PLACE, &value, 1, MPI_DOUBLE, MPI_MAX, slabs.comm);
-  return value;
-}
-inline long max_over_ranks(const Slabs& slabs, long value) {
-  if (slabs.distributed()) MPI_Allreduce(MPI_IN_PLACE, &value, 1, MPI_LONG, MPI_MAX, slabs.comm);
-  return value;
-}
-inline int max_over_ranks(const Slabs& slabs, int value) {
-  if (slabs.distributed()) MPI_Allreduce(MPI_IN_PLACE, &value, 1, MPI_INT, MPI_MAX, slabs.comm);
+template <class T>
+T max_over_ranks(const Slabs& slabs, T value) {
+  reduce_detail::over_ranks(slabs, &value, 1, MPI_MAX);
   return value;
 }
 
