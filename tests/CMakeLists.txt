@@ -37,8 +37,8 @@ if(TUMBLER_GPU_BUILD)
   add_test(NAME tumbler_tests_gpu COMMAND tumbler_tests)
   set_tests_properties(tumbler_tests_gpu PROPERTIES ENVIRONMENT "${TUMBLER_TEST_ENV}")
 else()
-  # --warn NoTests: a CTest name that selects no test case (a name Catch2 and
-  # CTest split differently) fails instead of passing with nothing run
+  # --warn NoTests: a CTest name that selects no test case (CTest cuts a
+  # Catch2 name at a ';') fails instead of passing with nothing run
   catch_discover_tests(tumbler_tests EXTRA_ARGS --warn NoTests PROPERTIES ENVIRONMENT "${TUMBLER_TEST_ENV}")
 endif()
 

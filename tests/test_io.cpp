@@ -166,7 +166,7 @@ TEST_CASE("a saved state takes another history width: the first values kept, the
 
 // Checkpoints carry their layout's version: the one kept in tests/data (format
 // version 1) must read in every later tumbler, or be refused by name.
-TEST_CASE("the kept checkpoint of format version 1 reads; a newer version is refused naming both", "[io][checkpoint][format]") {
+TEST_CASE("the kept checkpoint of format version 1 reads, and a newer version is refused naming both", "[io][checkpoint][format]") {
   const std::string kept = std::string(TUMBLER_SOURCE_DIR) + "/tests/data/format_v1/checkpoint-000000010000.h5";
   const Checkpoint c = read_checkpoint(kept);
   CHECK(c.state.step == 10000);
