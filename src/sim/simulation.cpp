@@ -12,13 +12,7 @@
 #include "host_tuning.hpp"
 
 #include <Kokkos_Timer.hpp>
-#include <algorithm>
-#include <cmath>
-#include <cstring>
-#include <numeric>
-#include <stdexcept>
 #include <utility>
-#include <sstream>
 
 namespace tumbler {
 namespace {
